@@ -1,0 +1,61 @@
+// Reads UDP and TCP packets from a pcap file (libpcap), for quadtrack-inspect
+// and the capture tests. Link layers: Ethernet, BSD loopback, Linux cooked, raw IP.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+
+namespace quadtrack::inspect {
+
+enum class Transport { kUdp, kTcp };
+
+struct Endpoint {
+  std::uint32_t ipv4 = 0;  // host byte order
+  std::uint16_t port = 0;
+  std::string to_string() const;  // "127.0.0.1:3883"
+  friend bool operator==(const Endpoint&, const Endpoint&) = default;
+  friend auto operator<=>(const Endpoint&, const Endpoint&) = default;
+};
+
+namespace tcp_flags {
+inline constexpr std::uint8_t kFin = 0x01, kSyn = 0x02, kRst = 0x04, kPsh = 0x08, kAck = 0x10;
+}
+
+struct CapturedPacket {
+  std::uint64_t frame = 0;  // 1-based, as Wireshark numbers frames
+  std::int64_t ts_sec = 0;
+  std::int64_t ts_usec = 0;
+  Transport transport = Transport::kUdp;
+  Endpoint source;
+  Endpoint destination;
+  std::uint32_t tcp_sequence = 0;
+  std::uint8_t tcp_flags = 0;
+  std::span<const std::uint8_t> payload;  // valid until the next call to next()
+  double time_s() const { return static_cast<double>(ts_sec) + 1e-6 * static_cast<double>(ts_usec); }
+};
+
+class PcapReader {
+ public:
+  // Opens the file; returns nullptr and sets `error` on failure.
+  static std::unique_ptr<PcapReader> open(const std::string& path, std::string& error);
+  ~PcapReader();
+  PcapReader(const PcapReader&) = delete;
+  PcapReader& operator=(const PcapReader&) = delete;
+
+  // The next UDP or TCP packet over IPv4; other frames are skipped (and counted).
+  bool next(CapturedPacket& packet);
+  std::uint64_t skipped_frames() const { return skipped_; }
+
+ private:
+  PcapReader() = default;
+  struct Handle;
+  std::unique_ptr<Handle> handle_;
+  int link_type_ = 0;
+  std::uint64_t frame_ = 0;
+  std::uint64_t skipped_ = 0;
+};
+
+}  // namespace quadtrack::inspect

@@ -1,0 +1,30 @@
+include(Catch)
+add_library(quadtrack_test_main STATIC test_main.cpp)
+target_link_libraries(quadtrack_test_main PUBLIC Catch2::Catch2)
+target_compile_definitions(quadtrack_test_main PUBLIC
+  QUADTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  QUADTRACK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  QUADTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# One test executable per folder: test/<path>/*.cpp -> quadtrack-test-<path with ->.
+function(quadtrack_add_tests folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  string(REPLACE "/" "-" name "${folder}")
+  add_executable(quadtrack-test-${name} ${sources})
+  target_link_libraries(quadtrack-test-${name} PRIVATE quadtrack_test_main ${ARGN})
+  catch_discover_tests(quadtrack-test-${name} TEST_PREFIX "${name}: "
+    PROPERTIES TIMEOUT 300)
+endfunction()
+
+quadtrack_add_tests(config quadtrack_config)
+quadtrack_add_tests(model quadtrack_model quadtrack_plant)
+quadtrack_add_tests(control/nmpc quadtrack_control_nmpc)
+quadtrack_add_tests(control quadtrack_control quadtrack_sim_flight)
+quadtrack_add_tests(ardrone quadtrack_ardrone)
+quadtrack_add_tests(ardrone/session quadtrack_ardrone_session quadtrack_sim_drone)
+quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
+quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap)
+quadtrack_add_tests(inspect quadtrack_inspect)

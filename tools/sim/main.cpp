@@ -1,0 +1,28 @@
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace {
+constexpr const char* kUsage =
+    "usage: quadtrack-sim run --config FILE [--set key=value ...] [--duration S] [--out flight.csv]\n"
+    "       quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n";
+}
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 64;
+  }
+  const std::string command = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  if (command == "run") return quadtrack::sim_tool::run_command(args);
+  if (command == "serve") return quadtrack::sim_tool::serve_command(args);
+  if (command == "--help" || command == "-h") {
+    std::cout << kUsage;
+    return 0;
+  }
+  std::cerr << "quadtrack-sim: unknown command '" << command << "'\n" << kUsage;
+  return 64;
+}
