@@ -57,7 +57,8 @@ quadtrack_add_library(config DEPS yaml-cpp)
 quadtrack_add_library(model DEPS Eigen3::Eigen quadtrack_config)
 quadtrack_add_library(plant DEPS quadtrack_model)
 quadtrack_add_library(control/nmpc DEPS quadtrack_model)
-quadtrack_add_library(control DEPS quadtrack_control_nmpc)
+quadtrack_add_library(estimation DEPS quadtrack_model)
+quadtrack_add_library(control DEPS quadtrack_control_nmpc quadtrack_estimation)
 quadtrack_add_library(ardrone DEPS quadtrack_model)
 quadtrack_add_library(ardrone/session DEPS quadtrack_ardrone asio spdlog::spdlog)
 quadtrack_add_library(mocap DEPS quadtrack_model)
@@ -81,6 +82,8 @@ quadtrack_add_tool(quadtrack-sim sim quadtrack_sim_flight quadtrack_sim_drone qu
                    spdlog::spdlog)
 quadtrack_add_tool(quadtrack-inspect inspect quadtrack_inspect)
 quadtrack_add_tool(quadtrack-bench bench quadtrack_control quadtrack_mocap quadtrack_ardrone)
+# Registration objects in bench files must not be dropped by the linker: they are
+# in the executable itself, not in a library, so nothing more is needed.
 if(TARGET quadtrack-bench)
   target_compile_definitions(quadtrack-bench PRIVATE QUADTRACK_BUILD_FLAGS="${QUADTRACK_BUILD_FLAGS}")
 endif()
