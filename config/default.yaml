@@ -21,7 +21,17 @@ mission:
 
 # --- plant: the simulated vehicle (quadtrack-sim) --------------------------
 plant:
-  # (plant section)
+  rate_hz: 500            # Hz, [10, 100000]; RK4 integration rate
+  model:                  # the plant's own coefficients; defaults are the paper's (no mismatch)
+    velocity_damping: -0.5092
+    velocity_gain: 1.458
+    climb_gain: 1.0
+    yaw_rate_gain: 1.6
+  input_lag_s: 0.0        # s, [0, 10]; first-order lag on the applied inputs (0 = none)
+  actuation_delay_s: 0.0  # s, [0, 2]; pure delay from command to actuation
+  position_noise_m: 0.0   # m, [0, 1]; std. dev. of mocap position noise
+  yaw_noise_rad: 0.0      # rad, [0, 1]; std. dev. of mocap yaw noise
+  noise_seed: 1           # [0, 2^30]; seed of the noise generator
 
 # --- drone: the AR.Drone 2.0 link -----------------------------------------
 drone:
