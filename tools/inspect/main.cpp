@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "dissectors.hpp"
+#include "quadtrack/inspect/dissector.hpp"
 
 namespace {
 constexpr const char* kUsage =
@@ -25,7 +25,7 @@ bool parse_port(const std::string& text, std::uint16_t& port) {
 
 int main(int argc, char** argv) {
   using namespace quadtrack;
-  inspect_tool::Options options;
+  inspect::Options options;
   std::string file;
   bool navdata_file = false;
   for (int i = 1; i < argc; ++i) {
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     std::cerr << kUsage;
     return 64;
   }
-  if (navdata_file) return inspect_tool::inspect_navdata_file(file, options, std::cout);
+  if (navdata_file) return inspect::inspect_navdata_file(file, options, std::cout);
 
   std::string error;
   auto reader = inspect::PcapReader::open(file, error);
@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
     std::cerr << "quadtrack-inspect: " << file << ": " << error << "\n";
     return 66;
   }
-  std::vector<std::unique_ptr<inspect_tool::Dissector>> dissectors;
-  dissectors.push_back(inspect_tool::make_ardrone_dissector(options));
-  dissectors.push_back(inspect_tool::make_vrpn_dissector(options));
+  std::vector<std::unique_ptr<inspect::Dissector>> dissectors;
+  dissectors.push_back(inspect::make_ardrone_dissector(options));
+  dissectors.push_back(inspect::make_vrpn_dissector(options));
   inspect::CapturedPacket packet;
   while (reader->next(packet)) {
     for (auto& dissector : dissectors) {

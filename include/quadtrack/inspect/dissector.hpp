@@ -9,7 +9,7 @@
 
 #include "quadtrack/inspect/pcap_reader.hpp"
 
-namespace quadtrack::inspect_tool {
+namespace quadtrack::inspect {
 
 struct Options {
   bool json = false;
@@ -22,15 +22,16 @@ class Dissector {
  public:
   virtual ~Dissector() = default;
   // Returns true if the packet was this protocol's (printed or counted).
-  virtual bool feed(const inspect::CapturedPacket& packet, std::ostream& out) = 0;
-  // Called at the end of the capture; prints any summary (to stderr-like `log`).
+  virtual bool feed(const CapturedPacket& packet, std::ostream& out) = 0;
+  // Called at the end of the capture: flushes what is pending to `out` and
+  // prints counters (packets, rejected with their reasons) to `log`.
   virtual void finish(std::ostream& out, std::ostream& log) = 0;
 };
 
-std::unique_ptr<Dissector> make_ardrone_dissector(const Options& options);  // ardrone_dissector.cpp
-std::unique_ptr<Dissector> make_vrpn_dissector(const Options& options);     // vrpn_dissector.cpp
+std::unique_ptr<Dissector> make_ardrone_dissector(const Options& options);  // src/inspect/ardrone_dissector.cpp
+std::unique_ptr<Dissector> make_vrpn_dissector(const Options& options);     // src/inspect/vrpn_dissector.cpp
 
-// `--navdata FILE`: one raw navdata packet per file (ardrone_dissector.cpp).
+// `--navdata FILE`: one raw navdata packet per file (src/inspect/ardrone_dissector.cpp).
 int inspect_navdata_file(const std::string& path, const Options& options, std::ostream& out);
 
-}  // namespace quadtrack::inspect_tool
+}  // namespace quadtrack::inspect
