@@ -1,0 +1,121 @@
+// The NMPC of the paper (OCP (4)-(8)) solved with the continuation/GMRES method
+// (Ohtsuka 2004): one continuation step per control tick, warm-started from the
+// previous solution; the first solution is converged by Newton-GMRES.
+//
+// Input bounds |u_i| <= 1 are equality constraints u_i^2 + v_i^2 - 1 = 0 with
+// dummy inputs v_i, multipliers mu_i and a small linear penalty -r_d v_i.
+// update() allocates nothing; its compute time is reported, never asserted.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "quadtrack/model/quadrotor_model.hpp"
+
+namespace quadtrack::config {
+class Config;
+}
+
+namespace quadtrack::control {
+
+namespace detail {
+class NmpcEngine;  // the CGMRES over the OCP type (detail/cgmres.hpp)
+}
+
+// How the solver forms products of the optimality Jacobian with a vector.
+enum class NmpcJacobian {
+  kAnalytic,          // linearise once per update, each product a linear forward/backward sweep
+  kFiniteDifference,  // Ohtsuka's forward differences of the nonlinear residual
+};
+
+struct NmpcSettings {
+  double horizon_s = 1.0;      // T_f, s (control.nmpc.horizon_s)
+  double horizon_alpha = 1.0;  // 1/s, T(t) = T_f (1 - exp(-alpha t)) (control.nmpc.horizon_alpha)
+  int steps = 20;              // N, forward-Euler steps over the horizon (control.nmpc.steps)
+  int gmres_iterations = 5;    // k_max per update (control.nmpc.gmres_iterations)
+  double zeta = 100.0;         // 1/s, stabilisation gain of the continuation (control.nmpc.zeta)
+  std::vector<double> q{1, 1, 8, 3, 1.5, 1.5};  // diag(Q), eq. (8) (control.nmpc.q)
+  std::vector<double> r{1.5, 1.5, 3.0, 3.1};    // diag(R), eq. (8) (control.nmpc.r)
+  std::vector<double> qf{0, 0, 0, 0, 0, 0};     // diag of the terminal weight; the paper has none
+  double dummy_weight =
+      0.01;  // r_d of the dummy-input penalty -r_d v_i (control.nmpc.dummy_weight)
+  NmpcJacobian jacobian = NmpcJacobian::kAnalytic;  // control.nmpc.jacobian
+  double fd_step = 1e-8;  // h of the forward differences (control.nmpc.fd_step)
+  double max_dt_s = 0.1;  // s, longest continuation step (control.nmpc.max_dt_s)
+  double init_tolerance =
+      1e-8;  // ||F|| at which the cold-start Newton stops (control.nmpc.init_tolerance)
+  int init_max_iterations =
+      50;  // Newton iterations of the cold start (control.nmpc.init_max_iterations)
+  int init_gmres_iterations =
+      40;  // Krylov dimension per Newton step (control.nmpc.init_gmres_iterations)
+  double divergence_threshold =
+      1e3;                       // ||F|| above this is a fault (control.nmpc.divergence_threshold)
+  model::ModelParameters model;  // the prediction model (top-level `model.*`)
+
+  // Reads `<prefix>.*` and the top-level `model.*`; throws config::ConfigError
+  // naming the key, the value and the limit. Does not read
+  // `<prefix>.feedforward_velocity` (the controller's key).
+  static NmpcSettings from_config(const config::Config& config,
+                                  const std::string& prefix = "control.nmpc");
+  // Checks the invariants from_config enforces (for settings built in code);
+  // throws config::ConfigError with the key under `prefix`.
+  void validate(const std::string& prefix = "control.nmpc") const;
+};
+
+enum class NmpcStatus {
+  kOk,
+  kNotInitialized,  // update() before initialize(), or after reset() or a fault
+  kInvalidInput,    // a non-finite state, target, t or dt: the solution is left untouched
+  kNotFinite,       // the solution became NaN/inf: it is dropped (initialize() again)
+  kDiverged,        // ||F|| above divergence_threshold: it is dropped (initialize() again)
+};
+const char* to_string(NmpcStatus status);
+
+struct NmpcInput {
+  model::State x = model::State::Zero();      // measured state
+  model::State x_des = model::State::Zero();  // target over the whole horizon
+  double t = 0;                               // s since initialize() (sets the horizon T(t))
+  double dt = 0.01;                           // s since the last update (clamped to [0, max_dt_s])
+};
+
+struct NmpcOutput {
+  model::Control u = model::Control::Zero();  // first input of the solution; zero unless kOk
+  double residual_norm =
+      0;               // ||F|| of the solution at this input's state and time, before the step
+  int iterations = 0;  // GMRES iterations (update) or Newton iterations (initialize)
+  double solve_time_us = 0;  // compute time of this call (steady_clock), for reports only
+  NmpcStatus status = NmpcStatus::kNotInitialized;
+};
+
+class NmpcSolver {
+ public:
+  // Validates the settings (throws config::ConfigError) and allocates everything.
+  explicit NmpcSolver(const NmpcSettings& settings);
+  ~NmpcSolver();
+  NmpcSolver(NmpcSolver&&) noexcept;
+  NmpcSolver& operator=(NmpcSolver&&) noexcept;
+  NmpcSolver(const NmpcSolver&) = delete;
+  NmpcSolver& operator=(const NmpcSolver&) = delete;
+
+  // Newton-GMRES cold start at input.t (usually 0) from u = 0; kOk if the
+  // result is finite and below divergence_threshold (residual in output).
+  NmpcStatus initialize(const NmpcInput& input, NmpcOutput& output);
+  // One continuation step. Allocates nothing.
+  NmpcStatus update(const NmpcInput& input, NmpcOutput& output);
+  bool initialized() const;
+  // Drops the solution: the next update() returns kNotInitialized until initialize().
+  void reset();
+  const NmpcSettings& settings() const;
+
+  // The horizon T(t) in use at the last call, s.
+  double horizon() const;
+  // The current solution's input sequence (steps() x 4, stage-major), for logs and tests.
+  const double* input_sequence() const;
+
+ private:
+  NmpcSettings settings_;
+  std::unique_ptr<detail::NmpcEngine> engine_;
+};
+
+}  // namespace quadtrack::control
