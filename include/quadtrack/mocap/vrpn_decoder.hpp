@@ -135,6 +135,7 @@ class DatagramReader {
   LinkDecoder& decoder_;
   std::span<const std::uint8_t> rest_;
   Error error_ = Error::kNone;
+  bool pending_empty_ = false;
 };
 
 }  // namespace quadtrack::mocap::vrpn

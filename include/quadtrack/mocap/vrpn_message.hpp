@@ -98,7 +98,7 @@ class MessageWriter {
   bool append(const MessageHeader& header_without_length, std::span<const std::uint8_t> payload);
   // Reserves a message with a payload of `payload_size` bytes for the caller
   // to fill; sets header.length. Returns an empty span (nothing written) if
-  // it does not fit.
+  // it does not fit (so use append() for an empty payload).
   std::span<std::uint8_t> append_uninitialized(const MessageHeader& header_without_length,
                                                std::size_t payload_size);
 
@@ -111,6 +111,13 @@ class MessageWriter {
   void clear() {
     size_ = 0;
     messages_ = 0;
+  }
+  // Drops what was appended after size() was `size` (and message_count() `count`).
+  void truncate(std::size_t size, std::size_t count) {
+    if (size <= size_) {
+      size_ = size;
+      messages_ = count;
+    }
   }
 
  private:
