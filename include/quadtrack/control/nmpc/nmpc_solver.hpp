@@ -110,8 +110,8 @@ class NmpcSolver {
 
   // The horizon T(t) in use at the last call, s.
   double horizon() const;
-  // The current solution's input sequence (steps() x 4, stage-major), for logs and tests.
-  const double* input_sequence() const;
+  // Input of stage i (0 <= i < steps) of the current solution, for logs and tests.
+  model::Control input(int stage) const;
 
  private:
   NmpcSettings settings_;

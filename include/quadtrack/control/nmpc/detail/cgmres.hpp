@@ -1,0 +1,288 @@
+// Single-shooting continuation/GMRES (Ohtsuka 2004) over an OCP type with
+// compile-time sizes (see quadrotor_ocp.hpp for what the OCP provides).
+//
+// Unknowns per stage: [u (nu), v (nb), mu (nb)]; the optimality residual per
+// stage is [H_u, H_v, C] with C_j = (u_j - ubar_j)^2 + v_j^2 - rho_j^2 and the
+// dummy penalty -r_d v_j in L. Forward Euler over the horizon T(t) in N steps:
+//   x_{i+1} = x_i + dtau f(x_i, u_i),  lmd_N = phi_x(x_N),
+//   lmd_i = lmd_{i+1} + dtau H_x(x_i, u_i, lmd_{i+1}),  F_i = H_{u,v,mu}(., lmd_{i+1}).
+// The continuation solves F_U Udot = -zeta F - F_x xdot - F_t with k_max GMRES
+// iterations, warm-started from the last Udot. Products with the Jacobian are
+// either forward differences of F (Ohtsuka) or exact tangent sweeps about the
+// linearisation made once per update (no trigonometry in the sweeps).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "quadtrack/control/nmpc/detail/gmres.hpp"
+
+namespace quadtrack::control::detail {
+
+struct CgmresSettings {
+  int steps = 20;
+  int gmres_iterations = 5;
+  double horizon = 1.0;  // T_f, s
+  double alpha = 1.0;    // 1/s
+  double zeta = 100.0;   // 1/s
+  double dummy_weight = 0.01;
+  bool analytic = true;
+  double fd_step = 1e-8;
+  double max_dt = 0.1;  // s
+  double init_tolerance = 1e-8;
+  int init_max_iterations = 50;
+  int init_gmres_iterations = 40;
+};
+
+// What one solve reports.
+struct CgmresResult {
+  double residual = 0;  // ||F|| at the start of the step (update) or at the end (initialize)
+  int iterations = 0;
+  bool finite = true;  // the solution is finite
+};
+
+template <typename Ocp>
+class Cgmres {
+ public:
+  static constexpr int nx = Ocp::nx;
+  static constexpr int nu = Ocp::nu;
+  static constexpr int nb = Ocp::nb;
+  static constexpr int nw = nu + 2 * nb;  // unknowns per stage
+  using X = typename Ocp::X;
+  using U = typename Ocp::U;
+  using Stage = typename Ocp::Stage;
+  using Vector = Eigen::Map<Eigen::VectorXd>;
+  using ConstVector = Eigen::Map<const Eigen::VectorXd>;
+
+  Cgmres(const Ocp& ocp, const CgmresSettings& settings)
+      : ocp_(ocp),
+        s_(settings),
+        n_(settings.steps),
+        dim_(nw * settings.steps),
+        stages_(n_),
+        scratch_stages_(n_),
+        dxs_(n_),
+        sol_(dim_),
+        udot_(dim_),
+        f_(dim_),
+        f1_(dim_),
+        b_(dim_),
+        trial_(dim_),
+        delta_(dim_),
+        gmres_(dim_, std::max(settings.gmres_iterations, settings.init_gmres_iterations)) {
+    for (int j = 0; j < nb; ++j) {
+      ubar_[j] = 0.5 * (Ocp::u_max[j] + Ocp::u_min[j]);
+      rho_[j] = 0.5 * (Ocp::u_max[j] - Ocp::u_min[j]);
+    }
+    reset_guess();
+  }
+
+  Ocp& ocp() { return ocp_; }
+  const Ocp& ocp() const { return ocp_; }
+  const CgmresSettings& settings() const { return s_; }
+  int steps() const { return n_; }
+  int dim() const { return dim_; }
+
+  double horizon(double t) const { return s_.horizon * (1.0 - std::exp(-s_.alpha * std::max(t, 0.0))); }
+  double horizon_rate(double t) const {
+    return s_.horizon * s_.alpha * std::exp(-s_.alpha * std::max(t, 0.0));
+  }
+
+  const double* solution() const { return sol_.data(); }
+  double* solution() { return sol_.data(); }
+  U first_input() const { return Eigen::Map<const U>(sol_.data()); }
+
+  // u = the bounds' centres, v = rho, mu making H_v = 0: a feasible start.
+  void reset_guess() {
+    for (int i = 0; i < n_; ++i) {
+      double* w = sol_.data() + i * nw;
+      for (int k = 0; k < nu; ++k) w[k] = 0;
+      for (int j = 0; j < nb; ++j) {
+        w[Ocp::bounded[j]] = ubar_[j];
+        w[nu + j] = rho_[j];
+        w[nu + nb + j] = s_.dummy_weight / (2 * rho_[j]);
+      }
+    }
+    std::fill(udot_.begin(), udot_.end(), 0.0);
+  }
+
+  // F(sol; x0, dtau) into out; the stages keep the linearisation point.
+  void residual(const double* sol, const X& x0, double dtau, double* out, Stage* st) const {
+    X x = x0;
+    for (int i = 0; i < n_; ++i) {
+      Stage& s = st[i];
+      s.x = x;
+      s.u = Eigen::Map<const U>(sol + i * nw);
+      ocp_.eval_f(s);
+      x = s.x + dtau * s.f;
+    }
+    X lmd = ocp_.phix(x);
+    for (int i = n_ - 1; i >= 0; --i) {
+      Stage& s = st[i];
+      s.lmd = lmd;
+      ocp_.linearize(s);
+      const double* w = sol + i * nw;
+      double* r = out + i * nw;
+      Eigen::Map<U>{r} = ocp_.hu(s);
+      for (int j = 0; j < nb; ++j) {
+        const double du = w[Ocp::bounded[j]] - ubar_[j];
+        const double v = w[nu + j];
+        const double mu = w[nu + nb + j];
+        r[Ocp::bounded[j]] += 2 * mu * du;
+        r[nu + j] = -s_.dummy_weight + 2 * mu * v;
+        r[nu + nb + j] = du * du + v * v - rho_[j] * rho_[j];
+      }
+      lmd += dtau * s.hx;
+    }
+  }
+
+  // out = F_U dsol + F_x dx0 + F_dtau ddtau at the linearisation made by the
+  // last residual() into the main stages (at sol_, dtau_). dsol may be null (0).
+  void tangent(const double* dsol, const X& dx0, double ddtau, double* out) {
+    const double dtau = dtau_;
+    X dx = dx0;
+    for (int i = 0; i < n_; ++i) {
+      const Stage& s = stages_[i];
+      dxs_[i] = dx;
+      const U du = dsol ? U(Eigen::Map<const U>(dsol + i * nw)) : U(U::Zero());
+      dx += dtau * ocp_.df(s, dx, du) + ddtau * s.f;
+    }
+    X dlmd = ocp_.dphix(dx);
+    for (int i = n_ - 1; i >= 0; --i) {
+      const Stage& s = stages_[i];
+      const double* w = sol_.data() + i * nw;
+      double* r = out + i * nw;
+      const U du = dsol ? U(Eigen::Map<const U>(dsol + i * nw)) : U(U::Zero());
+      Eigen::Map<U>{r} = ocp_.dhu(s, dxs_[i], du, dlmd);
+      for (int j = 0; j < nb; ++j) {
+        const int k = Ocp::bounded[j];
+        const double uj = w[k] - ubar_[j];
+        const double v = w[nu + j];
+        const double mu = w[nu + nb + j];
+        const double duj = du(k);
+        const double dv = dsol ? dsol[i * nw + nu + j] : 0.0;
+        const double dmu = dsol ? dsol[i * nw + nu + nb + j] : 0.0;
+        r[k] += 2 * (mu * duj + uj * dmu);
+        r[nu + j] = 2 * (mu * dv + v * dmu);
+        r[nu + nb + j] = 2 * (uj * duj + v * dv);
+      }
+      dlmd += dtau * ocp_.dhx(s, dxs_[i], du, dlmd) + ddtau * s.hx;
+    }
+  }
+
+  // Linearises at (sol_, x0, T(t)) and writes F there into f_ (the main stages).
+  double linearize(const X& x0, double t) {
+    dtau_ = horizon(t) / n_;
+    residual(sol_.data(), x0, dtau_, f_.data(), stages_.data());
+    return norm(f_.data(), dim_);
+  }
+  const double* last_residual() const { return f_.data(); }
+
+  // Newton-GMRES with backtracking on ||F|| at fixed (x0, t).
+  CgmresResult initialize(const X& x0, double t) {
+    reset_guess();
+    CgmresResult result;
+    const double dtau = horizon(t) / n_;
+    double fnorm = linearize(x0, t);
+    for (; result.iterations < s_.init_max_iterations; ++result.iterations) {
+      if (!std::isfinite(fnorm) || fnorm <= s_.init_tolerance) break;
+      Vector(b_.data(), dim_) = -ConstVector(f_.data(), dim_);
+      std::fill(delta_.begin(), delta_.end(), 0.0);
+      double gmres_residual = 0;
+      if (s_.analytic) {
+        gmres_.solve([this](const double* in, double* out) { tangent(in, X::Zero(), 0.0, out); },
+                     b_.data(), delta_.data(), s_.init_gmres_iterations, gmres_residual);
+      } else {
+        gmres_.solve(
+            [&](const double* in, double* out) { fd_product(in, x0, dtau, f_.data(), out); },
+            b_.data(), delta_.data(), s_.init_gmres_iterations, gmres_residual);
+      }
+      double step = 1.0;
+      bool accepted = false;
+      for (int halvings = 0; halvings < 30 && !accepted; ++halvings, step *= 0.5) {
+        Vector(trial_.data(), dim_) =
+            ConstVector(sol_.data(), dim_) + step * ConstVector(delta_.data(), dim_);
+        residual(trial_.data(), x0, dtau, f1_.data(), scratch_stages_.data());
+        const double trial_norm = norm(f1_.data(), dim_);
+        accepted = std::isfinite(trial_norm) && trial_norm <= (1.0 - 1e-4 * step) * fnorm;
+      }
+      if (!accepted) break;  // no descent along the Newton direction: keep the best point
+      sol_.swap(trial_);
+      fnorm = linearize(x0, t);
+    }
+    std::fill(udot_.begin(), udot_.end(), 0.0);
+    result.residual = fnorm;
+    result.finite = std::isfinite(fnorm) && all_finite(sol_);
+    return result;
+  }
+
+  // One continuation step from the state x0 at time t, advancing by dt.
+  CgmresResult update(const X& x0, double t, double dt) {
+    CgmresResult result;
+    const double fnorm = linearize(x0, t);
+    result.residual = fnorm;
+    if (!std::isfinite(fnorm)) {
+      result.finite = false;
+      return result;
+    }
+    const X xdot = stages_[0].f;  // f(x0, u_0): the state's rate the step anticipates
+    const double dtau_rate = horizon_rate(t) / n_;
+    Vector b(b_.data(), dim_);
+    const ConstVector f(f_.data(), dim_);
+    double gmres_residual = 0;
+    if (s_.analytic) {
+      tangent(nullptr, xdot, dtau_rate, b_.data());
+      b = -s_.zeta * f - b;
+      result.iterations = gmres_.solve(
+          [this](const double* in, double* out) { tangent(in, X::Zero(), 0.0, out); }, b_.data(),
+          udot_.data(), s_.gmres_iterations, gmres_residual);
+    } else {
+      // Ohtsuka's forward differences: F_x xdot + F_t ~ (F(U, x + h xdot, t + h) - F) / h.
+      const double h = s_.fd_step;
+      const X x1 = x0 + h * xdot;
+      const double dtau1 = horizon(t + h) / n_;
+      residual(sol_.data(), x1, dtau1, f1_.data(), scratch_stages_.data());
+      b = -s_.zeta * f - (ConstVector(f1_.data(), dim_) - f) / h;
+      result.iterations = gmres_.solve(
+          [&](const double* in, double* out) { fd_product(in, x1, dtau1, f1_.data(), out); },
+          b_.data(), udot_.data(), s_.gmres_iterations, gmres_residual);
+    }
+    // A step longer than 1/zeta would overshoot the Newton step the zeta term asks for.
+    const double step = std::clamp(dt, 0.0, std::min(s_.max_dt, 1.0 / s_.zeta));
+    Vector(sol_.data(), dim_) += step * ConstVector(udot_.data(), dim_);
+    result.finite = all_finite(sol_);
+    return result;
+  }
+
+  // (F(sol + h in; x, dtau) - f_base) / h, for the finite-difference mode.
+  void fd_product(const double* in, const X& x, double dtau, const double* f_base, double* out) {
+    const double h = s_.fd_step;
+    Vector(trial_.data(), dim_) = ConstVector(sol_.data(), dim_) + h * ConstVector(in, dim_);
+    residual(trial_.data(), x, dtau, out, scratch_stages_.data());
+    Vector(out, dim_) = (Vector(out, dim_) - ConstVector(f_base, dim_)) / h;
+  }
+
+ private:
+  static bool all_finite(const std::vector<double>& v) {
+    double sum = 0;
+    for (const double e : v) sum += e * 0.0;  // NaN for any NaN or inf, else 0
+    return sum == 0.0;
+  }
+
+  Ocp ocp_;
+  CgmresSettings s_;
+  int n_;
+  int dim_;
+  double dtau_ = 0;  // dtau of the linearisation in stages_
+  double ubar_[nb];
+  double rho_[nb];
+  std::vector<Stage> stages_;          // linearisation point of the update
+  std::vector<Stage> scratch_stages_;  // trial points (line search, finite differences)
+  std::vector<X> dxs_;                 // state tangents of one sweep
+  std::vector<double> sol_, udot_, f_, f1_, b_, trial_, delta_;
+  Gmres gmres_;
+};
+
+}  // namespace quadtrack::control::detail
