@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
@@ -12,10 +14,23 @@ std::string number(double value) {
   return text;
 }
 
-std::string list(const std::vector<double>& values) {
+template <std::size_t n>
+std::string list(const std::array<double, n>& values) {
   std::string text = "[";
   for (std::size_t i = 0; i < values.size(); ++i) text += (i ? ", " : "") + number(values[i]);
   return text + "]";
+}
+
+// A config list of exactly n numbers in [min, max].
+template <std::size_t n>
+std::array<double, n> get_array(const config::Config& config, const std::string& key,
+                                const std::array<double, n>& default_value, double min,
+                                double max) {
+  const auto values = config.get_doubles(
+      key, std::vector<double>(default_value.begin(), default_value.end()), min, max);
+  std::array<double, n> out{};
+  std::copy(values.begin(), values.end(), out.begin());
+  return out;
 }
 
 }  // namespace
@@ -29,14 +44,14 @@ NmpcSettings NmpcSettings::from_config(const config::Config& config, const std::
   s.steps = config.get_int(key("steps"), d.steps, 1, 500);
   s.gmres_iterations = config.get_int(key("gmres_iterations"), d.gmres_iterations, 1, 100);
   s.zeta = config.get_double(key("zeta"), d.zeta, 0.01, 1e6);
-  s.q = config.get_doubles(key("q"), d.q, 0, 1e6);
-  s.r = config.get_doubles(key("r"), d.r, 1e-6, 1e6);
-  s.qf = config.get_doubles(key("qf"), d.qf, 0, 1e6);
+  s.q = get_array(config, key("q"), d.q, 0, 1e6);
+  s.r = get_array(config, key("r"), d.r, 1e-6, 1e6);
+  s.qf = get_array(config, key("qf"), d.qf, 0, 1e6);
   s.dummy_weight = config.get_double(key("dummy_weight"), d.dummy_weight, 1e-6, 10);
-  s.jacobian = config.get_enum(key("jacobian"), "analytic", {"analytic", "finite_difference"}) ==
-                       "analytic"
-                   ? NmpcJacobian::kAnalytic
-                   : NmpcJacobian::kFiniteDifference;
+  s.jacobian =
+      config.get_enum(key("jacobian"), "analytic", {"analytic", "finite_difference"}) == "analytic"
+          ? NmpcJacobian::kAnalytic
+          : NmpcJacobian::kFiniteDifference;
   s.fd_step = config.get_double(key("fd_step"), d.fd_step, 1e-12, 1e-2);
   s.max_dt_s = config.get_double(key("max_dt_s"), d.max_dt_s, 1e-4, 10);
   s.init_tolerance = config.get_double(key("init_tolerance"), d.init_tolerance, 1e-14, 1);

@@ -7,9 +7,9 @@
 // update() allocates nothing; its compute time is reported, never asserted.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "quadtrack/model/quadrotor_model.hpp"
 
@@ -35,9 +35,9 @@ struct NmpcSettings {
   int steps = 20;              // N, forward-Euler steps over the horizon (control.nmpc.steps)
   int gmres_iterations = 5;    // k_max per update (control.nmpc.gmres_iterations)
   double zeta = 100.0;         // 1/s, stabilisation gain of the continuation (control.nmpc.zeta)
-  std::vector<double> q{1, 1, 8, 3, 1.5, 1.5};  // diag(Q), eq. (8) (control.nmpc.q)
-  std::vector<double> r{1.5, 1.5, 3.0, 3.1};    // diag(R), eq. (8) (control.nmpc.r)
-  std::vector<double> qf{0, 0, 0, 0, 0, 0};     // diag of the terminal weight; the paper has none
+  std::array<double, 6> q{1, 1, 8, 3, 1.5, 1.5};  // diag(Q), eq. (8) (control.nmpc.q)
+  std::array<double, 4> r{1.5, 1.5, 3.0, 3.1};    // diag(R), eq. (8) (control.nmpc.r)
+  std::array<double, 6> qf{0, 0, 0, 0, 0, 0};     // diag(Q_f), terminal weight; the paper has none
   double dummy_weight =
       0.01;  // r_d of the dummy-input penalty -r_d v_i (control.nmpc.dummy_weight)
   NmpcJacobian jacobian = NmpcJacobian::kAnalytic;  // control.nmpc.jacobian

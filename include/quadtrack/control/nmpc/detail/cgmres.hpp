@@ -64,6 +64,7 @@ class Cgmres {
         stages_(n_),
         scratch_stages_(n_),
         dxs_(n_),
+        blocks_(n_),
         sol_(dim_),
         udot_(dim_),
         f_(dim_),
@@ -85,7 +86,9 @@ class Cgmres {
   int steps() const { return n_; }
   int dim() const { return dim_; }
 
-  double horizon(double t) const { return s_.horizon * (1.0 - std::exp(-s_.alpha * std::max(t, 0.0))); }
+  double horizon(double t) const {
+    return s_.horizon * (1.0 - std::exp(-s_.alpha * std::max(t, 0.0)));
+  }
   double horizon_rate(double t) const {
     return s_.horizon * s_.alpha * std::exp(-s_.alpha * std::max(t, 0.0));
   }
@@ -176,7 +179,34 @@ class Cgmres {
   double linearize(const X& x0, double t) {
     dtau_ = horizon(t) / n_;
     residual(sol_.data(), x0, dtau_, f_.data(), stages_.data());
+    build_preconditioner();
     return norm(f_.data(), dim_);
+  }
+
+  auto preconditioner() const {
+    return [this](const double* in, double* out) { precondition(in, out); };
+  }
+
+  // out = M in, M the inverse of F_U's stage-diagonal part without the
+  // horizon coupling: per bounded input the 3x3 saddle block of (u_k, v_j,
+  // mu_j), [a 0 p; 0 m q; p q 0] with a = H_uu,kk + 2 mu, m = 2 mu,
+  // p = 2 (u - ubar), q = 2 v, solved in closed form; 1/a for free inputs.
+  void precondition(const double* in, double* out) const {
+    for (int i = 0; i < n_; ++i) {
+      const Block& blk = blocks_[i];
+      const double* r = in + i * nw;
+      double* x = out + i * nw;
+      for (int k = 0; k < nu; ++k) x[k] = r[k] * blk.a_inv[k];
+      for (int j = 0; j < nb; ++j) {
+        const int k = Ocp::bounded[j];
+        const double r1 = r[k], r2 = r[nu + j], r3 = r[nu + nb + j];
+        const double x3 =
+            (blk.p[j] * r1 * blk.a_inv[k] + blk.q[j] * r2 * blk.m_inv[j] - r3) * blk.s_inv[j];
+        x[k] = (r1 - blk.p[j] * x3) * blk.a_inv[k];
+        x[nu + j] = (r2 - blk.q[j] * x3) * blk.m_inv[j];
+        x[nu + nb + j] = x3;
+      }
+    }
   }
   const double* last_residual() const { return f_.data(); }
 
@@ -193,17 +223,17 @@ class Cgmres {
       double gmres_residual = 0;
       if (s_.analytic) {
         gmres_.solve([this](const double* in, double* out) { tangent(in, X::Zero(), 0.0, out); },
-                     b_.data(), delta_.data(), s_.init_gmres_iterations, gmres_residual);
+                     preconditioner(), b_.data(), delta_.data(), s_.init_gmres_iterations,
+                     gmres_residual);
       } else {
         gmres_.solve(
             [&](const double* in, double* out) { fd_product(in, x0, dtau, f_.data(), out); },
-            b_.data(), delta_.data(), s_.init_gmres_iterations, gmres_residual);
+            preconditioner(), b_.data(), delta_.data(), s_.init_gmres_iterations, gmres_residual);
       }
       double step = 1.0;
       bool accepted = false;
       for (int halvings = 0; halvings < 30 && !accepted; ++halvings, step *= 0.5) {
-        Vector(trial_.data(), dim_) =
-            ConstVector(sol_.data(), dim_) + step * ConstVector(delta_.data(), dim_);
+        advance(sol_.data(), delta_.data(), step, trial_.data());
         residual(trial_.data(), x0, dtau, f1_.data(), scratch_stages_.data());
         const double trial_norm = norm(f1_.data(), dim_);
         accepted = std::isfinite(trial_norm) && trial_norm <= (1.0 - 1e-4 * step) * fnorm;
@@ -236,8 +266,8 @@ class Cgmres {
       tangent(nullptr, xdot, dtau_rate, b_.data());
       b = -s_.zeta * f - b;
       result.iterations = gmres_.solve(
-          [this](const double* in, double* out) { tangent(in, X::Zero(), 0.0, out); }, b_.data(),
-          udot_.data(), s_.gmres_iterations, gmres_residual);
+          [this](const double* in, double* out) { tangent(in, X::Zero(), 0.0, out); },
+          preconditioner(), b_.data(), udot_.data(), s_.gmres_iterations, gmres_residual);
     } else {
       // Ohtsuka's forward differences: F_x xdot + F_t ~ (F(U, x + h xdot, t + h) - F) / h.
       const double h = s_.fd_step;
@@ -247,11 +277,11 @@ class Cgmres {
       b = -s_.zeta * f - (ConstVector(f1_.data(), dim_) - f) / h;
       result.iterations = gmres_.solve(
           [&](const double* in, double* out) { fd_product(in, x1, dtau1, f1_.data(), out); },
-          b_.data(), udot_.data(), s_.gmres_iterations, gmres_residual);
+          preconditioner(), b_.data(), udot_.data(), s_.gmres_iterations, gmres_residual);
     }
     // A step longer than 1/zeta would overshoot the Newton step the zeta term asks for.
     const double step = std::clamp(dt, 0.0, std::min(s_.max_dt, 1.0 / s_.zeta));
-    Vector(sol_.data(), dim_) += step * ConstVector(udot_.data(), dim_);
+    advance(sol_.data(), udot_.data(), step, sol_.data());
     result.finite = all_finite(sol_);
     return result;
   }
@@ -265,6 +295,59 @@ class Cgmres {
   }
 
  private:
+  struct Block {
+    double a_inv[nu];
+    double m_inv[nb], p[nb], q[nb], s_inv[nb];
+  };
+
+  void build_preconditioner() {
+    for (int i = 0; i < n_; ++i) {
+      Block& blk = blocks_[i];
+      const double* w = sol_.data() + i * nw;
+      const U huu = ocp_.huu_diagonal(stages_[i]);
+      double a[nu];
+      for (int k = 0; k < nu; ++k) a[k] = huu(k);
+      for (int j = 0; j < nb; ++j) a[Ocp::bounded[j]] += 2 * w[nu + nb + j];
+      for (int k = 0; k < nu; ++k) blk.a_inv[k] = invert(a[k]);
+      for (int j = 0; j < nb; ++j) {
+        const int k = Ocp::bounded[j];
+        blk.p[j] = 2 * (w[k] - ubar_[j]);
+        blk.q[j] = 2 * w[nu + j];
+        blk.m_inv[j] = invert(2 * w[nu + nb + j]);
+        const double schur =
+            blk.p[j] * blk.p[j] * blk.a_inv[k] + blk.q[j] * blk.q[j] * blk.m_inv[j];
+        blk.s_inv[j] = invert(schur);
+        if (blk.s_inv[j] == 0 || blk.m_inv[j] == 0) {  // degenerate block: leave it unscaled
+          blk.p[j] = blk.q[j] = 0;
+          blk.m_inv[j] = 1;
+          blk.s_inv[j] = -1;
+        }
+      }
+    }
+  }
+  // 1/a, or 0 where that is not a usable number.
+  static double invert(double a) {
+    const double inv = 1.0 / a;
+    return std::isfinite(inv) && std::abs(a) > 1e-300 ? inv : 0.0;
+  }
+
+  // out = sol + step * dir, except that no dummy input v_j or multiplier mu_j
+  // falls below kKeep times its value (both start positive): a sign change
+  // would land on the stationary point with mu < 0, which holds an input on
+  // its bound instead of releasing it (fraction to the boundary, as in
+  // interior-point methods). out may be sol.
+  void advance(const double* sol, const double* dir, double step, double* out) const {
+    for (int i = 0; i < n_; ++i) {
+      const int base = i * nw;
+      for (int k = 0; k < nu; ++k) out[base + k] = sol[base + k] + step * dir[base + k];
+      for (int k = nu; k < nw; ++k) {
+        const double old = sol[base + k];
+        out[base + k] = std::max(old + step * dir[base + k], kKeep * old);
+      }
+    }
+  }
+  static constexpr double kKeep = 0.1;
+
   static bool all_finite(const std::vector<double>& v) {
     double sum = 0;
     for (const double e : v) sum += e * 0.0;  // NaN for any NaN or inf, else 0
@@ -281,6 +364,7 @@ class Cgmres {
   std::vector<Stage> stages_;          // linearisation point of the update
   std::vector<Stage> scratch_stages_;  // trial points (line search, finite differences)
   std::vector<X> dxs_;                 // state tangents of one sweep
+  std::vector<Block> blocks_;          // preconditioner at the linearisation
   std::vector<double> sol_, udot_, f_, f1_, b_, trial_, delta_;
   Gmres gmres_;
 };

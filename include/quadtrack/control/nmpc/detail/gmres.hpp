@@ -38,17 +38,20 @@ class Gmres {
         cs_(kmax_),
         sn_(kmax_),
         g_(kmax_ + 1),
-        y_(kmax_) {}
+        y_(kmax_),
+        z_(dim) {}
 
   int dim() const { return dim_; }
   int max_iterations() const { return kmax_; }
 
   // Improves x towards A x = b with at most `iterations` (<= max_iterations())
-  // Arnoldi steps; matvec(in, out) writes A in to out (both dim() long). x is
-  // the initial guess on entry. Returns the steps done; `residual` is the
+  // Arnoldi steps on A M (right preconditioning); matvec(in, out) writes A in
+  // and precondition(in, out) writes M in to out (all dim() long, out != in).
+  // x is the initial guess on entry. Returns the steps done; `residual` is the
   // estimate ||b - A x|| at the end.
-  template <typename MatVec>
-  int solve(MatVec&& matvec, const double* b, double* x, int iterations, double& residual) {
+  template <typename MatVec, typename Preconditioner>
+  int solve(MatVec&& matvec, Preconditioner&& precondition, const double* b, double* x,
+            int iterations, double& residual) {
     iterations = std::min(iterations, kmax_);
     ConstVector bv(b, dim_);
     Vector xv(x, dim_);
@@ -65,7 +68,8 @@ class Gmres {
     int k = 0;
     for (; k < iterations; ++k) {
       Vector w = column(k + 1);
-      matvec(column(k).data(), w.data());
+      precondition(column(k).data(), z_.data());
+      matvec(z_.data(), w.data());
       // Modified Gram-Schmidt.
       for (int j = 0; j <= k; ++j) {
         const Vector vj = column(j);
@@ -84,7 +88,7 @@ class Gmres {
       }
       const double a = h(k, k);
       const double c = h(k + 1, k);
-      const double r = std::hypot(a, c);
+      const double r = std::sqrt(a * a + c * c);
       if (!(r > 0) || !std::isfinite(r)) break;  // singular or not finite: keep what we have
       cs_[k] = a / r;
       sn_[k] = c / r;
@@ -99,13 +103,18 @@ class Gmres {
       }
       w /= wnorm;
     }
-    // Back substitution of the k x k triangular system, then x += V y.
+    if (k == 0) return 0;
+    // Back substitution of the k x k triangular system, then x += M V y.
     for (int i = k - 1; i >= 0; --i) {
       double sum = g_[i];
       for (int j = i + 1; j < k; ++j) sum -= h(i, j) * y_[j];
       y_[i] = sum / h(i, i);
     }
-    for (int i = 0; i < k; ++i) xv += y_[i] * column(i);
+    Vector vy = column(0);  // V y overwrites v_0, which is no longer needed
+    vy *= y_[0];
+    for (int i = 1; i < k; ++i) vy += y_[i] * column(i);
+    precondition(vy.data(), z_.data());
+    xv += Vector(z_.data(), dim_);
     return k;
   }
 
@@ -113,13 +122,16 @@ class Gmres {
   static constexpr double kBreakdown = 1e-14;
 
   Vector column(int j) { return Vector(basis_.data() + static_cast<std::size_t>(j) * dim_, dim_); }
-  double& h(int row, int col) { return hessenberg_[static_cast<std::size_t>(col) * (kmax_ + 1) + row]; }
+  double& h(int row, int col) {
+    return hessenberg_[static_cast<std::size_t>(col) * (kmax_ + 1) + row];
+  }
 
   int dim_;
   int kmax_;
   std::vector<double> basis_;       // dim x (kmax + 1), column-major
   std::vector<double> hessenberg_;  // (kmax + 1) x kmax, column-major
   std::vector<double> cs_, sn_, g_, y_;
+  std::vector<double> z_;  // M v
 };
 
 }  // namespace quadtrack::control::detail

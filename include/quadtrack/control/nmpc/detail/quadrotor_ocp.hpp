@@ -9,6 +9,7 @@
 //   dhx(stage, dx, du, dlmd)       H_xx dx + H_xu du + f_x' dlmd
 //   dhu(stage, dx, du, dlmd)       H_ux dx + H_uu du + f_u' dlmd (without bound terms)
 //   phix(x), dphix(dx)             terminal cost gradient and its tangent
+//   huu_diagonal(stage)            diag(H_uu) without bound terms (for the preconditioner)
 // with H = L + lmd' f, L = (x - x_des)' Q (x - x_des) + u' R u (no 1/2, as eq. 4).
 #pragma once
 
@@ -66,6 +67,8 @@ class QuadrotorOcp {
   U dhu(const Stage& /*s*/, const X& /*dx*/, const U& du, const X& dlmd) const {
     return r2_.cwiseProduct(du) + fu_.transpose() * dlmd;
   }
+
+  U huu_diagonal(const Stage& /*s*/) const { return r2_; }
 
   X phix(const X& x) const { return qf2_.cwiseProduct(x - x_des); }
   X dphix(const X& dx) const { return qf2_.cwiseProduct(dx); }
