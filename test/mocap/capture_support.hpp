@@ -108,6 +108,7 @@ inline Csv read_csv(const std::string& file) {
 inline double number(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
 inline std::uint64_t bits(double value) { return std::bit_cast<std::uint64_t>(value); }
 
-using Key = std::tuple<std::string, std::uint32_t, std::uint32_t, std::int32_t>;  // kind, time, sensor
+using Key =
+    std::tuple<std::string, std::uint32_t, std::uint32_t, std::int32_t>;  // kind, time, sensor
 
 }  // namespace quadtrack::test

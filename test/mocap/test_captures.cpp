@@ -21,7 +21,7 @@ struct CaptureCase {
   const char* client_decoded;  // nullptr: none
   int pos_tcp, pos_udp;        // Pos_Quat reports per channel (vrpn.md §10)
   int vel_acc_each;            // Velocity and Acceleration reports (each)
-  int unsent_rows;  // trailing connected=1 rows that never reached the wire
+  int unsent_rows;             // trailing connected=1 rows that never reached the wire
 };
 
 std::string describe(const Report& r) {
@@ -41,8 +41,7 @@ TEST_CASE("every tracker report in every capture matches its CSVs bit for bit") 
       CaptureCase{"a_full_session_udp.pcap", "a_trajectory.csv", nullptr, 1, 497, 0, 0},
       CaptureCase{"c_tcp_only_vel_acc.pcap", "c_trajectory.csv", "c_client_decoded.csv", 400, 0,
                   400, 0},
-      CaptureCase{"d_udp_vel_acc.pcap", "d_trajectory.csv", "d_client_decoded.csv", 1, 400, 401,
-                  0},
+      CaptureCase{"d_udp_vel_acc.pcap", "d_trajectory.csv", "d_client_decoded.csv", 1, 400, 401, 0},
       CaptureCase{"g_udp_3sensors.pcap", "g_trajectory.csv", "g_client_decoded.csv", 3, 747, 0, 0},
       CaptureCase{"f_raw_tcp.pcap", "f_raw_tcp_trajectory.csv", nullptr, 202, 0, 0, 0},
       CaptureCase{"f_raw_tcp_udpdesc.pcap", "f_raw_tcp_udpdesc_trajectory.csv", nullptr, 202, 0, 0,
