@@ -1,0 +1,111 @@
+// One control tick: estimate -> reference w(t) -> TPC -> NMPC -> command.
+//
+// Controller::step is the whole control law. It does no I/O, reads no clock
+// (time comes in as an argument) and allocates nothing after construction, so
+// the daemon, replay and the simulator all run exactly the same code. Its
+// outputs carry everything one flight-log row needs.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "quadtrack/control/nmpc/nmpc_solver.hpp"
+#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/tpc.hpp"
+#include "quadtrack/estimation/state_estimator.hpp"
+
+namespace quadtrack::config {
+class Config;
+}
+
+namespace quadtrack::control {
+
+struct ControllerSettings {
+  double rate_hz = 100.0;  // control loop rate; also the first tick's dt
+  // Beyond the paper: the NMPC's velocity targets are the reference's
+  // derivative (in the vehicle frame) instead of 0.
+  bool feedforward_velocity = false;
+  estimation::EstimatorSettings estimator;
+  TpcSettings tpc;
+  NmpcSettings nmpc;
+
+  // Reads `<prefix>.rate_hz`, `<prefix>.nmpc.*` (with `feedforward_velocity`),
+  // `<prefix>.tpc.*`, `<prefix>.estimator.*` and the top-level `model.*`.
+  static ControllerSettings from_config(const config::Config& config,
+                                        const std::string& prefix = "control");
+};
+
+enum class ControlMode : std::uint8_t {
+  kIdle,     // not flying: no command computed (u = 0)
+  kMission,  // tracking the mission reference
+  kHold,     // tracking a fixed hold target (the supervisor's hold)
+  kHover,    // a fault: u = 0, the drone's own hover
+};
+enum class ControllerFault : std::uint8_t { kNone, kEstimate, kSolver };
+const char* to_string(ControlMode mode);
+const char* to_string(ControllerFault fault);
+
+struct ControllerInputs {
+  bool has_pose = false;  // a new mocap pose since the last tick
+  estimation::PoseMeasurement pose;
+  bool has_velocity = false;  // a new navdata velocity since the last tick
+  estimation::VelocityMeasurement velocity;
+  bool flying = true;  // airborne and under this controller (the supervisor decides)
+  bool hold = false;   // track hold_target instead of the mission
+  Target hold_target = Target::Zero();
+};
+
+struct ControllerOutputs {
+  std::uint64_t tick = 0;
+  double t = 0;          // controller time of this tick, s
+  double mission_t = 0;  // time since start_mission(), s
+  ControlMode mode = ControlMode::kIdle;
+  ControllerFault fault = ControllerFault::kNone;
+  estimation::EstimateStatus estimate_status = estimation::EstimateStatus::kNoPose;
+  double pose_age_s = 0;
+  ReferenceSample reference;                  // w, dw/dt, segment
+  TpcOutput tpc;                              // error, shift, integral, clamping
+  model::State x = model::State::Zero();      // estimated state
+  model::State x_des = model::State::Zero();  // the NMPC's target
+  model::Control u = model::Control::Zero();  // the command
+  double d_m = 0;                             // eq. (10): |w - x| over x, y, z
+  NmpcStatus nmpc_status = NmpcStatus::kNotInitialized;
+  double solve_us = 0;
+  double residual = 0;
+  int iterations = 0;
+};
+
+class Controller {
+ public:
+  // Builds the solver (all allocation happens here). Throws config::ConfigError
+  // on invalid settings.
+  Controller(const ControllerSettings& settings, std::unique_ptr<Reference> mission);
+
+  ControllerOutputs step(const ControllerInputs& inputs, double t);
+
+  // Mission time 0 is at controller time t0 (default 0).
+  void start_mission(double t0) { mission_t0_ = t0; }
+  // Forgets the estimate, the TPC integrator and the solution.
+  void reset();
+
+  const ControllerSettings& settings() const { return settings_; }
+  const Reference& mission() const { return *mission_; }
+  const estimation::StateEstimator& estimator() const { return estimator_; }
+  const NmpcSolver& solver() const { return solver_; }
+
+ private:
+  ControllerSettings settings_;
+  std::unique_ptr<Reference> mission_;
+  estimation::StateEstimator estimator_;
+  TargetPositionControl tpc_;
+  NmpcSolver solver_;
+  double mission_t0_ = 0;
+  double solver_t0_ = 0;
+  bool solver_fault_latched_ = false;  // hover until a continuation step succeeds again
+  bool has_last_t_ = false;
+  double last_t_ = 0;
+  std::uint64_t tick_ = 0;
+};
+
+}  // namespace quadtrack::control

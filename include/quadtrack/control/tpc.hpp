@@ -1,0 +1,74 @@
+// Target position control, the paper's eq. (15), per channel c in {x, y, z, yaw}:
+//   x_des,c = w_c + K_P,c e_c + K_I,c I_c,   e = w - x,
+// where I is `continuous` (integral of e dt, K_I in 1/s) or `per_sample` (a sum
+// of e per control tick, K_I per tick). The shift x_des - w is clamped per
+// channel; the integrator is frozen while its channel is clamped, and reset
+// when the mission segment changes or the vehicle is not flying.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "quadtrack/control/reference.hpp"
+
+namespace quadtrack::config {
+class Config;
+}
+
+namespace quadtrack::control {
+
+enum class IntegralForm : std::uint8_t { kContinuous, kPerSample };
+const char* to_string(IntegralForm form);
+
+struct TpcGains {
+  double kp = 0;  // 1
+  double ki = 0;  // 1/s (continuous) or 1/tick (per_sample)
+};
+
+struct TpcSettings {
+  bool enabled = true;
+  IntegralForm integral = IntegralForm::kContinuous;
+  // x, y, z, yaw. The paper's K_P,x = 2, K_I,x = 0.001, K_P,y = 3, K_I,y = 0.001;
+  // z and yaw pass w through.
+  std::array<TpcGains, 4> gains{{{2.0, 0.001}, {3.0, 0.001}, {0.0, 0.0}, {0.0, 0.0}}};
+  double max_shift_m = 1.0;    // per position channel
+  double max_shift_rad = 0.5;  // yaw channel
+
+  // Reads `<prefix>.enabled`, `.integral`, `.x.kp`, `.x.ki` (and y, z, yaw), `.max_shift_m`,
+  // `.max_shift_rad`.
+  static TpcSettings from_config(const config::Config& config,
+                                 const std::string& prefix = "control.tpc");
+};
+
+struct TpcInput {
+  ReferenceSample reference;
+  Target x = Target::Zero();  // measured [x, y, z, psi]
+  double dt = 0.01;           // s since the last update
+  bool active = true;         // flying under this controller; false resets the integrator
+};
+
+struct TpcOutput {
+  Target x_des = Target::Zero();  // the target handed to the NMPC (psi on the branch of x's yaw)
+  Target error = Target::Zero();  // e = w - x (yaw wrapped)
+  Target shift = Target::Zero();  // x_des - w
+  Target integral = Target::Zero();
+  std::uint8_t clamped_mask = 0;  // bit c set: channel c at its shift limit
+  bool reset = false;             // the integrator was reset this update
+};
+
+class TargetPositionControl {
+ public:
+  explicit TargetPositionControl(const TpcSettings& settings = {});
+  void update(const TpcInput& input, TpcOutput& output);
+  void reset();
+  const TpcSettings& settings() const { return settings_; }
+
+ private:
+  TpcSettings settings_;
+  Target integral_ = Target::Zero();
+  int segment_ = 0;
+  bool have_segment_ = false;
+};
+
+}  // namespace quadtrack::control

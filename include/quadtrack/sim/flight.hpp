@@ -1,0 +1,60 @@
+// The in-process closed loop: the Controller against the simulated plant,
+// stepped at the control rate as fast as the machine runs. Each tick the
+// plant's (noisy) mocap pose and its vehicle-frame velocity (as navdata would
+// report it) go in, the command comes out and the plant integrates it.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "quadtrack/control/controller.hpp"
+#include "quadtrack/control/mission.hpp"
+#include "quadtrack/plant/plant.hpp"
+#include "quadtrack/sim/flight_summary.hpp"
+
+namespace quadtrack::config {
+class Config;
+}
+
+namespace quadtrack::sim {
+
+struct FlightSettings {
+  model::State initial_state = model::State::Zero();  // the paper's eq. (7)
+  bool navdata_velocity = true;  // feed the plant's velocity as navdata each tick
+  double duration_s = 30.0;      // `mission.duration_s` (set by FlightSimulator::from_config)
+
+  // Reads `<prefix>.initial_state` and `<prefix>.navdata_velocity`.
+  static FlightSettings from_config(const config::Config& config,
+                                    const std::string& prefix = "sim.flight");
+};
+
+struct FlightResult {
+  FlightSummary summary;
+  std::vector<control::ControllerOutputs> rows;  // one per tick, t = 0 .. duration
+};
+
+class FlightSimulator {
+ public:
+  FlightSimulator(const FlightSettings& flight, const control::ControllerSettings& controller,
+                  const plant::PlantSettings& plant, std::unique_ptr<control::Reference> mission);
+
+  // Everything from one config: `sim.flight`, `control`, `model`, `plant`, `mission`.
+  // Throws config::ConfigError naming the first bad key.
+  static FlightSimulator from_config(const config::Config& config);
+
+  // Flies from t = 0 to duration_s (inclusive) at the control rate.
+  FlightResult run(double duration_s);
+  FlightResult run() { return run(settings_.duration_s); }
+  const FlightSettings& settings() const { return settings_; }
+
+  control::Controller& controller() { return controller_; }
+  plant::Plant& plant() { return plant_; }
+
+ private:
+  FlightSettings settings_;
+  control::Controller controller_;
+  plant::Plant plant_;
+};
+
+}  // namespace quadtrack::sim

@@ -1,0 +1,37 @@
+// Statistics of a flight (tracking error d of eq. 10, command bounds, solver
+// time and residual) and the one-line JSON `quadtrack-sim run` prints.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "quadtrack/control/controller.hpp"
+
+namespace quadtrack::sim {
+
+struct FlightSummary {
+  std::uint64_t ticks = 0;
+  double duration_s = 0;
+  double final_d_m = 0, rms_d_m = 0, max_d_m = 0;
+  double max_abs_u = 0;
+  double solve_us_p50 = 0, solve_us_p99 = 0, solve_us_max = 0;
+  double residual_p50 = 0, residual_p99 = 0, residual_max = 0;
+  std::uint64_t hover_ticks = 0;  // ticks a fault made the controller hover
+  std::uint64_t solver_faults = 0;
+  std::uint64_t estimate_faults = 0;
+};
+
+// The q-quantile (0..1, nearest rank) of `values`; 0 if empty. Sorts a copy.
+double quantile(std::vector<double> values, double q);
+
+FlightSummary summarize(const std::vector<control::ControllerOutputs>& rows);
+
+// One JSON object on one line (no newline), keys as in FlightSummary.
+std::string to_json(const FlightSummary& summary);
+
+// The flight CSV: header row, then one row per tick.
+void write_flight_csv(std::ostream& out, const std::vector<control::ControllerOutputs>& rows);
+
+}  // namespace quadtrack::sim

@@ -1,0 +1,157 @@
+#include "quadtrack/control/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "quadtrack/config/config.hpp"
+
+namespace quadtrack::control {
+
+using model::kPsi;
+using model::kVx;
+using model::kVy;
+
+const char* to_string(ControlMode mode) {
+  switch (mode) {
+    case ControlMode::kIdle:
+      return "idle";
+    case ControlMode::kMission:
+      return "mission";
+    case ControlMode::kHold:
+      return "hold";
+    case ControlMode::kHover:
+      return "hover";
+  }
+  return "?";
+}
+
+const char* to_string(ControllerFault fault) {
+  switch (fault) {
+    case ControllerFault::kNone:
+      return "none";
+    case ControllerFault::kEstimate:
+      return "estimate";
+    case ControllerFault::kSolver:
+      return "solver";
+  }
+  return "?";
+}
+
+ControllerSettings ControllerSettings::from_config(const config::Config& c,
+                                                   const std::string& prefix) {
+  ControllerSettings s;  // starts at the defaults
+  s.rate_hz = c.get_double(prefix + ".rate_hz", s.rate_hz, 1, 1000);
+  s.feedforward_velocity =
+      c.get_bool(prefix + ".nmpc.feedforward_velocity", s.feedforward_velocity);
+  s.estimator = estimation::EstimatorSettings::from_config(c, prefix + ".estimator");
+  s.tpc = TpcSettings::from_config(c, prefix + ".tpc");
+  s.nmpc = NmpcSettings::from_config(c, prefix + ".nmpc");
+  return s;
+}
+
+Controller::Controller(const ControllerSettings& settings, std::unique_ptr<Reference> mission)
+    : settings_(settings),
+      mission_(std::move(mission)),
+      estimator_(settings.estimator),
+      tpc_(settings.tpc),
+      solver_(settings.nmpc) {}
+
+void Controller::reset() {
+  estimator_.reset();
+  tpc_.reset();
+  solver_.reset();
+  solver_fault_latched_ = false;
+  has_last_t_ = false;
+}
+
+ControllerOutputs Controller::step(const ControllerInputs& in, double t) {
+  ControllerOutputs out;
+  out.tick = tick_++;
+  out.t = t;
+  out.mission_t = t - mission_t0_;
+  // dt of this tick: the nominal period first, then the measured one (bounded,
+  // so a stalled caller does not make one huge integration step).
+  const double nominal_dt = 1.0 / settings_.rate_hz;
+  const double dt = has_last_t_ ? std::clamp(t - last_t_, 0.0, 10.0 * nominal_dt) : nominal_dt;
+  has_last_t_ = true;
+  last_t_ = t;
+
+  if (in.has_pose) estimator_.add_pose(in.pose);
+  if (in.has_velocity) estimator_.add_velocity(in.velocity);
+  estimation::Estimate estimate;
+  out.estimate_status = estimator_.estimate(t, estimate);
+  out.pose_age_s = estimate.pose_age_s;
+  out.x = estimate.x;
+
+  if (in.hold) {
+    out.reference = ReferenceSample{};
+    out.reference.w = in.hold_target;
+    out.reference.segment = -1;  // its own segment: entering hold resets the integrator
+  } else {
+    out.reference = mission_->sample(out.mission_t);
+  }
+  const Target position = out.x.head<4>();
+  out.d_m = (out.reference.w.head<3>() - position.head<3>()).norm();
+
+  const bool estimate_ok = out.estimate_status == estimation::EstimateStatus::kOk;
+  const bool active = in.flying && estimate_ok;
+  tpc_.update({out.reference, position, dt, active}, out.tpc);
+  if (!in.flying || !estimate_ok) {
+    out.mode = in.flying ? ControlMode::kHover : ControlMode::kIdle;
+    out.fault = in.flying ? ControllerFault::kEstimate : ControllerFault::kNone;
+    out.x_des.head<4>() = out.tpc.x_des;
+    solver_.reset();  // restart cold from the state we next trust
+    return out;
+  }
+
+  NmpcInput nmpc_in;
+  nmpc_in.x = out.x;
+  nmpc_in.x_des.head<4>() = out.tpc.x_des;
+  if (settings_.feedforward_velocity) {
+    // The reference's world velocity in the vehicle frame.
+    const double c = std::cos(out.x(kPsi));
+    const double s = std::sin(out.x(kPsi));
+    const double vx_W = out.reference.w_dot(0);
+    const double vy_W = out.reference.w_dot(1);
+    nmpc_in.x_des(kVx) = c * vx_W + s * vy_W;
+    nmpc_in.x_des(kVy) = -s * vx_W + c * vy_W;
+  }
+  out.x_des = nmpc_in.x_des;
+  nmpc_in.dt = dt;
+
+  NmpcOutput nmpc_out;
+  const bool cold_start = !solver_.initialized();
+  if (cold_start) {
+    solver_t0_ = t;
+    nmpc_in.t = 0;
+    solver_.initialize(nmpc_in, nmpc_out);
+  } else {
+    nmpc_in.t = t - solver_t0_;
+    solver_.update(nmpc_in, nmpc_out);
+  }
+  out.nmpc_status = nmpc_out.status;
+  out.solve_us = nmpc_out.solve_time_us;
+  out.residual = nmpc_out.residual_norm;
+  out.iterations = nmpc_out.iterations;
+  out.mode = in.hold ? ControlMode::kHold : ControlMode::kMission;
+  const bool ok = nmpc_out.status == NmpcStatus::kOk && nmpc_out.u.allFinite();
+  if (!ok) {
+    // Start the solver afresh next tick; hover until a continuation step succeeds
+    // (a cold start alone proves little: at T(0) = 0 it is trivially converged).
+    solver_.reset();
+    solver_fault_latched_ = true;
+  } else if (!cold_start) {
+    solver_fault_latched_ = false;
+  }
+  if (ok && !solver_fault_latched_) {
+    out.u = nmpc_out.u;
+  } else {
+    // Never fly a faulty solution: u = 0 is the drone's own hover.
+    out.u.setZero();
+    out.mode = ControlMode::kHover;
+    out.fault = ControllerFault::kSolver;
+  }
+  return out;
+}
+
+}  // namespace quadtrack::control

@@ -1,0 +1,78 @@
+#include "quadtrack/control/tpc.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "quadtrack/config/config.hpp"
+#include "quadtrack/estimation/angle.hpp"
+
+namespace quadtrack::control {
+
+const char* to_string(IntegralForm form) {
+  return form == IntegralForm::kContinuous ? "continuous" : "per_sample";
+}
+
+TpcSettings TpcSettings::from_config(const config::Config& c, const std::string& prefix) {
+  const TpcSettings d;
+  TpcSettings s;
+  s.enabled = c.get_bool(prefix + ".enabled", d.enabled);
+  s.integral = c.get_enum(prefix + ".integral", to_string(d.integral),
+                          {"continuous", "per_sample"}) == std::string("continuous")
+                   ? IntegralForm::kContinuous
+                   : IntegralForm::kPerSample;
+  static constexpr const char* kChannels[4] = {"x", "y", "z", "yaw"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const std::string channel = prefix + "." + kChannels[i];
+    s.gains[i].kp = c.get_double(channel + ".kp", d.gains[i].kp, 0, 100);
+    s.gains[i].ki = c.get_double(channel + ".ki", d.gains[i].ki, 0, 100);
+  }
+  s.max_shift_m = c.get_double(prefix + ".max_shift_m", d.max_shift_m, 0, 100);
+  s.max_shift_rad = c.get_double(prefix + ".max_shift_rad", d.max_shift_rad, 0, 3.2);
+  return s;
+}
+
+TargetPositionControl::TargetPositionControl(const TpcSettings& settings) : settings_(settings) {}
+
+void TargetPositionControl::reset() {
+  integral_.setZero();
+  have_segment_ = false;
+}
+
+void TargetPositionControl::update(const TpcInput& in, TpcOutput& out) {
+  const Target& w = in.reference.w;
+  out.error = w - in.x;
+  out.error(3) = estimation::wrap_angle(out.error(3));
+  out.reset = false;
+  if (!in.active || !have_segment_ || in.reference.segment != segment_) {
+    integral_.setZero();
+    out.reset = true;
+  }
+  segment_ = in.reference.segment;
+  have_segment_ = in.active;
+  out.clamped_mask = 0;
+  out.shift.setZero();
+
+  if (settings_.enabled && in.active) {
+    const double weight = settings_.integral == IntegralForm::kContinuous ? in.dt : 1.0;
+    for (int i = 0; i < 4; ++i) {
+      const TpcGains& g = settings_.gains[static_cast<std::size_t>(i)];
+      const double limit = i == 3 ? settings_.max_shift_rad : settings_.max_shift_m;
+      const double candidate = integral_(i) + weight * out.error(i);
+      const double shift = g.kp * out.error(i) + g.ki * candidate;
+      if (std::abs(shift) <= limit) {
+        integral_(i) = candidate;
+        out.shift(i) = shift;
+      } else {
+        // Saturated: keep the integrator where it was (anti-windup).
+        out.shift(i) = std::clamp(g.kp * out.error(i) + g.ki * integral_(i), -limit, limit);
+        out.clamped_mask |= static_cast<std::uint8_t>(1u << i);
+      }
+    }
+  }
+  out.integral = integral_;
+  out.x_des = w + out.shift;
+  // Yaw target on the branch of the measured yaw, so the NMPC turns the short way.
+  out.x_des(3) = in.x(3) + out.error(3) + out.shift(3);
+}
+
+}  // namespace quadtrack::control

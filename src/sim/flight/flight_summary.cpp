@@ -1,0 +1,77 @@
+#include "quadtrack/sim/flight_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "quadtrack/control/flight_record.hpp"
+
+namespace quadtrack::sim {
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double rank = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  return values[static_cast<std::size_t>(std::lround(rank))];
+}
+
+FlightSummary summarize(const std::vector<control::ControllerOutputs>& rows) {
+  FlightSummary s;
+  s.ticks = rows.size();
+  if (rows.empty()) return s;
+  s.duration_s = rows.back().t - rows.front().t;
+  std::vector<double> solve_us, residual;
+  solve_us.reserve(rows.size());
+  residual.reserve(rows.size());
+  double sum_sq = 0;
+  for (const auto& r : rows) {
+    sum_sq += r.d_m * r.d_m;
+    s.max_d_m = std::max(s.max_d_m, r.d_m);
+    s.max_abs_u = std::max(s.max_abs_u, r.u.cwiseAbs().maxCoeff());
+    if (r.mode == control::ControlMode::kHover) ++s.hover_ticks;
+    if (r.fault == control::ControllerFault::kSolver) ++s.solver_faults;
+    if (r.fault == control::ControllerFault::kEstimate) ++s.estimate_faults;
+    if (r.nmpc_status == control::NmpcStatus::kOk) {
+      solve_us.push_back(r.solve_us);
+      residual.push_back(r.residual);
+    }
+  }
+  s.final_d_m = rows.back().d_m;
+  s.rms_d_m = std::sqrt(sum_sq / static_cast<double>(rows.size()));
+  s.solve_us_p50 = quantile(solve_us, 0.5);
+  s.solve_us_p99 = quantile(solve_us, 0.99);
+  s.solve_us_max = quantile(solve_us, 1.0);
+  s.residual_p50 = quantile(residual, 0.5);
+  s.residual_p99 = quantile(residual, 0.99);
+  s.residual_max = quantile(residual, 1.0);
+  return s;
+}
+
+std::string to_json(const FlightSummary& s) {
+  char buffer[768];
+  std::snprintf(buffer, sizeof buffer,
+                "{\"ticks\":%llu,\"duration_s\":%.3f,\"final_d_m\":%.5f,\"rms_d_m\":%.5f,"
+                "\"max_d_m\":%.5f,\"max_abs_u\":%.5f,\"solve_us_p50\":%.2f,"
+                "\"solve_us_p99\":%.2f,\"solve_us_max\":%.2f,\"residual_p50\":%.3g,"
+                "\"residual_p99\":%.3g,\"residual_max\":%.3g,\"hover_ticks\":%llu,"
+                "\"solver_faults\":%llu,\"estimate_faults\":%llu}",
+                static_cast<unsigned long long>(s.ticks), s.duration_s, s.final_d_m, s.rms_d_m,
+                s.max_d_m, s.max_abs_u, s.solve_us_p50, s.solve_us_p99, s.solve_us_max,
+                s.residual_p50, s.residual_p99, s.residual_max,
+                static_cast<unsigned long long>(s.hover_ticks),
+                static_cast<unsigned long long>(s.solver_faults),
+                static_cast<unsigned long long>(s.estimate_faults));
+  return buffer;
+}
+
+void write_flight_csv(std::ostream& out, const std::vector<control::ControllerOutputs>& rows) {
+  out << control::flight_csv_header() << '\n';
+  char line[control::kFlightCsvRowMax];
+  for (const auto& r : rows) {
+    const std::size_t n = control::format_flight_csv_row(r, line, sizeof line);
+    out.write(line, static_cast<std::streamsize>(n));
+    out << '\n';
+  }
+}
+
+}  // namespace quadtrack::sim

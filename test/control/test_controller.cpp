@@ -1,0 +1,230 @@
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "quadtrack/config/config.hpp"
+#include "quadtrack/control/constant_velocity_reference.hpp"
+#include "quadtrack/control/controller.hpp"
+#include "quadtrack/control/flight_record.hpp"
+#include "quadtrack/control/path_reference.hpp"
+#include "quadtrack/plant/plant.hpp"
+
+// Counts every heap allocation in this test executable.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t size, std::align_val_t align) {
+  ++g_allocations;
+  const std::size_t a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+using namespace quadtrack;
+using namespace quadtrack::control;
+using model::State;
+
+namespace {
+
+ControllerInputs pose_input(const State& x, double t) {
+  ControllerInputs in;
+  in.has_pose = true;
+  in.pose = {t, x(0), x(1), x(2), x(3)};
+  in.has_velocity = true;
+  in.velocity = {t, x(4), x(5)};
+  return in;
+}
+
+std::unique_ptr<Reference> square() {
+  return std::make_unique<PathReference>(PathReference::square(1.5, 0.2, 1.5, 0, 0, 0, false, 0));
+}
+
+}  // namespace
+
+TEST_CASE("Controller::step allocates nothing after construction") {
+  ControllerSettings settings;
+  Controller controller(settings, square());
+  plant::Plant plant(plant::PlantSettings{}, State(0, 0, 1.5, 0, 0, 0));
+  const double dt = 0.01;
+  int k = 0;
+  for (; k < 10; ++k) {  // the cold start and a few updates
+    const auto out = controller.step(pose_input(plant.state(), k * dt), k * dt);
+    plant.step(out.u, dt);
+  }
+  const long before = g_allocations.load();
+  int ok = 0;
+  for (; k < 3000; ++k) {  // 30 s: every corner of the square, TPC resets included
+    const auto out = controller.step(pose_input(plant.state(), k * dt), k * dt);
+    ok += out.nmpc_status == NmpcStatus::kOk;
+    plant.step(out.u, dt);
+  }
+  CHECK(g_allocations.load() - before == 0);
+  CHECK(ok == 2990);
+}
+
+TEST_CASE("a solver fault gives a hover command and is reported") {
+  ControllerSettings settings;
+  // Any real residual counts as diverged. (The cold start at T(0) = 0 is
+  // trivially converged; the faults come with the growing horizon.)
+  settings.nmpc.divergence_threshold = 1e-9;
+  Controller controller(settings, square());
+  const State x(0.5, 0, 1.0, 0, 0, 0);
+  int faults = 0;
+  for (int k = 0; k < 100; ++k) {
+    const auto out = controller.step(pose_input(x, k * 0.01), k * 0.01);
+    CHECK(out.u.isZero());
+    if (out.fault == ControllerFault::kSolver) {
+      ++faults;
+      CHECK(out.mode == ControlMode::kHover);
+    }
+  }
+  // All but the first tick: a fault, then cold starts that do not clear it
+  // because the following continuation step faults again.
+  CHECK(faults == 99);
+}
+
+TEST_CASE("an absurd state is a solver fault, never a command") {
+  ControllerSettings settings;
+  Controller controller(settings, square());
+  const State x(1e300, 0, 1.0, 0, 1e300, 0);  // finite, so the estimator takes it
+  for (int k = 0; k < 5; ++k) {
+    const auto out = controller.step(pose_input(x, k * 0.01), k * 0.01);
+    INFO("tick " << k << ": " << to_string(out.nmpc_status));
+    CHECK(out.u.isZero());
+    if (k > 0) {  // tick 0 is the cold start at T(0) = 0
+      CHECK(out.mode == ControlMode::kHover);
+      CHECK(out.fault == ControllerFault::kSolver);
+    }
+  }
+  // Sane poses again: the first good continuation step (here at once: tick 4 was
+  // a cold start) clears the fault.
+  const State sane(0.5, 0, 1.0, 0, 0, 0);
+  const auto out = controller.step(pose_input(sane, 0.05), 0.05);
+  CHECK(out.fault == ControllerFault::kNone);
+  CHECK(out.mode == ControlMode::kMission);
+  CHECK(out.u(model::kUf) < 0);  // back toward the square's corner at x = 0
+}
+
+TEST_CASE("a stale or missing estimate hovers; not flying is idle") {
+  ControllerSettings settings;
+  settings.estimator.pose_timeout_s = 0.1;
+  Controller controller(settings, square());
+  ControllerInputs none;
+  auto out = controller.step(none, 0.0);
+  CHECK(out.mode == ControlMode::kHover);
+  CHECK(out.fault == ControllerFault::kEstimate);
+  CHECK(out.estimate_status == estimation::EstimateStatus::kNoPose);
+  const State x(0.2, 0, 1.5, 0, 0, 0);
+  out = controller.step(pose_input(x, 0.01), 0.01);  // cold start: horizon T(0) = 0
+  CHECK(out.mode == ControlMode::kMission);
+  CHECK(out.fault == ControllerFault::kNone);
+  CHECK(out.nmpc_status == NmpcStatus::kOk);
+  out = controller.step(pose_input(x, 0.02), 0.02);
+  CHECK(out.nmpc_status == NmpcStatus::kOk);
+  CHECK_FALSE(out.u.isZero());
+  out = controller.step(none, 0.3);  // no pose for 0.28 s
+  CHECK(out.estimate_status == estimation::EstimateStatus::kPoseStale);
+  CHECK(out.mode == ControlMode::kHover);
+  CHECK(out.u.isZero());
+  ControllerInputs grounded = pose_input(x, 0.31);
+  grounded.flying = false;
+  out = controller.step(grounded, 0.31);
+  CHECK(out.mode == ControlMode::kIdle);
+  CHECK(out.fault == ControllerFault::kNone);
+  CHECK(out.u.isZero());
+  // Back in the air: a cold start, then tracking again.
+  out = controller.step(pose_input(x, 0.32), 0.32);
+  CHECK(out.mode == ControlMode::kMission);
+  CHECK(out.nmpc_status == NmpcStatus::kOk);
+}
+
+TEST_CASE("hold tracks the hold target on its own segment") {
+  ControllerSettings settings;
+  Controller controller(settings, square());
+  ControllerInputs in = pose_input(State(0, 0, 1.5, 0, 0, 0), 0.0);
+  in.hold = true;
+  in.hold_target = Target(1.0, -1.0, 2.0, 0.0);
+  controller.step(in, 0.0);  // cold start: horizon T(0) = 0
+  in.pose.t_s = in.velocity.t_s = 0.01;
+  const auto out = controller.step(in, 0.01);
+  CHECK(out.mode == ControlMode::kHold);
+  CHECK(out.reference.segment == -1);
+  CHECK(out.reference.w == in.hold_target);
+  CHECK(out.d_m == Approx(1.5));  // |(1, -1, 0.5)|
+  CHECK(out.u(model::kUf) > 0);   // forward, toward +x
+  CHECK(out.u(model::kUs) < 0);   // toward -y
+  CHECK(out.u(model::kUz) > 0);   // climb
+}
+
+TEST_CASE("velocity feed-forward puts dw/dt in the vehicle frame into x_des") {
+  ControllerSettings settings;
+  settings.tpc.enabled = false;
+  for (const bool feedforward : {false, true}) {
+    settings.feedforward_velocity = feedforward;
+    Controller controller(settings, std::make_unique<ConstantVelocityReference>(
+                                        Target(0, 0, 1.5, 0), Target(0.2, 0.1, 0, 0)));
+    // Yawed by +90 degrees: world +x is the vehicle's -y, world +y its +x.
+    const State x(0, 0, 1.5, std::numbers::pi / 2, 0, 0);
+    controller.step(pose_input(x, 0.0), 0.0);
+    const auto out = controller.step(pose_input(x, 0.01), 0.01);
+    CHECK(out.x_des(model::kX) == Approx(0.002));
+    if (feedforward) {
+      CHECK(out.x_des(model::kVx) == Approx(0.1));
+      CHECK(out.x_des(model::kVy) == Approx(-0.2));
+    } else {
+      CHECK(out.x_des(model::kVx) == 0.0);
+      CHECK(out.x_des(model::kVy) == 0.0);
+    }
+  }
+}
+
+TEST_CASE("controller settings read the contract keys and nothing is left unread") {
+  auto cfg = config::Config::from_file(std::string(QUADTRACK_SOURCE_DIR) + "/config/default.yaml");
+  cfg.set("control.nmpc.feedforward_velocity", "true");
+  cfg.set("control.nmpc.steps", "30");
+  cfg.set("control.tpc.x.ki", "0.3");
+  const auto s = ControllerSettings::from_config(cfg, "control");
+  CHECK(s.rate_hz == 100.0);
+  CHECK(s.feedforward_velocity);
+  CHECK(s.nmpc.steps == 30);
+  CHECK(s.nmpc.horizon_s == 1.0);
+  CHECK(s.tpc.gains[0].ki == 0.3);
+  CHECK(s.tpc.gains[1].kp == 3.0);
+  CHECK(cfg.unread_keys("control").empty());
+  cfg.set("control.rate_hz", "0");
+  CHECK_THROWS_WITH(ControllerSettings::from_config(cfg, "control"),
+                    Catch::Contains("control.rate_hz"));
+}
+
+TEST_CASE("a flight-log row has one field per header column") {
+  ControllerSettings settings;
+  Controller controller(settings, square());
+  const auto out = controller.step(pose_input(State(0.1, 0, 1.4, 0, 0, 0), 0.0), 0.0);
+  char line[kFlightCsvRowMax];
+  const std::size_t n = format_flight_csv_row(out, line, sizeof line);
+  REQUIRE(n > 0);
+  const std::string row(line, n);
+  const std::string header = flight_csv_header();
+  const auto count = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
+  CHECK(count(row) == count(header));
+  for (const char* column : {"t,", ",w_x,", ",x_des_x,", ",x,", ",vy,", ",u_f,", ",u_psi,", ",d,",
+                             ",solve_us,", ",residual,", ",mode,"}) {
+    CHECK(header.find(column) != std::string::npos);
+  }
+  CHECK(row.rfind("0.0000,0.0000,mission,none,0,", 0) == 0);
+  CHECK(format_flight_csv_row(out, line, 20) == 0);  // too small: refused, not truncated
+}
