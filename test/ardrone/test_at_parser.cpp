@@ -103,7 +103,8 @@ TEST_CASE("what node-ar-drone 0.3.3 sends is accepted") {
 }
 
 TEST_CASE("terminators, trailing commas and unknown commands are tolerated") {
-  const Parsed parsed = parse_all(
+  // Named: the parsed commands view into it.
+  const std::string datagram =
       "AT*FTRIM=1,\r"           // ARDroneLib-style trailing comma
       "AT*CALIB=2,0,\n"         // LF terminator
       "AT*REF=3,290717696\r\n"  // CR LF: the empty line is skipped
@@ -111,7 +112,8 @@ TEST_CASE("terminators, trailing commas and unknown commands are tolerated") {
       "AT*MISC=5,2,20,2000,3000\r"
       "AT*PCMD=6,1,0,3197737370,0,0\r"  // float bits printed unsigned (-0.3)
       "AT*CTRL=7,5\r"                   // third number omitted
-      "\0\0\0"s);
+      "\0\0\0"s;
+  const Parsed parsed = parse_all(datagram);
   REQUIRE(parsed.errors.empty());
   REQUIRE(parsed.commands.size() == 7);
   CHECK(parsed.commands[0].type == AtCommandType::kFtrim);
@@ -157,10 +159,10 @@ TEST_CASE("every malformed command gets its reason and is counted") {
   for (const Case& c : cases) {
     INFO(c.text);
     // Each bad command sits between two good ones: only it is lost.
-    const Parsed parsed =
-        parse_all("AT*COMWDG=1\r" + c.text +
-                      (c.expected == AtParseStatus::kUnterminated ? "" : "AT*COMWDG=3\r"),
-                  &counters);
+    const std::string datagram =
+        "AT*COMWDG=1\r" + c.text +
+        (c.expected == AtParseStatus::kUnterminated ? "" : "AT*COMWDG=3\r");
+    const Parsed parsed = parse_all(datagram, &counters);
     REQUIRE(parsed.errors.size() == 1);
     CHECK(parsed.errors[0] == c.expected);
     CHECK(parsed.commands.size() == (c.expected == AtParseStatus::kUnterminated ? 1u : 2u));
