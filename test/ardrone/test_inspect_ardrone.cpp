@@ -209,7 +209,7 @@ TEST_CASE("text lines carry the same fields") {
   CHECK(line.find("checksum_ok=true") != std::string::npos);
 }
 
-TEST_CASE("--navdata decodes a raw packet file") {
+TEST_CASE("navdata file mode (--navdata) decodes a raw packet file") {
   const std::string good = QUADTRACK_BINARY_DIR "/test_inspect_navdata_good.bin";
   const std::string bad = QUADTRACK_BINARY_DIR "/test_inspect_navdata_bad.bin";
   NavdataWriter writer;
