@@ -86,7 +86,9 @@ class LinkDecoder {
   // message, accepted or not.
   Error decode(const RawMessage& message, Channel channel, Decoded& out);
 
-  // Counts a rejection found outside decode() (framing, cookie).
+  // Used by DatagramReader and StreamReader, which already call them: a
+  // rejection found outside decode() (framing, cookie), and one datagram.
+  // Do not call them for what those readers saw.
   void count_rejected(Error error) { counters_.rejected.add(error); }
   void count_datagram() { ++counters_.datagrams; }
 
@@ -121,7 +123,7 @@ enum class ReadStatus : std::uint8_t {
   kFatal,     // stream only: cannot continue (bad cookie, absurd length); drop the link
 };
 
-// Reads the messages of one UDP datagram, in order:
+// Reads the messages of one UDP datagram, in order (counts the datagram):
 //   DatagramReader reader(decoder, bytes);
 //   for (Decoded m; ;) { auto s = reader.next(m); if (s == ReadStatus::kEnd) break; ... }
 // A framing error (lying length, short header) rejects the rest of the datagram.
