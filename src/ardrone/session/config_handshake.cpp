@@ -30,7 +30,8 @@ ConfigHandshake::ConfigHandshake(const SessionSettings& s)
   add("control:outdoor", ConfigValue::boolean(s.limits.outdoor));
   add("control:flight_without_shell", ConfigValue::boolean(s.limits.flight_without_shell));
   add("control:euler_angle_max", ConfigValue::real(s.limits.euler_angle_max));
-  add("control:control_vz_max", ConfigValue::integer(std::lround(s.limits.control_vz_max * 1000.0)));
+  add("control:control_vz_max",
+      ConfigValue::integer(std::lround(s.limits.control_vz_max * 1000.0)));
   add("control:control_yaw", ConfigValue::real(s.limits.control_yaw));
   add("control:altitude_max", ConfigValue::integer(std::lround(s.limits.altitude_max * 1000.0)));
 }
@@ -59,8 +60,8 @@ void ConfigHandshake::fail_current() {
   next_entry();
 }
 
-void ConfigHandshake::update(SessionTime now, std::uint32_t drone_state,
-                             SequenceCounter& sequence, AtBatch& stream, AtBatch& config) {
+void ConfigHandshake::update(SessionTime now, std::uint32_t drone_state, SequenceCounter& sequence,
+                             AtBatch& stream, AtBatch& config) {
   if (done()) return;
   const bool ack = state_bits::has(drone_state, state_bits::kCommandAck);
   const bool timed_out = now - phase_start_ > ack_timeout_;
@@ -78,12 +79,12 @@ void ConfigHandshake::update(SessionTime now, std::uint32_t drone_state,
       }
       {
         const ConfigEntry& e = entries_[index_];
-        const bool written =
-            sequence.append([&](std::uint32_t seq) {
-              return config.config_ids(seq, view(session_id_), view(profile_id_),
-                                       view(application_id_));
-            }) &&
-            sequence.append([&](std::uint32_t seq) { return config.config(seq, e.key, e.value); });
+        const bool written = sequence.append([&](std::uint32_t seq) {
+          return config.config_ids(seq, view(session_id_), view(profile_id_),
+                                   view(application_id_));
+        }) && sequence.append([&](std::uint32_t seq) {
+          return config.config(seq, e.key, e.value);
+        });
         if (!written) {  // not encodable: cannot happen with validated settings
           config.clear();
           fail_current();

@@ -235,7 +235,8 @@ void SessionCore::begin_request(SessionTime now) {
         airborne_confirmed_ = true;
         return finish_op(RequestState::kDone, SessionError::kNone, now);
       }
-      if (!landed_now()) return finish_op(RequestState::kFailed, SessionError::kTakeoffRefused, now);
+      if (!landed_now())
+        return finish_op(RequestState::kFailed, SessionError::kTakeoffRefused, now);
       takeoff_ = true;
       airborne_confirmed_ = false;
       takeoff_started_ = false;
@@ -276,7 +277,8 @@ void SessionCore::track_op(SessionTime now) {
       }
       return;
     case Op::kLand:
-      if (emergency) return finish_op(RequestState::kFailed, SessionError::kUnexpectedEmergency, now);
+      if (emergency)
+        return finish_op(RequestState::kFailed, SessionError::kUnexpectedEmergency, now);
       if (landed_now()) return finish_op(RequestState::kDone, SessionError::kNone, now);
       if (elapsed > milliseconds(settings_.land_timeout_ms))
         return finish_op(RequestState::kFailed, SessionError::kLandTimeout, now);
@@ -354,8 +356,7 @@ void SessionCore::update(SessionTime now, const SessionCommand& command, Session
       restart_link(now, SessionError::kLinkLost);
     } else {
       status_.degraded = silence > milliseconds(settings_.link_degraded_ms);
-      if (status_.degraded &&
-          now - last_trigger_ >= milliseconds(settings_.trigger_interval_ms)) {
+      if (status_.degraded && now - last_trigger_ >= milliseconds(settings_.trigger_interval_ms)) {
         send_trigger(now, out);
         retriggered_ = true;
       }

@@ -39,7 +39,8 @@ FlightLimits FlightLimits::from_config(const config::Config& config, const std::
   l.control_yaw = config.get_double(prefix + ".control_yaw", d.control_yaw, 0.7, 6.11);
   l.altitude_max = config.get_double(prefix + ".altitude_max", d.altitude_max, 0.5, 100.0);
   l.outdoor = config.get_bool(prefix + ".outdoor", d.outdoor);
-  l.flight_without_shell = config.get_bool(prefix + ".flight_without_shell", d.flight_without_shell);
+  l.flight_without_shell =
+      config.get_bool(prefix + ".flight_without_shell", d.flight_without_shell);
   return l;
 }
 
@@ -53,11 +54,12 @@ SessionSettings SessionSettings::from_config(const config::Config& config,
   s.navdata_port = config.get_int(key("navdata_port"), d.navdata_port, 1, 65535);
   s.local_address = read_address(config, key("local_address"), d.local_address);
   s.period_ms = config.get_int(key("period_ms"), d.period_ms, 5, 200);
-  s.trigger_interval_ms = config.get_int(key("trigger_interval_ms"), d.trigger_interval_ms, 10, 5000);
-  s.connect_timeout_ms = config.get_int(key("connect_timeout_ms"), d.connect_timeout_ms, 100, 600000);
+  s.trigger_interval_ms =
+      config.get_int(key("trigger_interval_ms"), d.trigger_interval_ms, 10, 5000);
+  s.connect_timeout_ms =
+      config.get_int(key("connect_timeout_ms"), d.connect_timeout_ms, 100, 600000);
   s.link_degraded_ms = config.get_int(key("link_degraded_ms"), d.link_degraded_ms, 50, 10000);
-  s.link_lost_ms =
-      config.get_int(key("link_lost_ms"), d.link_lost_ms, s.link_degraded_ms, 60000);
+  s.link_lost_ms = config.get_int(key("link_lost_ms"), d.link_lost_ms, s.link_degraded_ms, 60000);
   s.command_timeout_ms = config.get_int(key("command_timeout_ms"), d.command_timeout_ms, 10, 10000);
   s.config_ack_timeout_ms =
       config.get_int(key("config_ack_timeout_ms"), d.config_ack_timeout_ms, 50, 10000);

@@ -1,0 +1,91 @@
+// The AR.Drone session over Asio: two UDP sockets on ephemeral local ports
+// (AT and navdata), a 30 ms timer, and the SessionCore state machine. The
+// io_context thread that runs it is the one owner of the sequence counter
+// and the sockets; other threads talk to it through lock-free slots:
+//
+//   Session session(io, SessionSettings::from_config(config));
+//   session.start();                      // binds; the io thread then runs io.run()
+//   session.set_command({u, false});      // each control tick (any one thread)
+//   session.request(FlightRequest::kTakeoff);
+//   SessionStatus s = session.status();   // link, request state, error, navdata
+#pragma once
+
+#include <array>
+#include <asio/io_context.hpp>
+#include <asio/ip/udp.hpp>
+#include <asio/steady_timer.hpp>
+#include <atomic>
+#include <cstdint>
+
+#include "quadtrack/ardrone/navdata.hpp"
+#include "quadtrack/ardrone/session/latest_value.hpp"
+#include "quadtrack/ardrone/session/session_core.hpp"
+
+namespace quadtrack::ardrone {
+
+class Session {
+ public:
+  Session(asio::io_context& io, const SessionSettings& settings);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // Opens and binds the sockets (throws std::system_error), starts connecting.
+  // Call before io.run(), or on the io thread.
+  void start();
+  // Stops sending and receiving; the drone's own watchdog then hovers it.
+  // Call on the io thread, or after io.run() returned.
+  void stop();
+
+  // Thread-safe (one writer each): the latest setpoint, and flight requests.
+  void set_command(const SessionCommand& command);
+  std::uint32_t request(FlightRequest request);
+  // Thread-safe snapshot of the latest status (navdata included).
+  SessionStatus status() const { return status_.load(); }
+
+  std::uint16_t local_at_port() const { return local_at_port_; }
+  std::uint16_t local_navdata_port() const { return local_navdata_port_; }
+  const SessionSettings& settings() const { return core_.settings(); }
+
+ private:
+  struct CommandSlot {
+    std::array<double, 4> u{};
+    bool hover = true;
+    SessionTime time{};
+  };
+
+  void receive();
+  void schedule();
+  void tick();
+  void send(std::span<const std::uint8_t> bytes, const asio::ip::udp::endpoint& to,
+            asio::ip::udp::socket& socket);
+  void publish(double compute_time_s);
+  void log_changes();
+
+  SessionCore core_;
+  asio::ip::udp::socket at_socket_;
+  asio::ip::udp::socket navdata_socket_;
+  asio::steady_timer timer_;
+  asio::ip::udp::endpoint at_endpoint_;
+  asio::ip::udp::endpoint navdata_endpoint_;
+  asio::ip::udp::endpoint sender_;
+  std::array<std::uint8_t, kMaxNavdataBytes + 1> receive_buffer_{};  // +1: detect oversized
+  SessionOutput output_;
+  SessionTime next_tick_{};
+  bool running_ = false;
+  std::uint16_t local_at_port_ = 0;
+  std::uint16_t local_navdata_port_ = 0;
+
+  detail::LatestValue<CommandSlot> command_;
+  std::atomic<std::uint64_t> request_word_{0};  // id << 8 | FlightRequest
+  std::uint32_t request_counter_ = 0;           // writer side
+  std::uint32_t request_seen_ = 0;              // io side
+  std::uint64_t foreign_ = 0;                   // navdata-socket datagrams not from the drone
+  detail::LatestValue<SessionStatus> status_;
+
+  // For logging transitions (io thread only).
+  LinkState logged_link_ = LinkState::kIdle;
+  std::uint64_t logged_errors_ = 0;
+};
+
+}  // namespace quadtrack::ardrone

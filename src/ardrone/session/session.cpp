@@ -1,0 +1,146 @@
+#include "quadtrack/ardrone/session/session.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <asio/ip/address_v4.hpp>
+
+namespace quadtrack::ardrone {
+
+using asio::ip::udp;
+
+Session::Session(asio::io_context& io, const SessionSettings& settings)
+    : core_(settings), at_socket_(io), navdata_socket_(io), timer_(io) {
+  const auto host = asio::ip::make_address_v4(settings.host);
+  at_endpoint_ = udp::endpoint(host, static_cast<std::uint16_t>(settings.at_port));
+  navdata_endpoint_ = udp::endpoint(host, static_cast<std::uint16_t>(settings.navdata_port));
+}
+
+Session::~Session() { stop(); }
+
+void Session::start() {
+  const auto local = asio::ip::make_address_v4(core_.settings().local_address);
+  for (udp::socket* socket : {&at_socket_, &navdata_socket_}) {
+    socket->open(udp::v4());
+    socket->bind(udp::endpoint(local, 0));
+    socket->non_blocking(true);  // a full send buffer drops the datagram, never waits
+  }
+  local_at_port_ = at_socket_.local_endpoint().port();
+  local_navdata_port_ = navdata_socket_.local_endpoint().port();
+  running_ = true;
+  const SessionTime now = SessionClock::now();
+  core_.start(now);
+  next_tick_ = now;
+  spdlog::info("ardrone: connecting to {}:{} (AT) / {} (navdata) from local ports {} / {}",
+               core_.settings().host, core_.settings().at_port, core_.settings().navdata_port,
+               local_at_port_, local_navdata_port_);
+  publish(0.0);
+  receive();
+  tick();
+}
+
+void Session::stop() {
+  if (!running_) return;
+  running_ = false;
+  timer_.cancel();
+  asio::error_code ignored;
+  at_socket_.close(ignored);
+  navdata_socket_.close(ignored);
+}
+
+void Session::set_command(const SessionCommand& command) {
+  CommandSlot slot;
+  for (int i = 0; i < 4; ++i) slot.u[static_cast<std::size_t>(i)] = command.u(i);
+  slot.hover = command.hover;
+  slot.time = SessionClock::now();
+  command_.store(slot);
+}
+
+std::uint32_t Session::request(FlightRequest request) {
+  const std::uint32_t id = ++request_counter_;
+  request_word_.store(static_cast<std::uint64_t>(id) << 8 | static_cast<std::uint8_t>(request),
+                      std::memory_order_release);
+  return id;
+}
+
+void Session::receive() {
+  navdata_socket_.async_receive_from(
+      asio::buffer(receive_buffer_), sender_, [this](const asio::error_code& error, std::size_t n) {
+        if (!running_ || error == asio::error::operation_aborted) return;
+        if (!error) {
+          if (sender_ == navdata_endpoint_) {
+            core_.on_navdata(std::span<const std::uint8_t>(receive_buffer_.data(), n),
+                             SessionClock::now());
+            publish(status_.load().compute_time_s);
+            log_changes();
+          } else {
+            // Not the drone: counted in the next tick's status (never decoded).
+            ++foreign_;
+          }
+        }
+        receive();
+      });
+}
+
+void Session::schedule() {
+  next_tick_ += core_.settings().period();
+  const SessionTime now = SessionClock::now();
+  if (next_tick_ < now) next_tick_ = now;  // late (stalled thread): do not burst to catch up
+  timer_.expires_at(next_tick_);
+  timer_.async_wait([this](const asio::error_code& error) {
+    if (!running_ || error) return;
+    tick();
+  });
+}
+
+void Session::send(std::span<const std::uint8_t> bytes, const udp::endpoint& to,
+                   udp::socket& socket) {
+  asio::error_code error;
+  socket.send_to(asio::buffer(bytes.data(), bytes.size()), to, 0, error);
+  if (error) core_.on_send_error();
+}
+
+void Session::tick() {
+  const SessionTime start = SessionClock::now();
+  const std::uint64_t word = request_word_.load(std::memory_order_acquire);
+  const auto id = static_cast<std::uint32_t>(word >> 8);
+  if (id != request_seen_) {
+    request_seen_ = id;
+    core_.request(static_cast<FlightRequest>(word & 0xffu), start);
+  }
+  const CommandSlot slot = command_.load();
+  SessionCommand command;
+  for (int i = 0; i < 4; ++i) command.u(i) = slot.u[static_cast<std::size_t>(i)];
+  command.hover = slot.hover;
+
+  core_.update(start, command, slot.time, output_);
+  static constexpr std::uint8_t kTrigger[4] = {1, 0, 0, 0};  // ARDroneLib's unicast trigger
+  if (output_.send_trigger) send(kTrigger, navdata_endpoint_, navdata_socket_);
+  for (const AtBatch& datagram : output_.datagrams())
+    send(datagram.bytes(), at_endpoint_, at_socket_);
+
+  publish(std::chrono::duration<double>(SessionClock::now() - start).count());
+  log_changes();
+  schedule();
+}
+
+void Session::publish(double compute_time_s) {
+  SessionStatus status = core_.status();
+  status.counters.navdata_foreign = foreign_;
+  status.compute_time_s = compute_time_s;
+  status_.store(status);
+}
+
+// Transitions only (a few lines per connection), never per packet.
+void Session::log_changes() {
+  const SessionStatus& s = core_.status();
+  if (s.link != logged_link_) {
+    spdlog::info("ardrone: link {} -> {}", to_string(logged_link_), to_string(s.link));
+    logged_link_ = s.link;
+  }
+  if (s.counters.errors != logged_errors_) {
+    spdlog::warn("ardrone: {}", describe_error(s));
+    logged_errors_ = s.counters.errors;
+  }
+}
+
+}  // namespace quadtrack::ardrone

@@ -1,0 +1,115 @@
+#include "quadtrack/sim/fake_drone_endpoint.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <asio/ip/address_v4.hpp>
+
+namespace quadtrack::sim {
+
+using asio::ip::udp;
+
+FakeDroneEndpoint::FakeDroneEndpoint(asio::io_context& io,
+                                     const FakeDroneEndpointSettings& settings)
+    : settings_(settings),
+      drone_(settings.drone, FakeDroneClock::now()),
+      at_socket_(io),
+      navdata_socket_(io),
+      timer_(io) {
+  const auto address = asio::ip::make_address_v4(settings_.address);
+  at_socket_.open(udp::v4());
+  at_socket_.bind(udp::endpoint(address, static_cast<std::uint16_t>(settings_.at_port)));
+  navdata_socket_.open(udp::v4());
+  navdata_socket_.bind(udp::endpoint(address, static_cast<std::uint16_t>(settings_.navdata_port)));
+  navdata_socket_.non_blocking(true);
+  at_port_ = at_socket_.local_endpoint().port();
+  navdata_port_ = navdata_socket_.local_endpoint().port();
+}
+
+FakeDroneEndpoint::~FakeDroneEndpoint() { stop(); }
+
+void FakeDroneEndpoint::start() {
+  running_ = true;
+  next_tick_ = FakeDroneClock::now();
+  receive_at();
+  receive_navdata();
+  tick();
+}
+
+void FakeDroneEndpoint::stop() {
+  if (!running_) return;
+  running_ = false;
+  timer_.cancel();
+  asio::error_code ignored;
+  at_socket_.close(ignored);
+  navdata_socket_.close(ignored);
+}
+
+FakeDroneSnapshot FakeDroneEndpoint::snapshot() const {
+  const std::lock_guard lock(mutex_);
+  FakeDroneSnapshot s;
+  s.truth = drone_.vehicle().truth();
+  s.limits = drone_.vehicle().limits();
+  s.state_word = drone_.state_word();
+  s.streaming = drone_.streaming();
+  s.session_active = drone_.session_active();
+  s.bootstrap = drone_.bootstrap();
+  s.counters = drone_.counters();
+  return s;
+}
+
+void FakeDroneEndpoint::receive_at() {
+  at_socket_.async_receive_from(
+      asio::buffer(at_buffer_), at_sender_, [this](const asio::error_code& error, std::size_t n) {
+        if (!running_ || error == asio::error::operation_aborted) return;
+        if (!error) {
+          const std::lock_guard lock(mutex_);
+          drone_.on_at_datagram({at_buffer_.data(), n}, FakeDroneClock::now());
+        }
+        receive_at();
+      });
+}
+
+void FakeDroneEndpoint::receive_navdata() {
+  navdata_socket_.async_receive_from(
+      asio::buffer(trigger_buffer_), navdata_sender_,
+      [this](const asio::error_code& error, std::size_t) {
+        if (!running_ || error == asio::error::operation_aborted) return;
+        if (!error) {
+          if (navdata_sender_ != client_)
+            spdlog::info("fake drone: navdata client {}:{}", navdata_sender_.address().to_string(),
+                         navdata_sender_.port());
+          client_ = navdata_sender_;  // navdata goes where the trigger came from
+          const std::lock_guard lock(mutex_);
+          drone_.on_navdata_trigger(FakeDroneClock::now());
+        }
+        receive_navdata();
+      });
+}
+
+void FakeDroneEndpoint::schedule() {
+  const auto period = std::chrono::duration_cast<FakeDroneClock::duration>(
+      std::chrono::duration<double>(1.0 / settings_.update_rate_hz));
+  next_tick_ += period;
+  const auto now = FakeDroneClock::now();
+  if (next_tick_ < now) next_tick_ = now;
+  timer_.expires_at(next_tick_);
+  timer_.async_wait([this](const asio::error_code& error) {
+    if (!running_ || error) return;
+    tick();
+  });
+}
+
+void FakeDroneEndpoint::tick() {
+  {
+    const std::lock_guard lock(mutex_);
+    const std::span<const std::uint8_t> packet = drone_.update(FakeDroneClock::now());
+    if (!packet.empty()) {
+      asio::error_code error;  // a full socket buffer drops the packet, as UDP may
+      navdata_socket_.send_to(asio::buffer(packet.data(), packet.size()), client_, 0, error);
+    }
+  }
+  if (observer_) observer_(drone_.vehicle().truth());
+  schedule();
+}
+
+}  // namespace quadtrack::sim

@@ -1,0 +1,127 @@
+// `quadtrack-sim serve`: the simulated world on the network. Every endpoint
+// runs on one io_context (one thread); each is a few lines below.
+#include <spdlog/spdlog.h>
+
+#include <asio/io_context.hpp>
+#include <asio/signal_set.hpp>
+#include <asio/steady_timer.hpp>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "commands.hpp"
+#include "quadtrack/config/config.hpp"
+#include "quadtrack/sim/fake_drone_endpoint.hpp"
+
+namespace quadtrack::sim_tool {
+namespace {
+
+constexpr const char* kServeUsage =
+    "usage: quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n";
+
+struct ServeOptions {
+  std::string config_path;
+  std::vector<std::string> assignments;
+  std::optional<double> duration_s;  // stop by itself after this long
+};
+
+// Returns false (after printing why) on a bad command line.
+bool parse(const std::vector<std::string>& args, ServeOptions& options) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    const bool has_value = i + 1 < args.size();
+    if (arg == "--config" && has_value) {
+      options.config_path = args[++i];
+    } else if (arg == "--set" && has_value) {
+      options.assignments.push_back(args[++i]);
+    } else if (arg == "--duration" && has_value) {
+      try {
+        options.duration_s = std::stod(args[++i]);
+      } catch (const std::exception&) {
+        options.duration_s = -1.0;
+      }
+      if (!(*options.duration_s > 0.0)) {
+        std::cerr << "quadtrack-sim serve: --duration must be a positive number of seconds\n";
+        return false;
+      }
+    } else {
+      std::cerr << "quadtrack-sim serve: unexpected argument '" << arg << "'\n" << kServeUsage;
+      return false;
+    }
+  }
+  if (options.config_path.empty()) {
+    std::cerr << "quadtrack-sim serve: --config FILE is required\n" << kServeUsage;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int serve_command(const std::vector<std::string>& args) {
+  ServeOptions options;
+  if (!parse(args, options)) return 64;  // EX_USAGE
+
+  std::optional<config::Config> config;
+  sim::FakeDroneEndpointSettings drone_settings;
+  try {
+    config = config::load_layered(options.config_path, options.assignments);
+    drone_settings = sim::FakeDroneEndpointSettings::from_config(*config);
+    config->reject_unknown({"sim.drone"});
+  } catch (const config::ConfigError& error) {
+    std::cerr << "quadtrack-sim serve: config error: " << error.what() << "\n";
+    return config::kConfigExitCode;
+  }
+
+  asio::io_context io;
+  std::optional<sim::FakeDroneEndpoint> drone;
+  try {
+    drone.emplace(io, drone_settings);
+  } catch (const std::system_error& error) {
+    std::cerr << "quadtrack-sim serve: cannot listen on " << drone_settings.address << " (ports "
+              << drone_settings.at_port << ", " << drone_settings.navdata_port
+              << "): " << error.what() << "\n";
+    return 69;  // EX_UNAVAILABLE
+  }
+  // More endpoints join here on the same io_context; the mocap server, for
+  // one, publishes the vehicle's true pose:
+  //   drone->set_observer([&](const sim::VehicleTruth& truth) { vrpn.publish(truth); });
+  drone->start();
+
+  // One line that scripts and tests parse for the (possibly ephemeral) ports.
+  std::printf("quadtrack-sim serve: drone %s at_port=%u navdata_port=%u\n",
+              drone->address().c_str(), static_cast<unsigned>(drone->at_port()),
+              static_cast<unsigned>(drone->navdata_port()));
+  std::fflush(stdout);
+
+  asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const asio::error_code& error, int) {
+    if (!error) io.stop();
+  });
+  asio::steady_timer deadline(io);
+  if (options.duration_s) {
+    deadline.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(*options.duration_s)));
+    deadline.async_wait([&](const asio::error_code& error) {
+      if (!error) io.stop();
+    });
+  }
+  io.run();
+  drone->stop();
+
+  const sim::FakeDroneSnapshot s = drone->snapshot();
+  spdlog::info(
+      "fake drone: {} AT datagrams, {} commands, {} rejected, {} out of sequence, {} navdata "
+      "sent, {} clients dropped; vehicle {} at z = {:.2f} m",
+      s.counters.at.datagrams, s.counters.at.commands, s.counters.at.rejected_total(),
+      s.counters.sequence_rejected, s.counters.navdata_sent, s.counters.clients_dropped,
+      sim::to_string(s.truth.mode), s.truth.state(model::kZ));
+  return 0;
+}
+
+}  // namespace quadtrack::sim_tool
