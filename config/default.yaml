@@ -73,7 +73,33 @@ plant:
 
 # --- drone: the AR.Drone 2.0 link -----------------------------------------
 drone:
-  # (drone section)
+  host: 192.168.1.1        # IPv4 address of the drone (its access point); never a host name
+  at_port: 5556            # [1, 65535]; the drone's AT command port
+  navdata_port: 5554       # [1, 65535]; the drone's navdata port
+  local_address: 0.0.0.0   # local sockets bind here, on ephemeral ports
+  period_ms: 30            # ms, [5, 200]; REF + PCMD send period (the drone wants ~30 ms)
+  trigger_interval_ms: 200   # ms, [10, 5000]; navdata trigger repeat while none arrives
+  connect_timeout_ms: 5000   # ms, [100, 600000]; then report "no navdata" (and keep trying)
+  link_degraded_ms: 300      # ms, [50, 10000]; navdata silent this long: hover, re-trigger
+  link_lost_ms: 2000         # ms, [link_degraded_ms, 60000]; then re-establish the session
+  command_timeout_ms: 250    # ms, [10, 10000]; an older setpoint decays to hover (PCMD flag 0)
+  config_ack_timeout_ms: 1000  # ms, [50, 10000]; per CONFIG: ACK set, then ACK cleared
+  config_retries: 2          # [0, 10]; resends of an unacknowledged CONFIG
+  takeoff_start_timeout_ms: 1500  # ms, [100, 30000]; REF takeoff -> TAKING OFF
+  takeoff_timeout_ms: 8000   # ms, [takeoff_start_timeout_ms, 60000]; -> HOVERING
+  land_timeout_ms: 8000      # ms, [100, 60000]; REF land -> LANDED
+  emergency_timeout_ms: 1000  # ms, [50, 10000]; REF bit 8 held -> state bit 31 changes
+  navdata_demo: true         # true: demo navdata (~15 Hz); false: full navdata (~200 Hz)
+  session_id: 5174a001       # 8 hex digits; multi-config ids sent as CONFIG_IDS before each CONFIG
+  profile_id: 5174a002       # 8 hex digits
+  application_id: 5174a003   # 8 hex digits
+  limits:                    # written to the drone at every (re)connect, one CONFIG at a time
+    euler_angle_max: 0.2094  # rad, [0, 0.52]; tilt at full PCMD roll/pitch (control:euler_angle_max)
+    control_vz_max: 0.7      # m/s, [0.2, 2.0]; climb rate at full PCMD gaz (sent in mm/s)
+    control_yaw: 1.745       # rad/s, [0.7, 6.11]; yaw rate at full PCMD yaw
+    altitude_max: 3.0        # m, [0.5, 100]; the drone's ceiling (sent in mm)
+    outdoor: false           # control:outdoor (selects the drone's outdoor limit set)
+    flight_without_shell: false  # control:flight_without_shell (outdoor hull fitted)
 
 # --- mocap: motion capture over VRPN ---------------------------------------
 mocap:
@@ -84,5 +110,23 @@ sim:
   flight:                  # the in-process flight of `quadtrack-sim run`
     initial_state: [0, 0, 0, 0, 0, 0]  # x, y, z (m), psi (rad), vx_V, vy_V (m/s), each [-1000, 1000]; eq. (7); default zeros
     navdata_velocity: true # true: the plant's vehicle-frame velocity is fed as navdata each tick; default true
-  # (sim.drone section)
+  drone:                   # the fake AR.Drone (listens on drone.host / drone.at_port / drone.navdata_port)
+    update_rate_hz: 200      # Hz, [10, 2000]; vehicle and link update rate
+    watchdog_ms: 50          # ms, [1, 10000]; no command this long: state bit 30 until AT*COMWDG
+    command_hold_ms: 250     # ms, [1, 10000]; a PCMD is held this long, then the drone hovers
+    drop_after_ms: 2000      # ms, [10, 60000]; no command this long: client dropped, navdata stops
+    demo_rate_hz: 15         # Hz, [1, 1000]; navdata rate in bootstrap and demo mode
+    full_rate_hz: 200        # Hz, [1, 1000]; navdata rate in full mode
+    bootstrap_after_drop: true     # a dropped client must redo the navdata_demo handshake
+    initial_session_id: "00000000"  # 8 hex digits; a multi-config session left active by another tool
+    takeoff_s: 2.5           # s, [0.1, 30]; TAKING OFF duration
+    takeoff_altitude_m: 1.0  # m, [0.1, 5]; altitude the take-off climbs to
+    landing_speed_m_s: 0.5   # m/s, [0.05, 5]; LANDING descent rate
+    hover_brake_per_s: 4.0   # 1/s, [0.1, 100]; how hard hover mode (PCMD flag 0) brakes
+    battery_pct: 100         # %, [0, 100]; battery at start
+    battery_drain_pct_per_min: 8   # %/min, [0, 6000]; while the motors run
+    battery_low_pct: 20      # %, [0, 100]; below: state bit 15, no take-off, lands by itself
+    model_euler_angle_max: 0.2094  # rad, [0.01, 0.52]; limits plant.model was identified at:
+    model_control_vz_max: 0.7      # m/s, [0.05, 2]; the plant's gains scale by
+    model_control_yaw: 1.745       # rad/s, [0.1, 6.11]; (drone's CONFIG limit / this)
   # (sim.vrpn section)
