@@ -32,9 +32,9 @@ double d_at(const sim::FlightResult& r, double t) {
 
 // Steady ramp lag of a forward-Euler NMPC at horizon T_f with N steps.
 double ramp_lag(double horizon_s, int steps) {
-  const auto r = fly("ramp.yaml", {"control.nmpc.horizon_s=" + std::to_string(horizon_s),
-                                   "control.nmpc.steps=" + std::to_string(steps),
-                                   "mission.duration_s=40"});
+  const auto r =
+      fly("ramp.yaml", {"control.nmpc.horizon_s=" + std::to_string(horizon_s),
+                        "control.nmpc.steps=" + std::to_string(steps), "mission.duration_s=40"});
   return d_at(r, 40.0);
 }
 
@@ -59,7 +59,9 @@ double rms_x_difference(const sim::FlightResult& r, Model model) {
 
 // Least-squares T of eq. (14) against the simulated x(t): golden-section search.
 double fit_pt1(const sim::FlightResult& r) {
-  const auto cost = [&](double T) { return rms_x_difference(r, [T](double t) { return pt1_ramp(t, T); }); };
+  const auto cost = [&](double T) {
+    return rms_x_difference(r, [T](double t) { return pt1_ramp(t, T); });
+  };
   double a = 0.1, b = 20.0;
   const double g = (std::sqrt(5.0) - 1) / 2;
   for (int i = 0; i < 80; ++i) {
@@ -90,9 +92,7 @@ TEST_CASE("ramp without TPC: d converges to a constant (Fig. 2)") {
 TEST_CASE("ramp lag approaches the continuous-time OCP's as 1/N (0.740 m, 0.425 m)") {
   // Continuous-time values: the finite-horizon Riccati solution of OCP (4)-(8)
   // on the x channel (d_inf = (r a v0 / b^2 + P22 v0) / P21 at the horizon's start).
-  const struct {
-    double horizon_s, continuous;
-  } cases[] = {{1.0, 0.740}, {2.0, 0.425}};
+  const struct { double horizon_s, continuous; } cases[] = {{1.0, 0.740}, {2.0, 0.425}};
   for (const auto& c : cases) {
     const double d10 = ramp_lag(c.horizon_s, 10);
     const double d20 = ramp_lag(c.horizon_s, 20);
@@ -106,5 +106,76 @@ TEST_CASE("ramp lag approaches the continuous-time OCP's as 1/N (0.740 m, 0.425 
     CHECK(b50 > 0);
     // 1/N: the bias ratio from N = 20 to 50 is 2.5 ideally.
     CHECK(b20 / b50 == Approx(2.5).epsilon(0.2));
+  }
+}
+
+TEST_CASE("ramp with the paper's TPC follows the PT1 analysis, eq. (22) (Fig. 7)") {
+  const auto plain = fly("ramp.yaml");
+  const double T = fit_pt1(plain);
+  const double pt1_rms = rms_x_difference(plain, [T](double t) { return pt1_ramp(t, T); });
+  const auto tpc = fly("ramp-tpc.yaml");  // K_P = 2, K_I = 0.001 /s
+  const double tpc_rms =
+      rms_x_difference(tpc, [T](double t) { return tpc_ramp(t, T, 2.0, 0.001); });
+  const double d0 = d_at(plain, 30.0), d_tpc = d_at(tpc, 30.0);
+  const double d_eq22 = kV0 * 30.0 - tpc_ramp(30.0, T, 2.0, 0.001);
+  INFO("PT1 fit T = " << T << " s (RMS misfit " << pt1_rms << " m); TPC run vs eq. (22): RMS "
+                      << tpc_rms << " m; d0(30) = " << d0 << ", d_tpc(30) = " << d_tpc
+                      << ", eq. (22): " << d_eq22 << ", d0/(1+K_P) = " << d0 / 3.0);
+  // A PT1's ramp lag is v0 T: the fitted T and the steady lag agree.
+  CHECK(T == Approx(d0 / kV0).epsilon(0.05));
+  CHECK(pt1_rms < 0.05);  // m, over 0..30 s (the NMPC is second order at the start)
+  // Bound: the TPC run stays within 5 cm RMS of eq. (22) over 0..30 s (measured 0.031 m),
+  // and its error at 30 s within 5% of eq. (22)'s.
+  CHECK(tpc_rms < 0.05);
+  CHECK(d_tpc == Approx(d_eq22).epsilon(0.05));
+  // K_I = 0.001 /s barely acts in 30 s: the P part alone, d0 / (1 + K_P), explains it.
+  CHECK(d_tpc == Approx(d0 / 3.0).epsilon(0.03));
+  CHECK(tpc.summary.max_abs_u <= 1.0 + 1e-3);
+}
+
+TEST_CASE("ramp with an integral that acts: d(30 s) < 2 cm") {
+  const auto continuous = fly("ramp-tpc.yaml", {"control.tpc.x.ki=0.3"});
+  INFO("K_I = 0.3 /s: d(30) = " << d_at(continuous, 30.0));
+  CHECK(d_at(continuous, 30.0) < 0.02);
+  // per_sample at 100 Hz: K_I = 0.003 per tick is the same law as 0.3 /s.
+  const auto per_sample =
+      fly("ramp-tpc.yaml", {"control.tpc.integral=per_sample", "control.tpc.x.ki=0.003"});
+  CHECK(d_at(per_sample, 30.0) == Approx(d_at(continuous, 30.0)).margin(1e-6));
+  // The paper's 0.001 read per sample is 0.1 /s: it acts, but not within 30 s.
+  const auto paper_per_sample = fly("ramp-tpc.yaml", {"control.tpc.integral=per_sample"});
+  const auto point_one = fly("ramp-tpc.yaml", {"control.tpc.x.ki=0.1"});
+  INFO("K_I = 0.001 per sample: d(30) = " << d_at(paper_per_sample, 30.0));
+  CHECK(d_at(paper_per_sample, 30.0) == Approx(d_at(point_one, 30.0)).margin(1e-6));
+  CHECK(d_at(paper_per_sample, 30.0) < 0.5 * d_at(fly("ramp-tpc.yaml"), 30.0));
+  // With velocity feed-forward as well.
+  const auto ff =
+      fly("ramp-tpc.yaml", {"control.tpc.x.ki=0.3", "control.nmpc.feedforward_velocity=true"});
+  INFO("K_I = 0.3 /s and feed-forward: d(30) = " << d_at(ff, 30.0));
+  CHECK(d_at(ff, 30.0) < 0.02);
+  CHECK(ff.summary.max_abs_u <= 1.0 + 1e-3);
+}
+
+TEST_CASE("velocity feed-forward alone leaves the control-effort lag (about 0.25 m)") {
+  // With v_des = v0 the OCP still trades position error against the input that
+  // holds v0 against the drag (u = 0.5092 * 0.2 / 1.458): the continuous-time
+  // lag is 0.249 m at T_f = 1 s (a fine discretisation of the same OCP), so
+  // feed-forward alone does not reach 2 cm; it needs the integral too.
+  const auto ff = fly("ramp.yaml", {"control.nmpc.feedforward_velocity=true",
+                                    "control.nmpc.steps=50", "mission.duration_s=40"});
+  INFO("feed-forward, N = 50: d(40) = " << d_at(ff, 40.0));
+  CHECK(d_at(ff, 40.0) == Approx(0.249).epsilon(0.05));
+}
+
+TEST_CASE("square: TPC halves the RMS tracking error within the input bounds (Figs. 8-10)") {
+  const auto plain = fly("square.yaml");
+  const auto tpc = fly("square-tpc.yaml");
+  INFO("RMS d without TPC " << plain.summary.rms_d_m << " m, with " << tpc.summary.rms_d_m
+                            << " m; max |u| " << plain.summary.max_abs_u << ", "
+                            << tpc.summary.max_abs_u);
+  CHECK(tpc.summary.rms_d_m < 0.5 * plain.summary.rms_d_m);
+  for (const auto* r : {&plain, &tpc}) {
+    CHECK(r->summary.solver_faults == 0);
+    CHECK(r->summary.hover_ticks == 0);
+    for (const auto& row : r->rows) REQUIRE(row.u.cwiseAbs().maxCoeff() <= 1.0 + 1e-3);
   }
 }
