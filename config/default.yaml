@@ -103,7 +103,25 @@ drone:
 
 # --- mocap: motion capture over VRPN ---------------------------------------
 mocap:
-  # (mocap section)
+  tracker: drone1@127.0.0.1:3883  # VRPN name: rigid body @ server. name@host[:port] = call-back mode
+                                  # (reports over UDP; this host must accept inbound TCP), or
+                                  # name@tcp://host:port = TCP only (behind NAT or a firewall)
+  sensor: 0                # [0, 65535]; the rigid body's sensor number (Motive, Vicon: 0)
+  extra_trackers: []       # more bodies from the same server: [{name: target, sensor: 0}, ...]
+  frame:                   # the mocap frame -> world frame (x forward, y left, z up)
+    up_axis: z             # z | y; the mocap system's up axis (Motive's default is y, Vicon's z)
+    rotation_rpy_deg: [0, 0, 0]  # deg, each [-360, 360]; fixed rotation mocap -> world, Rz*Ry*Rx
+    offset_m: [0, 0, 0]    # m, each [-1000, 1000]; world position of the mocap origin
+  local_address: ""        # IPv4 to listen on and announce (call-back); "" = the one routing to the server
+  local_tcp_port: 0        # [0, 65535]; call-back listen port (0 = ephemeral; fix it for a firewall rule)
+  local_udp_port: 0        # [0, 65535]; UDP report port (0 = ephemeral)
+  request_interval_ms: 1000    # ms, [10, 10000]; call-back requests repeat this often until called back
+  reconnect_initial_ms: 100    # ms, [1, 60000]; back-off after a lost link, doubling each time...
+  reconnect_max_ms: 2000       # ms, [reconnect_initial_ms, 60000]; ...up to this
+  handshake_timeout_ms: 2000   # ms, [10, 60000]; TCP connect and cookie exchange
+  link_timeout_ms: 3000        # ms, [0, 60000]; nothing received this long: reconnect (0 = never)
+  ping_interval_ms: 1000       # ms, [0, 60000]; liveness ping to the server (0 = none)
+  stale_ms: 100                # ms, [1, 10000]; a pose older than this is stale
 
 # --- sim: the simulator's network endpoints (quadtrack-sim serve) ----------
 sim:
@@ -129,4 +147,20 @@ sim:
     model_euler_angle_max: 0.2094  # rad, [0.01, 0.52]; limits plant.model was identified at:
     model_control_vz_max: 0.7      # m/s, [0.05, 2]; the plant's gains scale by
     model_control_yaw: 1.745       # rad/s, [0.1, 6.11]; (drone's CONFIG limit / this)
-  # (sim.vrpn section)
+  vrpn:                    # the VRPN server publishing the simulated pose (both modes on one port)
+    address: 127.0.0.1     # IPv4 to bind, TCP and UDP (0.0.0.0 = every interface)
+    port: 3883             # [0, 65535]; TCP listener and UDP request port (0 = ephemeral)
+    rate_hz: 100           # Hz, [1, 1000]; report rate
+    trackers:              # each a rigid body (the sender name) with sensors 0..sensors-1, [1, 64]
+      - {name: drone1, sensors: 1}
+    frame:                 # the mocap frame it publishes in; match mocap.frame to read back the world pose
+      up_axis: z           # z | y
+      rotation_rpy_deg: [0, 0, 0]  # deg, each [-360, 360]
+      offset_m: [0, 0, 0]  # m, each [-1000, 1000]
+    position_noise_m: 0.0  # m, [0, 1]; std. dev. per axis added to each report
+    yaw_noise_rad: 0.0     # rad, [0, 1]; std. dev. of a rotation about z added to each report
+    dropout_probability: 0.0  # [0, 1]; per tracker and cycle: chance that a dropout starts
+    dropout_cycles: 1      # [1, 100000]; report cycles one dropout lasts
+    noise_seed: 1          # [0, 2^30]; seed of the noise and dropout generator
+    callback_same_source: true  # call back only the address a request came from
+    max_links: 256         # [1, 256]; as the reference library

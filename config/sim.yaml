@@ -15,3 +15,8 @@ drone:
 sim:
   drone:
     takeoff_s: 2.5
+
+# --- mocap: the simulator's VRPN server (sim.vrpn) on loopback ---------------
+mocap:
+  tracker: drone1@127.0.0.1:3883  # quadtrack-sim serve publishes drone1 here
+  local_address: 127.0.0.1        # call-back listener and UDP on loopback only

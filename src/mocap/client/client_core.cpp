@@ -1,0 +1,566 @@
+#include "client_core.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <asio/write.hpp>
+#include <cmath>
+
+#include "quadtrack/mocap/client/wall_time.hpp"
+#include "quadtrack/mocap/vrpn_connection_request.hpp"
+#include "quadtrack/mocap/vrpn_cookie.hpp"
+
+namespace quadtrack::mocap::detail {
+
+using asio::ip::tcp;
+using asio::ip::udp;
+using std::chrono::milliseconds;
+
+namespace {
+
+constexpr std::size_t kWriteQueueBytes = 16384;  // cookie, descriptions, pings, pongs
+constexpr std::size_t kDatagramBytes = 65536;    // any UDP datagram
+constexpr std::int32_t kLocalNameCapacity = 64;  // our own senders and types
+constexpr milliseconds kTickPeriod{100};         // ping and silence checks
+constexpr double kRateSmoothing = 0.1;           // weight of a new interval in the rate
+
+}  // namespace
+
+ClientCore::ClientCore(asio::io_context& io, ClientSettings settings)
+    : io_(io),
+      settings_(std::move(settings)),
+      converter_(settings_.frame),
+      backoff_(milliseconds(settings_.reconnect_initial_ms),
+               milliseconds(settings_.reconnect_max_ms)),
+      acceptor_(io),
+      tcp_(io),
+      udp_(io),
+      request_socket_(io),
+      retry_timer_(io),
+      request_timer_(io),
+      handshake_timer_(io),
+      tick_timer_(io),
+      stream_(decoder_),
+      encoder_(kLocalNameCapacity),
+      out_(kWriteQueueBytes),
+      datagram_(kDatagramBytes) {
+  if (settings_.subscriptions.empty()) throw std::invalid_argument("mocap: no tracker to read");
+  if (settings_.server.host.empty() || settings_.server.port == 0) {
+    throw std::invalid_argument("mocap: no server address");
+  }
+  // Our own names, described to the server after the cookie: the trackers we
+  // ping (a ping must name a sender the server serves) and ping/pong.
+  for (const auto& subscription : settings_.subscriptions) {
+    if (!encoder_.add_sender(subscription.tracker)) {
+      throw std::invalid_argument("mocap: bad tracker name '" + subscription.tracker + "'");
+    }
+    auto state = std::make_unique<SubscriptionState>();
+    state->subscription = subscription;
+    subscriptions_.push_back(std::move(state));
+  }
+  ping_type_ = *encoder_.add_type(vrpn::kPingType);
+  pong_type_ = *encoder_.add_type(vrpn::kPongType);
+  publish_counters();
+}
+
+void ClientCore::start() {
+  if (running_) return;
+  running_ = true;
+  begin_attempt();
+}
+
+void ClientCore::stop() {
+  running_ = false;
+  ++generation_;
+  close_sockets();
+  retry_timer_.cancel();
+  set_state(LinkState::kStopped);
+}
+
+bool ClientCore::latest(std::size_t index, TrackedPose& out) const {
+  return index < subscriptions_.size() && subscriptions_[index]->slot.load(out);
+}
+
+ClientCounters ClientCore::counters() const {
+  ClientCounters snapshot;
+  counters_slot_.load(snapshot);
+  return snapshot;
+}
+
+// --- attempt lifecycle -------------------------------------------------------
+
+bool ClientCore::resolve_server() {
+  asio::error_code error;
+  server_address_ = asio::ip::make_address_v4(settings_.server.host, error);
+  if (!error) return true;
+  // A host name: resolve it (IPv4, as the reference does) on every attempt.
+  tcp::resolver resolver(io_);
+  const auto results = resolver.resolve(tcp::v4(), settings_.server.host, "", error);
+  if (error || results.empty()) {
+    spdlog::warn("mocap: cannot resolve '{}': {}", settings_.server.host, error.message());
+    return false;
+  }
+  server_address_ = results.begin()->endpoint().address().to_v4();
+  return true;
+}
+
+void ClientCore::begin_attempt() {
+  ++generation_;
+  close_sockets();
+  linked_ = false;
+  decoder_.reset();
+  stream_.reset();
+  encoder_.reset_sequence();
+  out_.reset();
+  if (!resolve_server()) {
+    drop(DropReason::kConnectFailed, "server address not resolved");
+    return;
+  }
+  if (settings_.server.mode == ConnectionMode::kTcpOnly) {
+    connect_tcp_only();
+  } else {
+    open_callback_sockets();
+  }
+  publish_counters();
+}
+
+void ClientCore::connect_tcp_only() {
+  set_state(LinkState::kConnecting);
+  const tcp::endpoint server(server_address_, settings_.server.port);
+  arm_handshake_timer();
+  tcp_.async_connect(server,
+                     [self = shared_from_this(), gen = generation_](asio::error_code error) {
+                       if (!self->current(gen)) return;
+                       if (error) {
+                         self->drop(DropReason::kConnectFailed, error.message());
+                         return;
+                       }
+                       self->established();
+                     });
+}
+
+void ClientCore::open_callback_sockets() {
+  set_state(LinkState::kRequesting);
+  asio::error_code error;
+  if (!settings_.local_address.empty()) {
+    local_address_ = asio::ip::make_address_v4(settings_.local_address, error);
+  } else {
+    // The local address that routes to the server: connecting a UDP socket
+    // sends nothing, it only picks the route.
+    udp::socket probe(io_);
+    probe.open(udp::v4(), error);
+    if (!error) probe.connect(udp::endpoint(server_address_, settings_.server.port), error);
+    if (!error) local_address_ = probe.local_endpoint(error).address().to_v4();
+  }
+  if (!error) {
+    acceptor_.open(tcp::v4(), error);
+    if (!error) acceptor_.set_option(tcp::acceptor::reuse_address(true), error);
+    if (!error) acceptor_.bind(tcp::endpoint(local_address_, settings_.local_tcp_port), error);
+    if (!error) acceptor_.listen(1, error);
+  }
+  if (!error) {
+    udp_.open(udp::v4(), error);
+    if (!error) udp_.bind(udp::endpoint(local_address_, settings_.local_udp_port), error);
+  }
+  if (!error) request_socket_.open(udp::v4(), error);
+  if (error) {
+    drop(DropReason::kConnectFailed, "cannot open call-back sockets: " + error.message());
+    return;
+  }
+  tcp_port_.store(acceptor_.local_endpoint(error).port(), std::memory_order_relaxed);
+  udp_port_.store(udp_.local_endpoint(error).port(), std::memory_order_relaxed);
+  accept_next();
+  receive_udp();
+  send_request();
+}
+
+void ClientCore::send_request() {
+  const std::size_t size =
+      vrpn::encode_connection_request(local_address_.to_string(), tcp_listen_port(), request_);
+  if (size == 0) {
+    drop(DropReason::kConnectFailed, "cannot encode the call-back request");
+    return;
+  }
+  asio::error_code error;
+  request_socket_.send_to(asio::buffer(request_.data(), size),
+                          udp::endpoint(server_address_, settings_.server.port), 0, error);
+  // A send error (no route, or a late ICMP) is retried with the next request.
+  if (!error) ++counters_.requests_sent;
+  publish_counters();
+  schedule_request();
+}
+
+void ClientCore::schedule_request() {
+  request_timer_.expires_after(milliseconds(settings_.request_interval_ms));
+  request_timer_.async_wait([self = shared_from_this(), gen = generation_](asio::error_code error) {
+    if (error || !self->current(gen) || self->state() != LinkState::kRequesting) return;
+    self->send_request();
+  });
+}
+
+void ClientCore::accept_next() {
+  acceptor_.async_accept(
+      [self = shared_from_this(), gen = generation_](asio::error_code error, tcp::socket socket) {
+        if (!self->current(gen)) return;
+        if (error) {
+          if (error == asio::error::operation_aborted) return;
+          self->accept_next();  // e.g. a connection reset before it was accepted
+          return;
+        }
+        self->on_accepted(std::move(socket));
+      });
+}
+
+void ClientCore::on_accepted(tcp::socket socket) {
+  asio::error_code error;
+  const auto peer = socket.remote_endpoint(error);
+  if (error || peer.address() != asio::ip::address(server_address_)) {
+    ++counters_.rejected_source;
+    spdlog::warn("mocap: refused a call-back connection from {}",
+                 error ? std::string("?") : peer.address().to_string());
+    socket.close(error);
+    publish_counters();
+    accept_next();
+    return;
+  }
+  tcp_ = std::move(socket);
+  acceptor_.close(error);
+  request_socket_.close(error);
+  request_timer_.cancel();
+  established();
+}
+
+void ClientCore::established() {
+  set_state(LinkState::kHandshake);
+  asio::error_code error;
+  tcp_.set_option(tcp::no_delay(true), error);
+  const vrpn::Cookie cookie = vrpn::make_cookie(vrpn::LogMode::kNone);
+  out_.append(cookie);  // both sides write the cookie without waiting
+  flush();
+  last_receive_ = Clock::now();
+  arm_handshake_timer();
+  read_tcp();
+}
+
+void ClientCore::arm_handshake_timer() {
+  handshake_timer_.expires_after(milliseconds(settings_.handshake_timeout_ms));
+  handshake_timer_.async_wait(
+      [self = shared_from_this(), gen = generation_](asio::error_code error) {
+        if (error || !self->current(gen) || self->linked_) return;
+        self->drop(DropReason::kTimeout, "no handshake");
+      });
+}
+
+void ClientCore::on_cookie() {
+  handshake_timer_.cancel();
+  const vrpn::CookieInfo& cookie = stream_.cookie();
+  if (cookie.minor_mismatch) {
+    ++counters_.minor_version_mismatch;
+    spdlog::warn("mocap: server runs VRPN 07.{:02d}, we speak 07.{:02d}", cookie.minor,
+                 vrpn::kMinorVersion);
+  }
+  linked_ = true;
+  link_start_ = Clock::now();
+  ++counters_.links;
+  if (counters_.links > 1) ++counters_.reconnects;
+  set_state(LinkState::kLinked);
+  const vrpn::TimeValue now = wall_time_now();
+  bool ok = true;
+  if (settings_.server.mode == ConnectionMode::kCallback) {
+    // Names the UDP port the server must send reports to (vrpn.md §10).
+    asio::error_code error;
+    const std::string host = tcp_.local_endpoint(error).address().to_string();
+    ok = queue([&](vrpn::MessageWriter& w) {
+      return encoder_.write_udp_description(w, now, udp_port(), host);
+    });
+  }
+  ok = ok && queue([&](vrpn::MessageWriter& w) { return encoder_.write_descriptions(w, now); });
+  if (!ok) return;
+  spdlog::info("mocap: linked to {} ({})", settings_.server.to_string(),
+               to_string(settings_.server.mode));
+  const std::uint64_t gen = generation_;
+  if (settings_.ping_interval_ms > 0) send_ping();
+  if (!current(gen)) return;
+  flush();
+  schedule_tick();
+}
+
+void ClientCore::schedule_tick() {
+  tick_timer_.expires_after(kTickPeriod);
+  tick_timer_.async_wait([self = shared_from_this(), gen = generation_](asio::error_code error) {
+    if (error || !self->current(gen)) return;
+    self->on_tick();
+  });
+}
+
+void ClientCore::on_tick() {
+  const auto now = Clock::now();
+  if (settings_.link_timeout_ms > 0 &&
+      now - last_receive_ > milliseconds(settings_.link_timeout_ms)) {
+    drop(DropReason::kTimeout, "nothing received");
+    return;
+  }
+  if (settings_.ping_interval_ms > 0 &&
+      now - last_ping_ >= milliseconds(settings_.ping_interval_ms)) {
+    const std::uint64_t gen = generation_;
+    send_ping();
+    if (!current(gen)) return;
+    flush();
+    publish_counters();
+  }
+  schedule_tick();
+}
+
+void ClientCore::drop(DropReason reason, const std::string& detail) {
+  const bool was_linked = linked_;
+  ++counters_.drops[static_cast<std::size_t>(reason)];
+  ++generation_;  // every handler of this attempt is now stale
+  close_sockets();
+  linked_ = false;
+  if (was_linked) {
+    spdlog::warn("mocap: link to {} lost ({}: {})", settings_.server.to_string(), to_string(reason),
+                 detail);
+    // A link that lived long enough was a success: start the back-off over.
+    if (Clock::now() - link_start_ >= milliseconds(settings_.reconnect_max_ms)) backoff_.reset();
+  } else {
+    spdlog::debug("mocap: attempt failed ({}: {})", to_string(reason), detail);
+  }
+  publish_counters();
+  schedule_retry();
+}
+
+void ClientCore::close_sockets() {
+  asio::error_code ignored;
+  acceptor_.close(ignored);
+  tcp_.shutdown(tcp::socket::shutdown_both, ignored);
+  tcp_.close(ignored);
+  udp_.close(ignored);
+  request_socket_.close(ignored);
+  request_timer_.cancel();
+  handshake_timer_.cancel();
+  tick_timer_.cancel();
+  tcp_port_.store(0, std::memory_order_relaxed);
+  udp_port_.store(0, std::memory_order_relaxed);
+}
+
+void ClientCore::schedule_retry() {
+  if (!running_) return;
+  set_state(LinkState::kBackoff);
+  retry_timer_.expires_after(backoff_.next());
+  retry_timer_.async_wait([self = shared_from_this(), gen = generation_](asio::error_code error) {
+    if (error || !self->current(gen)) return;
+    self->begin_attempt();
+  });
+}
+
+// --- input -------------------------------------------------------------------
+
+void ClientCore::read_tcp() {
+  const std::span<std::uint8_t> space = stream_.writable();
+  if (space.empty()) {
+    drop(DropReason::kProtocol, "stream buffer full");
+    return;
+  }
+  tcp_.async_read_some(
+      asio::buffer(space.data(), space.size()),
+      [self = shared_from_this(), gen = generation_](asio::error_code error, std::size_t size) {
+        if (!self->current(gen)) return;
+        if (error) {
+          self->drop(DropReason::kClosed, error.message());
+          return;
+        }
+        self->stream_.commit(size);
+        self->counters_.bytes_tcp += size;
+        self->last_receive_ = Clock::now();
+        const std::uint64_t before = self->generation_;
+        self->process_stream();
+        if (self->current(before)) {
+          self->publish_counters();
+          self->read_tcp();
+        }
+      });
+}
+
+void ClientCore::process_stream() {
+  const std::uint64_t gen = generation_;
+  const auto now = Clock::now();
+  for (vrpn::Decoded message;;) {
+    switch (stream_.next(message)) {
+      case vrpn::ReadStatus::kMessage:
+        handle(message, now);
+        break;
+      case vrpn::ReadStatus::kCookie:
+        on_cookie();
+        break;
+      case vrpn::ReadStatus::kRejected:
+        break;  // counted by the decoder
+      case vrpn::ReadStatus::kEnd:
+        return;
+      case vrpn::ReadStatus::kFatal:
+        drop(DropReason::kProtocol, std::string(vrpn::to_string(stream_.error())));
+        return;
+    }
+    if (!current(gen)) return;  // a handler dropped the link
+  }
+}
+
+void ClientCore::receive_udp() {
+  udp_.async_receive_from(
+      asio::buffer(datagram_), datagram_source_,
+      [self = shared_from_this(), gen = generation_](asio::error_code error, std::size_t size) {
+        if (!self->current(gen) || error == asio::error::operation_aborted) return;
+        // Other errors (a stray ICMP report) do not end the socket: keep reading.
+        if (!error) self->on_datagram(size);
+        if (self->current(gen)) self->receive_udp();
+      });
+}
+
+void ClientCore::on_datagram(std::size_t size) {
+  if (datagram_source_.address() != asio::ip::address(server_address_)) {
+    ++counters_.rejected_source;  // only the configured server may feed us poses
+    publish_counters();
+    return;
+  }
+  const std::uint64_t gen = generation_;
+  const auto now = Clock::now();
+  last_receive_ = now;
+  decoder_.count_datagram();
+  vrpn::DatagramReader reader(decoder_, std::span<const std::uint8_t>(datagram_.data(), size));
+  for (vrpn::Decoded message;;) {
+    const vrpn::ReadStatus status = reader.next(message);
+    if (status == vrpn::ReadStatus::kEnd || status == vrpn::ReadStatus::kFatal) break;
+    if (status == vrpn::ReadStatus::kMessage) handle(message, now);
+    if (!current(gen)) return;
+  }
+  publish_counters();
+}
+
+void ClientCore::handle(const vrpn::Decoded& message, SteadyTime now) {
+  switch (message.kind) {
+    case vrpn::MessageKind::kPosQuat:
+      on_pos_quat(message, now);
+      break;
+    case vrpn::MessageKind::kVelocity:
+      ++counters_.velocity_reports;
+      break;
+    case vrpn::MessageKind::kAcceleration:
+      ++counters_.acceleration_reports;
+      break;
+    case vrpn::MessageKind::kPing:
+      answer_ping(message.sender);
+      break;
+    case vrpn::MessageKind::kPong:
+      ++counters_.pongs_received;
+      break;
+    default:
+      break;  // descriptions already updated the decoder's tables
+  }
+}
+
+void ClientCore::on_pos_quat(const vrpn::Decoded& message, SteadyTime now) {
+  const auto& report = std::get<vrpn::PosQuat>(message.body);
+  bool matched = false;
+  for (std::size_t i = 0; i < subscriptions_.size(); ++i) {
+    SubscriptionState& sub = *subscriptions_[i];
+    if (sub.subscription.sensor != report.sensor || sub.subscription.tracker != message.sender) {
+      continue;
+    }
+    matched = true;
+    WorldPose world;
+    if (!converter_.to_world(report, world)) {
+      ++counters_.rejected_pose;
+      continue;
+    }
+    if (sub.sequence > 0) {
+      const double dt = std::chrono::duration<double>(now - sub.last_receive).count();
+      sub.interval_s =
+          sub.interval_s > 0 ? (1 - kRateSmoothing) * sub.interval_s + kRateSmoothing * dt : dt;
+    }
+    sub.last_receive = now;
+    TrackedPose pose;
+    pose.position = {world.position.x(), world.position.y(), world.position.z()};
+    pose.orientation = {world.orientation.x(), world.orientation.y(), world.orientation.z(),
+                        world.orientation.w()};
+    pose.yaw = world.yaw;
+    pose.sensor = report.sensor;
+    pose.channel = message.channel;
+    pose.server_time = message.header.time;
+    pose.receive_time = now;
+    pose.rate_hz = sub.interval_s > 0 ? 1.0 / sub.interval_s : 0.0;
+    pose.sequence = ++sub.sequence;
+    sub.slot.store(pose);
+    ++counters_.poses;
+    if (pose_callback) pose_callback(i, pose);
+  }
+  if (!matched) ++counters_.reports_ignored;
+}
+
+void ClientCore::answer_ping(std::string_view sender) {
+  // The pong names the same device in our numbering; a name we have not
+  // described yet is described first, as the reference does.
+  const bool known = encoder_.senders().find(sender).has_value();
+  const auto id = encoder_.add_sender(sender);
+  if (!id) return;  // our table is full: cannot name it
+  const vrpn::TimeValue now = wall_time_now();
+  if (!known && !queue([&](vrpn::MessageWriter& w) {
+        return encoder_.write_sender_description(w, now, *id);
+      })) {
+    return;
+  }
+  if (!queue([&](vrpn::MessageWriter& w) {
+        return encoder_.write_user(w, vrpn::Channel::kTcp, now, *id, pong_type_, {});
+      })) {
+    return;
+  }
+  ++counters_.pings_answered;
+  flush();
+}
+
+// --- output ------------------------------------------------------------------
+
+template <typename Write>
+bool ClientCore::queue(Write&& write) {
+  vrpn::MessageWriter writer = out_.writer();
+  const bool ok = write(writer);
+  out_.commit(writer);
+  if (!ok) drop(DropReason::kWriteOverflow, "output queue full");
+  return ok;
+}
+
+void ClientCore::flush() {
+  const std::span<const std::uint8_t> bytes = out_.begin_write();
+  if (bytes.empty()) return;
+  asio::async_write(
+      tcp_, asio::buffer(bytes.data(), bytes.size()),
+      [self = shared_from_this(), gen = generation_](asio::error_code error, std::size_t) {
+        if (!self->current(gen)) return;
+        self->out_.end_write();
+        if (error) {
+          self->drop(DropReason::kClosed, error.message());
+          return;
+        }
+        self->flush();
+      });
+}
+
+void ClientCore::send_ping() {
+  // Pings the primary tracker (our sender 0): the server answers with a pong.
+  last_ping_ = Clock::now();
+  if (queue([&](vrpn::MessageWriter& w) {
+        return encoder_.write_user(w, vrpn::Channel::kTcp, wall_time_now(), 0, ping_type_, {});
+      })) {
+    ++counters_.pings_sent;
+  }
+}
+
+void ClientCore::publish_counters() {
+  const vrpn::Counters& codec = decoder_.counters();
+  counters_.tcp_messages = codec.tcp_messages;
+  counters_.udp_messages = codec.udp_messages;
+  counters_.datagrams = codec.datagrams;
+  counters_.rejected = codec.rejected;
+  counters_.udp_lost = codec.udp_lost;
+  counters_.udp_out_of_order = codec.udp_out_of_order;
+  counters_slot_.store(counters_);
+}
+
+}  // namespace quadtrack::mocap::detail

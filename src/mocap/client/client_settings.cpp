@@ -1,0 +1,102 @@
+#include "quadtrack/mocap/client/client_settings.hpp"
+
+#include <asio/ip/address_v4.hpp>
+
+#include "quadtrack/config/config.hpp"
+
+namespace quadtrack::mocap {
+
+namespace {
+
+constexpr int kMaxSensor = 65535;
+
+std::int32_t parse_sensor(const YAML::Node& node, const std::string& key) {
+  if (!node.IsDefined() || node.IsNull()) return 0;
+  int value = -1;
+  try {
+    value = node.as<int>();
+  } catch (const YAML::Exception&) {
+    throw config::ConfigError(key, "expected an integer");
+  }
+  if (value < 0 || value > kMaxSensor) {
+    throw config::ConfigError(key, std::to_string(value) + " is out of range [0, 65535]");
+  }
+  return value;
+}
+
+// `extra_trackers: [{name: target, sensor: 0}, ...]` (a plain string means sensor 0).
+void read_extra_trackers(const config::Config& config, const std::string& key,
+                         std::vector<Subscription>& out) {
+  const YAML::Node list = config.node(key);
+  if (!list.IsDefined() || list.IsNull()) return;
+  if (!list.IsSequence()) throw config::ConfigError(key, "expected a list of {name, sensor}");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item_key = key + "[" + std::to_string(i) + "]";
+    const YAML::Node item = list[i];
+    Subscription subscription;
+    if (item.IsScalar()) {
+      subscription.tracker = item.Scalar();
+    } else if (item.IsMap()) {
+      for (const auto& entry : item) {
+        const auto field = entry.first.as<std::string>();
+        if (field != "name" && field != "sensor") {
+          throw config::ConfigError(item_key + "." + field, "unknown key (misspelt?)");
+        }
+      }
+      if (!item["name"].IsScalar()) throw config::ConfigError(item_key + ".name", "missing");
+      subscription.tracker = item["name"].Scalar();
+      subscription.sensor = parse_sensor(item["sensor"], item_key + ".sensor");
+    } else {
+      throw config::ConfigError(item_key, "expected {name, sensor}");
+    }
+    if (subscription.tracker.empty() || subscription.tracker.size() > kVrpnMaxNameLength) {
+      throw config::ConfigError(item_key + ".name", "must be 1..99 bytes");
+    }
+    out.push_back(subscription);
+  }
+}
+
+std::uint16_t get_port(const config::Config& config, const std::string& key) {
+  return static_cast<std::uint16_t>(config.get_int(key, 0, 0, 65535));
+}
+
+}  // namespace
+
+ClientSettings ClientSettings::from_config(const config::Config& config,
+                                           const std::string& prefix) {
+  ClientSettings s;
+  const std::string tracker_key = prefix + ".tracker";
+  const std::string text = config.get_string(tracker_key, s.server.to_string());
+  const TrackerAddressResult parsed = parse_tracker_address(text);
+  if (!parsed.ok()) throw config::ConfigError(tracker_key, parsed.error);
+  s.server = parsed.address;
+  s.subscriptions = {{s.server.name, config.get_int(prefix + ".sensor", 0, 0, kMaxSensor)}};
+  read_extra_trackers(config, prefix + ".extra_trackers", s.subscriptions);
+  s.frame = FrameSettings::from_config(config, prefix + ".frame");
+
+  const std::string local_key = prefix + ".local_address";
+  s.local_address = config.get_string(local_key, s.local_address);
+  if (!s.local_address.empty()) {
+    asio::error_code error;
+    (void)asio::ip::make_address_v4(s.local_address, error);
+    if (error) {
+      throw config::ConfigError(local_key, "'" + s.local_address + "' is not an IPv4 address");
+    }
+  }
+  s.local_tcp_port = get_port(config, prefix + ".local_tcp_port");
+  s.local_udp_port = get_port(config, prefix + ".local_udp_port");
+  s.request_interval_ms =
+      config.get_int(prefix + ".request_interval_ms", s.request_interval_ms, 10, 10000);
+  s.reconnect_initial_ms =
+      config.get_int(prefix + ".reconnect_initial_ms", s.reconnect_initial_ms, 1, 60000);
+  s.reconnect_max_ms = config.get_int(prefix + ".reconnect_max_ms", s.reconnect_max_ms,
+                                      s.reconnect_initial_ms, 60000);
+  s.handshake_timeout_ms =
+      config.get_int(prefix + ".handshake_timeout_ms", s.handshake_timeout_ms, 10, 60000);
+  s.link_timeout_ms = config.get_int(prefix + ".link_timeout_ms", s.link_timeout_ms, 0, 60000);
+  s.ping_interval_ms = config.get_int(prefix + ".ping_interval_ms", s.ping_interval_ms, 0, 60000);
+  s.stale_ms = config.get_int(prefix + ".stale_ms", s.stale_ms, 1, 10000);
+  return s;
+}
+
+}  // namespace quadtrack::mocap

@@ -1,0 +1,78 @@
+#include "quadtrack/mocap/client/vrpn_client.hpp"
+
+#include "client_core.hpp"
+
+namespace quadtrack::mocap {
+
+const char* to_string(LinkState state) {
+  switch (state) {
+    case LinkState::kStopped:
+      return "stopped";
+    case LinkState::kBackoff:
+      return "backoff";
+    case LinkState::kRequesting:
+      return "requesting";
+    case LinkState::kConnecting:
+      return "connecting";
+    case LinkState::kHandshake:
+      return "handshake";
+    case LinkState::kLinked:
+      return "linked";
+  }
+  return "unknown";
+}
+
+const char* to_string(DropReason reason) {
+  switch (reason) {
+    case DropReason::kClosed:
+      return "closed";
+    case DropReason::kConnectFailed:
+      return "connect_failed";
+    case DropReason::kTimeout:
+      return "timeout";
+    case DropReason::kProtocol:
+      return "protocol";
+    case DropReason::kWriteOverflow:
+      return "write_overflow";
+    case DropReason::kCount:
+      break;
+  }
+  return "unknown";
+}
+
+VrpnClient::VrpnClient(asio::io_context& io, ClientSettings settings)
+    : core_(std::make_shared<detail::ClientCore>(io, std::move(settings))) {}
+
+// Pending handlers keep the core alive until they complete as cancelled.
+VrpnClient::~VrpnClient() { core_->stop(); }
+
+void VrpnClient::start() { core_->start(); }
+void VrpnClient::stop() { core_->stop(); }
+const ClientSettings& VrpnClient::settings() const { return core_->settings(); }
+std::size_t VrpnClient::subscription_count() const { return core_->subscription_count(); }
+
+bool VrpnClient::latest(std::size_t index, TrackedPose& out) const {
+  return core_->latest(index, out);
+}
+
+PoseStatus VrpnClient::status(std::size_t index, SteadyTime now) const {
+  PoseStatus status;
+  TrackedPose pose;
+  if (!core_->latest(index, pose)) return status;
+  status.valid = true;
+  status.age_s = std::chrono::duration<double>(now - pose.receive_time).count();
+  status.rate_hz = pose.rate_hz;
+  status.stale = status.age_s * 1000.0 > core_->settings().stale_ms;
+  return status;
+}
+
+void VrpnClient::on_pose(std::function<void(std::size_t, const TrackedPose&)> callback) {
+  core_->pose_callback = std::move(callback);
+}
+
+ClientCounters VrpnClient::counters() const { return core_->counters(); }
+LinkState VrpnClient::state() const { return core_->state(); }
+std::uint16_t VrpnClient::tcp_listen_port() const { return core_->tcp_listen_port(); }
+std::uint16_t VrpnClient::udp_port() const { return core_->udp_port(); }
+
+}  // namespace quadtrack::mocap

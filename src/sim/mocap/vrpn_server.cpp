@@ -1,0 +1,25 @@
+#include "quadtrack/sim/vrpn_server.hpp"
+
+#include "server_core.hpp"
+
+namespace quadtrack::sim {
+
+VrpnServer::VrpnServer(asio::io_context& io, VrpnServerSettings settings)
+    : core_(std::make_shared<detail::ServerCore>(io, std::move(settings))) {}
+
+// Pending handlers keep the core alive until they complete as cancelled.
+VrpnServer::~VrpnServer() { core_->stop(); }
+
+void VrpnServer::set_pose_source(MocapPoseSource source) { core_->set_source(std::move(source)); }
+bool VrpnServer::set_pose_source(std::string_view tracker, MocapPoseSource source) {
+  return core_->set_source(tracker, std::move(source));
+}
+void VrpnServer::start() { core_->start(); }
+void VrpnServer::stop() { core_->stop(); }
+std::uint16_t VrpnServer::port() const { return core_->port(); }
+std::size_t VrpnServer::link_count() const { return core_->link_count(); }
+void VrpnServer::drop_links() { core_->drop_links(); }
+VrpnServerCounters VrpnServer::counters() const { return core_->counters(); }
+const VrpnServerSettings& VrpnServer::settings() const { return core_->settings(); }
+
+}  // namespace quadtrack::sim

@@ -1,0 +1,33 @@
+#include "quadtrack/sim/vrpn_server_frame.hpp"
+
+namespace quadtrack::sim {
+
+namespace {
+
+// q_up of the codec's converter: its whole rotation when there is no fixed one.
+Eigen::Quaterniond up_rotation(mocap::UpAxis axis) {
+  mocap::FrameSettings up_only;
+  up_only.up_axis = axis;
+  return mocap::FrameConverter(up_only).rotation();
+}
+
+}  // namespace
+
+WorldToMocap::WorldToMocap(const mocap::FrameSettings& settings)
+    : inverse_rotation_(mocap::FrameConverter(settings).rotation().conjugate()),
+      up_(up_rotation(settings.up_axis)),
+      offset_(settings.offset_m) {}
+
+mocap::vrpn::PosQuat WorldToMocap::convert(const mocap::WorldPose& pose,
+                                           std::int32_t sensor) const {
+  const Eigen::Vector3d p = inverse_rotation_ * (pose.position - offset_);
+  const Eigen::Quaterniond q =
+      (inverse_rotation_ * pose.orientation.normalized() * up_).normalized();
+  mocap::vrpn::PosQuat report;
+  report.sensor = sensor;
+  report.pos = {p.x(), p.y(), p.z()};
+  report.quat = {q.x(), q.y(), q.z(), q.w()};
+  return report;
+}
+
+}  // namespace quadtrack::sim

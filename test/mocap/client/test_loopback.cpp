@@ -1,0 +1,307 @@
+// The client against the project's own VRPN server over loopback, in both
+// connection modes: poses, channels, restart, sensors, several trackers,
+// frame conversion end to end, rates and staleness.
+#include <catch2/catch.hpp>
+#include <thread>
+
+#include "loopback.hpp"
+
+using namespace quadtrack;
+using loopback::run_until;
+
+namespace {
+
+bool has_pose(const mocap::VrpnClient& client, std::size_t index = 0) {
+  mocap::TrackedPose pose;
+  return client.latest(index, pose);
+}
+
+void check_pose(const mocap::TrackedPose& pose, double x, double y, double z, double yaw) {
+  CHECK(pose.position[0] == Approx(x).margin(1e-12));
+  CHECK(pose.position[1] == Approx(y).margin(1e-12));
+  CHECK(pose.position[2] == Approx(z).margin(1e-12));
+  CHECK(pose.yaw == Approx(yaw).margin(1e-12));
+  CHECK(pose.orientation[3] >= 0);
+}
+
+}  // namespace
+
+TEST_CASE("call-back mode: reports arrive over UDP") {
+  loopback::quiet_logs();
+  asio::io_context io;
+  sim::VrpnServer server(io, loopback::server_settings());
+  server.set_pose_source(loopback::fixed_source(loopback::world_pose(1.5, -2.25, 0.75, 0.6)));
+  server.start();
+  REQUIRE(server.port() != 0);
+  mocap::VrpnClient client(io, loopback::client_settings(server.port(), false));
+  client.start();
+
+  REQUIRE(run_until(io, [&] { return client.counters().udp_messages >= 20; }));
+  CHECK(client.state() == mocap::LinkState::kLinked);
+  mocap::TrackedPose pose;
+  REQUIRE(client.latest(0, pose));
+  check_pose(pose, 1.5, -2.25, 0.75, 0.6);
+  CHECK(pose.channel == mocap::vrpn::Channel::kUdp);
+  CHECK(pose.sensor == 0);
+  CHECK(pose.sequence >= 20);
+  CHECK(pose.server_time.sec > 1600000000u);  // the server's wall clock
+  CHECK(pose.receive_time <= std::chrono::steady_clock::now());
+
+  const auto c = client.counters();
+  CHECK(c.requests_sent >= 1);
+  CHECK(c.links == 1);
+  CHECK(c.reconnects == 0);
+  CHECK(c.rejected_total() == 0);
+  CHECK(c.udp_lost == 0);
+  CHECK(client.tcp_listen_port() != 0);
+  CHECK(client.udp_port() != 0);
+  const auto s = server.counters();
+  CHECK(s.links == 1);
+  CHECK(s.links_tcp_only == 0);
+  CHECK(s.reports_udp >= 20);
+  CHECK(s.rejected.total() == 0);
+  CHECK(server.link_count() == 1);
+}
+
+TEST_CASE("tcp-only mode: everything arrives over the one TCP stream") {
+  loopback::quiet_logs();
+  asio::io_context io;
+  sim::VrpnServer server(io, loopback::server_settings());
+  server.set_pose_source(loopback::fixed_source(loopback::world_pose(-3.0, 0.5, 1.25, -2.5)));
+  server.start();
+  mocap::VrpnClient client(io, loopback::client_settings(server.port(), true));
+  client.start();
+
+  REQUIRE(run_until(io, [&] { return client.counters().poses >= 20; }));
+  mocap::TrackedPose pose;
+  REQUIRE(client.latest(0, pose));
+  check_pose(pose, -3.0, 0.5, 1.25, -2.5);
+  CHECK(pose.channel == mocap::vrpn::Channel::kTcp);
+  const auto c = client.counters();
+  CHECK(c.udp_messages == 0);
+  CHECK(c.requests_sent == 0);
+  CHECK(c.links == 1);
+  CHECK(client.udp_port() == 0);
+  const auto s = server.counters();
+  CHECK(s.links_tcp_only == 1);
+  CHECK(s.reports_udp == 0);
+  CHECK(s.reports_tcp >= 20);
+}
+
+TEST_CASE("the client reconnects after a server restart and poses resume") {
+  loopback::quiet_logs();
+  const bool tcp_only = GENERATE(false, true);
+  INFO((tcp_only ? "tcp-only" : "call-back"));
+  asio::io_context io;
+  auto server = std::make_unique<sim::VrpnServer>(io, loopback::server_settings());
+  server->set_pose_source(loopback::fixed_source(loopback::world_pose(1, 1, 1, 0)));
+  server->start();
+  const std::uint16_t port = server->port();
+  mocap::VrpnClient client(io, loopback::client_settings(port, tcp_only));
+  client.start();
+  REQUIRE(run_until(io, [&] { return client.counters().poses >= 5; }));
+
+  server.reset();  // the server goes away: TCP closes
+  REQUIRE(run_until(io, [&] { return client.state() != mocap::LinkState::kLinked; }));
+  // Let the client fail at least once against the missing server.
+  loopback::run_for(io, std::chrono::milliseconds(150));
+  CHECK(client.state() != mocap::LinkState::kLinked);
+
+  server = std::make_unique<sim::VrpnServer>(io, loopback::server_settings(port));
+  server->set_pose_source(loopback::fixed_source(loopback::world_pose(5, 6, 7, 1)));
+  server->start();
+  mocap::TrackedPose pose;
+  REQUIRE(run_until(io, [&] { return client.latest(0, pose) && pose.position[0] == 5.0; }));
+  check_pose(pose, 5, 6, 7, 1);
+  const auto c = client.counters();
+  CHECK(c.links == 2);
+  CHECK(c.reconnects == 1);
+  CHECK(c.drop(mocap::DropReason::kClosed) >= 1);
+  if (tcp_only) {
+    CHECK(c.drop(mocap::DropReason::kConnectFailed) >= 1);  // refused while the server was down
+  } else {
+    CHECK(c.requests_sent >= 2);  // requests repeated until called back
+  }
+}
+
+TEST_CASE("the client reconnects when the server drops the link") {
+  loopback::quiet_logs();
+  const bool tcp_only = GENERATE(false, true);
+  asio::io_context io;
+  sim::VrpnServer server(io, loopback::server_settings());
+  server.start();
+  mocap::VrpnClient client(io, loopback::client_settings(server.port(), tcp_only));
+  client.start();
+  REQUIRE(run_until(io, [&] { return client.counters().poses >= 5; }));
+  const auto before = client.counters().poses;
+  server.drop_links();
+  CHECK(server.link_count() == 0);
+  REQUIRE(run_until(io, [&] {
+    return client.counters().reconnects == 1 && client.counters().poses >= before + 5;
+  }));
+  CHECK(server.counters().links == 2);
+}
+
+TEST_CASE("a 3-sensor tracker: each sensor is selected on its own") {
+  loopback::quiet_logs();
+  const bool tcp_only = GENERATE(false, true);
+  asio::io_context io;
+  auto settings = loopback::server_settings();
+  settings.trackers = {{"drone1", 3}};
+  sim::VrpnServer server(io, settings);
+  server.set_pose_source([](std::int32_t sensor) {
+    return std::optional(loopback::world_pose(sensor + 1.0, -sensor, 0.5 * sensor, 0.1 * sensor));
+  });
+  server.start();
+  auto client_settings = loopback::client_settings(server.port(), tcp_only);
+  client_settings.subscriptions = {{"drone1", 2}, {"drone1", 0}, {"drone1", 1}};
+  mocap::VrpnClient client(io, client_settings);
+  client.start();
+  REQUIRE(run_until(
+      io, [&] { return has_pose(client, 0) && has_pose(client, 1) && has_pose(client, 2); }));
+  const std::int32_t sensors[] = {2, 0, 1};
+  for (std::size_t i = 0; i < 3; ++i) {
+    mocap::TrackedPose pose;
+    REQUIRE(client.latest(i, pose));
+    const int s = sensors[i];
+    CHECK(pose.sensor == s);
+    check_pose(pose, s + 1.0, -s, 0.5 * s, 0.1 * s);
+  }
+  CHECK(client.counters().reports_ignored == 0);
+
+  // A client that reads sensor 1 only ignores the other two.
+  auto one = loopback::client_settings(server.port(), tcp_only, "drone1", 1);
+  mocap::VrpnClient single(io, one);
+  single.start();
+  REQUIRE(run_until(io, [&] { return single.counters().poses >= 10; }));
+  mocap::TrackedPose pose;
+  REQUIRE(single.latest(0, pose));
+  check_pose(pose, 2.0, -1.0, 0.5, 0.1);
+  CHECK(single.counters().reports_ignored >= 10);
+}
+
+TEST_CASE("two trackers on one server, read by one client") {
+  loopback::quiet_logs();
+  const bool tcp_only = GENERATE(false, true);
+  asio::io_context io;
+  auto settings = loopback::server_settings();
+  settings.trackers = {{"drone1", 1}, {"target", 1}};
+  sim::VrpnServer server(io, settings);
+  REQUIRE(server.set_pose_source("drone1",
+                                 loopback::fixed_source(loopback::world_pose(1, 2, 3, 0.25))));
+  REQUIRE(server.set_pose_source("target",
+                                 loopback::fixed_source(loopback::world_pose(-4, -5, 0, -1))));
+  CHECK_FALSE(
+      server.set_pose_source("nobody", loopback::fixed_source(loopback::world_pose(0, 0, 0, 0))));
+  server.start();
+  auto client_settings = loopback::client_settings(server.port(), tcp_only);
+  client_settings.subscriptions = {{"target", 0}, {"drone1", 0}};
+  mocap::VrpnClient client(io, client_settings);
+  client.start();
+  REQUIRE(run_until(io, [&] { return has_pose(client, 0) && has_pose(client, 1); }));
+  mocap::TrackedPose target, drone;
+  REQUIRE(client.latest(0, target));
+  REQUIRE(client.latest(1, drone));
+  check_pose(target, -4, -5, 0, -1);
+  check_pose(drone, 1, 2, 3, 0.25);
+}
+
+TEST_CASE("frame conversion end to end: a Y-up server, a world z-up pose") {
+  loopback::quiet_logs();
+  asio::io_context io;
+  mocap::FrameSettings frame;
+  frame.up_axis = mocap::UpAxis::kY;
+  frame.rotation_rpy_rad = {0, 0, 0.5};
+  frame.offset_m = {1.0, -2.0, 0.0};
+  auto settings = loopback::server_settings();
+  settings.frame = frame;
+  sim::VrpnServer server(io, settings);
+  // Yaw 3.0 rad: past +-pi/2, where a sign slip in the quaternion would show.
+  server.set_pose_source(loopback::fixed_source(loopback::world_pose(0.5, 1.5, 2.0, 3.0)));
+  server.start();
+
+  auto converted_settings = loopback::client_settings(server.port(), false);
+  converted_settings.frame = frame;
+  mocap::VrpnClient converted(io, converted_settings);
+  // A client that takes the axes as they are sees the raw Y-up numbers.
+  mocap::VrpnClient raw(io, loopback::client_settings(server.port(), false));
+  converted.start();
+  raw.start();
+  REQUIRE(run_until(io, [&] { return has_pose(converted) && has_pose(raw); }));
+
+  mocap::TrackedPose world;
+  REQUIRE(converted.latest(0, world));
+  check_pose(world, 0.5, 1.5, 2.0, 3.0);
+
+  mocap::TrackedPose mocap_frame;
+  REQUIRE(raw.latest(0, mocap_frame));
+  // mocap = Rup^-1 * Rz(-0.5) * (world - offset): height 2.0 is on the mocap y axis.
+  const Eigen::Vector3d shifted = Eigen::AngleAxisd(-0.5, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::Vector3d(0.5 - 1.0, 1.5 + 2.0, 2.0);
+  CHECK(mocap_frame.position[0] == Approx(shifted.x()).margin(1e-12));
+  CHECK(mocap_frame.position[1] == Approx(2.0).margin(1e-12));
+  CHECK(mocap_frame.position[2] == Approx(-shifted.y()).margin(1e-12));
+}
+
+TEST_CASE("the rate and the staleness of poses are measured") {
+  loopback::quiet_logs();
+  asio::io_context io;
+  auto settings = loopback::server_settings();
+  settings.rate_hz = 100;
+  auto server = std::make_unique<sim::VrpnServer>(io, settings);
+  server->start();
+  auto client_settings = loopback::client_settings(server->port(), false);
+  client_settings.stale_ms = 50;
+  mocap::VrpnClient client(io, client_settings);
+  CHECK_FALSE(client.status(0).valid);
+  CHECK(client.status(0).stale);
+  client.start();
+  REQUIRE(run_until(io, [&] { return client.counters().poses >= 30; }));
+  mocap::TrackedPose pose;
+  REQUIRE(client.latest(0, pose));
+  // A loose band around 100 Hz: the rate is a measurement, not a speed test.
+  CHECK(pose.rate_hz > 10);
+  CHECK(pose.rate_hz < 10000);
+  // The io_context is not running here, so `pose` is the newest pose: its
+  // status at explicit times is exact.
+  const auto fresh = client.status(0, pose.receive_time + std::chrono::milliseconds(10));
+  CHECK(fresh.valid);
+  CHECK_FALSE(fresh.stale);
+  CHECK(fresh.age_s == Approx(0.010).margin(1e-9));
+  CHECK(fresh.rate_hz == pose.rate_hz);
+  const auto late = client.status(0, pose.receive_time + std::chrono::milliseconds(80));
+  CHECK(late.valid);
+  CHECK(late.stale);
+  // Without a server the pose goes stale on its own.
+  server.reset();
+  REQUIRE(run_until(io, [&] { return client.status(0).stale; }));
+  CHECK(client.status(0).valid);
+}
+
+TEST_CASE("latest() can be read from another thread while the io thread writes") {
+  loopback::quiet_logs();
+  asio::io_context io;
+  sim::VrpnServer server(io, loopback::server_settings());
+  server.set_pose_source(loopback::fixed_source(loopback::world_pose(0.25, 0.5, 0.75, 1.0)));
+  server.start();
+  mocap::VrpnClient client(io, loopback::client_settings(server.port(), false));
+  client.start();
+  auto guard = asio::make_work_guard(io);
+  std::thread network([&] { io.run_for(std::chrono::seconds(5)); });
+  std::uint64_t reads = 0, wrong = 0, last_sequence = 0, backwards = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(4);
+  while (last_sequence < 50 && std::chrono::steady_clock::now() < deadline) {
+    mocap::TrackedPose pose;
+    if (!client.latest(0, pose)) continue;
+    ++reads;
+    if (pose.position[0] != 0.25 || pose.position[2] != 0.75) ++wrong;
+    if (pose.sequence < last_sequence) ++backwards;
+    last_sequence = pose.sequence;
+  }
+  io.stop();
+  network.join();
+  CHECK(last_sequence >= 50);
+  CHECK(reads > 0);
+  CHECK(wrong == 0);
+  CHECK(backwards == 0);
+}
