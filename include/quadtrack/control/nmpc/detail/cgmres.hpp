@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -69,7 +70,6 @@ class Cgmres {
         udot_(dim_),
         f_(dim_),
         f1_(dim_),
-        b_(dim_),
         trial_(dim_),
         delta_(dim_),
         gmres_(dim_, std::max(settings.gmres_iterations, settings.init_gmres_iterations)) {
@@ -142,39 +142,18 @@ class Cgmres {
   }
 
   // out = F_U dsol + F_x dx0 + F_dtau ddtau at the linearisation made by the
-  // last residual() into the main stages (at sol_, dtau_). dsol may be null (0).
+  // last linearize() (at sol_, dtau_). dsol may be null (0).
   void tangent(const double* dsol, const X& dx0, double ddtau, double* out) {
-    const double dtau = dtau_;
-    X dx = dx0;
-    for (int i = 0; i < n_; ++i) {
-      const Stage& s = stages_[i];
-      dxs_[i] = dx;
-      const U du = dsol ? U(Eigen::Map<const U>(dsol + i * nw)) : U(U::Zero());
-      dx += dtau * ocp_.df(s, dx, du) + ddtau * s.f;
-    }
-    X dlmd = ocp_.dphix(dx);
-    for (int i = n_ - 1; i >= 0; --i) {
-      const Stage& s = stages_[i];
-      const double* w = sol_.data() + i * nw;
-      double* r = out + i * nw;
-      const U du = dsol ? U(Eigen::Map<const U>(dsol + i * nw)) : U(U::Zero());
-      Eigen::Map<U>{r} = ocp_.dhu(s, dxs_[i], du, dlmd);
-      for (int j = 0; j < nb; ++j) {
-        const int k = Ocp::bounded[j];
-        const double uj = w[k] - ubar_[j];
-        const double v = w[nu + j];
-        const double mu = w[nu + nb + j];
-        const double duj = du(k);
-        const double dv = dsol ? dsol[i * nw + nu + j] : 0.0;
-        const double dmu = dsol ? dsol[i * nw + nu + nb + j] : 0.0;
-        r[k] += 2 * (mu * duj + uj * dmu);
-        r[nu + j] = 2 * (mu * dv + v * dmu);
-        r[nu + nb + j] = 2 * (uj * duj + v * dv);
-      }
-      dlmd += dtau * ocp_.dhx(s, dxs_[i], du, dlmd) + ddtau * s.hx;
+    if (dsol == nullptr) {
+      sweep<false, true>(nullptr, dx0.data(), ddtau, out);
+    } else {
+      sweep<true, true>(dsol, dx0.data(), ddtau, out);
     }
   }
-
+  // out = F_U dsol: the GMRES operator.
+  void jacobian_product(const double* dsol, double* out) {
+    sweep<true, false>(dsol, nullptr, 0.0, out);
+  }
   // Linearises at (sol_, x0, T(t)) and writes F there into f_ (the main stages).
   double linearize(const X& x0, double t) {
     dtau_ = horizon(t) / n_;
@@ -191,20 +170,23 @@ class Cgmres {
   // horizon coupling: per bounded input the 3x3 saddle block of (u_k, v_j,
   // mu_j), [a 0 p; 0 m q; p q 0] with a = H_uu,kk + 2 mu, m = 2 mu,
   // p = 2 (u - ubar), q = 2 v, solved in closed form; 1/a for free inputs.
-  void precondition(const double* in, double* out) const {
+  void precondition(const double* __restrict in, double* __restrict out) const {
     for (int i = 0; i < n_; ++i) {
       const Block& blk = blocks_[i];
-      const double* r = in + i * nw;
-      double* x = out + i * nw;
+      const double* __restrict r = in + i * nw;
+      double* __restrict x = out + i * nw;
       for (int k = 0; k < nu; ++k) x[k] = r[k] * blk.a_inv[k];
+      double x1[nb], x2[nb], x3[nb];
       for (int j = 0; j < nb; ++j) {
-        const int k = Ocp::bounded[j];
-        const double r1 = r[k], r2 = r[nu + j], r3 = r[nu + nb + j];
-        const double x3 =
-            (blk.p[j] * r1 * blk.a_inv[k] + blk.q[j] * r2 * blk.m_inv[j] - r3) * blk.s_inv[j];
-        x[k] = (r1 - blk.p[j] * x3) * blk.a_inv[k];
-        x[nu + j] = (r2 - blk.q[j] * x3) * blk.m_inv[j];
-        x[nu + nb + j] = x3;
+        const double r1 = r[Ocp::bounded[j]], r2 = r[nu + j], r3 = r[nu + nb + j];
+        x3[j] = (blk.pa[j] * r1 + blk.qm[j] * r2 - r3) * blk.s_inv[j];
+        x1[j] = blk.a_inv[Ocp::bounded[j]] * r1 - blk.pa[j] * x3[j];
+        x2[j] = blk.m_inv[j] * r2 - blk.qm[j] * x3[j];
+      }
+      for (int j = 0; j < nb; ++j) {
+        x[Ocp::bounded[j]] = x1[j];
+        x[nu + j] = x2[j];
+        x[nu + nb + j] = x3[j];
       }
     }
   }
@@ -218,17 +200,17 @@ class Cgmres {
     double fnorm = linearize(x0, t);
     for (; result.iterations < s_.init_max_iterations; ++result.iterations) {
       if (!std::isfinite(fnorm) || fnorm <= s_.init_tolerance) break;
-      Vector(b_.data(), dim_) = -ConstVector(f_.data(), dim_);
+      // Newton step F_U delta = -F from delta = 0: r0 = -F.
+      Vector(gmres_.initial_residual(), dim_) = -ConstVector(f_.data(), dim_);
       std::fill(delta_.begin(), delta_.end(), 0.0);
       double gmres_residual = 0;
       if (s_.analytic) {
-        gmres_.solve([this](const double* in, double* out) { tangent(in, X::Zero(), 0.0, out); },
-                     preconditioner(), b_.data(), delta_.data(), s_.init_gmres_iterations,
-                     gmres_residual);
+        gmres_.solve([this](const double* in, double* out) { jacobian_product(in, out); },
+                     preconditioner(), delta_.data(), s_.init_gmres_iterations, gmres_residual);
       } else {
         gmres_.solve(
             [&](const double* in, double* out) { fd_product(in, x0, dtau, f_.data(), out); },
-            preconditioner(), b_.data(), delta_.data(), s_.init_gmres_iterations, gmres_residual);
+            preconditioner(), delta_.data(), s_.init_gmres_iterations, gmres_residual);
       }
       double step = 1.0;
       bool accepted = false;
@@ -259,29 +241,34 @@ class Cgmres {
     }
     const X xdot = stages_[0].f;  // f(x0, u_0): the state's rate the step anticipates
     const double dtau_rate = horizon_rate(t) / n_;
-    Vector b(b_.data(), dim_);
+    // GMRES on F_U Udot = -zeta F - F_x xdot - F_t from the last Udot; its
+    // initial residual in one product: r0 = -zeta F - (F_U Udot + F_x xdot + F_t).
+    Vector r0(gmres_.initial_residual(), dim_);
     const ConstVector f(f_.data(), dim_);
     double gmres_residual = 0;
     if (s_.analytic) {
-      tangent(nullptr, xdot, dtau_rate, b_.data());
-      b = -s_.zeta * f - b;
-      result.iterations = gmres_.solve(
-          [this](const double* in, double* out) { tangent(in, X::Zero(), 0.0, out); },
-          preconditioner(), b_.data(), udot_.data(), s_.gmres_iterations, gmres_residual);
+      sweep<true, true>(udot_.data(), xdot.data(), dtau_rate, r0.data());
+      r0 = -s_.zeta * f - r0;
+      result.iterations =
+          gmres_.solve([this](const double* in, double* out) { jacobian_product(in, out); },
+                       preconditioner(), udot_.data(), s_.gmres_iterations, gmres_residual);
     } else {
-      // Ohtsuka's forward differences: F_x xdot + F_t ~ (F(U, x + h xdot, t + h) - F) / h.
+      // Ohtsuka's forward differences: the products at (x + h xdot, t + h), and
+      // F_U Udot + F_x xdot + F_t ~ (F(U + h Udot, x + h xdot, t + h) - F) / h.
       const double h = s_.fd_step;
       const X x1 = x0 + h * xdot;
       const double dtau1 = horizon(t + h) / n_;
       residual(sol_.data(), x1, dtau1, f1_.data(), scratch_stages_.data());
-      b = -s_.zeta * f - (ConstVector(f1_.data(), dim_) - f) / h;
+      fd_product(udot_.data(), x1, dtau1, f_.data(), r0.data());
+      r0 = -s_.zeta * f - r0;
       result.iterations = gmres_.solve(
           [&](const double* in, double* out) { fd_product(in, x1, dtau1, f1_.data(), out); },
-          preconditioner(), b_.data(), udot_.data(), s_.gmres_iterations, gmres_residual);
+          preconditioner(), udot_.data(), s_.gmres_iterations, gmres_residual);
     }
     // A step longer than 1/zeta would overshoot the Newton step the zeta term asks for.
     const double step = std::clamp(dt, 0.0, std::min(s_.max_dt, 1.0 / s_.zeta));
     advance(sol_.data(), udot_.data(), step, sol_.data());
+    project_bounds(sol_.data());
     result.finite = all_finite(sol_);
     return result;
   }
@@ -295,9 +282,54 @@ class Cgmres {
   }
 
  private:
-  struct Block {
+  // The tangent sweep: forward over the states, backward over the costates,
+  // with the stages' linearisation; no trigonometry, small vectors in registers.
+  template <bool kDirection, bool kStateTime>
+  void sweep(const double* dsol, const double* dx0, double ddtau, double* out) {
+    const double dtau = dtau_;
+    const double zero_u[nu] = {};
+    double dx[nx];
+    for (int k = 0; k < nx; ++k) dx[k] = kStateTime ? dx0[k] : 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const Stage& s = stages_[i];
+      const double* du = kDirection ? dsol + i * nw : zero_u;
+      double step[nx];
+      ocp_.df(s, dx, du, step);
+      for (int k = 0; k < nx; ++k) {
+        dxs_[i][k] = dx[k];
+        dx[k] += dtau * step[k] + (kStateTime ? ddtau * s.f(k) : 0.0);
+      }
+    }
+    double dlmd[nx];
+    ocp_.dphix(dx, dlmd);
+    for (int i = n_ - 1; i >= 0; --i) {
+      const Stage& s = stages_[i];
+      const double* w = sol_.data() + i * nw;
+      const double* d = kDirection ? dsol + i * nw : nullptr;
+      const double* du = kDirection ? d : zero_u;
+      double* r = out + i * nw;
+      ocp_.dhu(s, dxs_[i].data(), du, dlmd, r);
+      for (int j = 0; j < nb; ++j) {
+        const int k = Ocp::bounded[j];
+        const double uj = w[k] - ubar_[j];
+        const double v = w[nu + j];
+        const double mu = w[nu + nb + j];
+        const double duj = du[k];
+        const double dv = kDirection ? d[nu + j] : 0.0;
+        const double dmu = kDirection ? d[nu + nb + j] : 0.0;
+        r[k] += 2 * (mu * duj + uj * dmu);
+        r[nu + j] = 2 * (mu * dv + v * dmu);
+        r[nu + nb + j] = 2 * (uj * duj + v * dv);
+      }
+      double step[nx];
+      ocp_.dhx(s, dxs_[i].data(), du, dlmd, step);
+      for (int k = 0; k < nx; ++k) dlmd[k] += dtau * step[k] + (kStateTime ? ddtau * s.hx(k) : 0.0);
+    }
+  }
+
+  struct Block {  // see precondition(); pa = p / a, qm = q / m
     double a_inv[nu];
-    double m_inv[nb], p[nb], q[nb], s_inv[nb];
+    double m_inv[nb], pa[nb], qm[nb], s_inv[nb];
   };
 
   void build_preconditioner() {
@@ -311,24 +343,24 @@ class Cgmres {
       for (int k = 0; k < nu; ++k) blk.a_inv[k] = invert(a[k]);
       for (int j = 0; j < nb; ++j) {
         const int k = Ocp::bounded[j];
-        blk.p[j] = 2 * (w[k] - ubar_[j]);
-        blk.q[j] = 2 * w[nu + j];
+        const double p = 2 * (w[k] - ubar_[j]);
+        const double q = 2 * w[nu + j];
         blk.m_inv[j] = invert(2 * w[nu + nb + j]);
-        const double schur =
-            blk.p[j] * blk.p[j] * blk.a_inv[k] + blk.q[j] * blk.q[j] * blk.m_inv[j];
-        blk.s_inv[j] = invert(schur);
+        blk.pa[j] = p * blk.a_inv[k];
+        blk.qm[j] = q * blk.m_inv[j];
+        blk.s_inv[j] = invert(p * blk.pa[j] + q * blk.qm[j]);
         if (blk.s_inv[j] == 0 || blk.m_inv[j] == 0) {  // degenerate block: leave it unscaled
-          blk.p[j] = blk.q[j] = 0;
+          blk.pa[j] = blk.qm[j] = 0;
           blk.m_inv[j] = 1;
           blk.s_inv[j] = -1;
         }
       }
     }
   }
-  // 1/a, or 0 where that is not a usable number.
+  // 1/a, or 0 where that is not a usable number (branch-free: vectorises).
   static double invert(double a) {
     const double inv = 1.0 / a;
-    return std::isfinite(inv) && std::abs(a) > 1e-300 ? inv : 0.0;
+    return std::abs(inv) < 1e300 ? inv : 0.0;  // false for inf and NaN
   }
 
   // out = sol + step * dir, except that no dummy input v_j or multiplier mu_j
@@ -348,10 +380,26 @@ class Cgmres {
   }
   static constexpr double kKeep = 0.1;
 
+  // Puts each (u_j - ubar_j, v_j) back on its circle of radius rho_j along its
+  // ray: the Euler step of the continuation leaves the circle by O(dt^2) where
+  // a bound becomes active, which would command slightly outside the bound.
+  void project_bounds(double* sol) const {
+    for (int i = 0; i < n_; ++i) {
+      double* w = sol + i * nw;
+      for (int j = 0; j < nb; ++j) {
+        const int k = Ocp::bounded[j];
+        const double du = w[k] - ubar_[j];
+        const double radius = std::sqrt(du * du + w[nu + j] * w[nu + j]);
+        // At the degenerate origin, or if not finite, leave it as it is.
+        const double scale = radius > 0 && radius < 1e300 ? rho_[j] / radius : 1.0;
+        w[k] = ubar_[j] + scale * du;
+        w[nu + j] *= scale;
+      }
+    }
+  }
+
   static bool all_finite(const std::vector<double>& v) {
-    double sum = 0;
-    for (const double e : v) sum += e * 0.0;  // NaN for any NaN or inf, else 0
-    return sum == 0.0;
+    return detail::all_finite(v.data(), static_cast<int>(v.size()));
   }
 
   Ocp ocp_;
@@ -361,11 +409,11 @@ class Cgmres {
   double dtau_ = 0;  // dtau of the linearisation in stages_
   double ubar_[nb];
   double rho_[nb];
-  std::vector<Stage> stages_;          // linearisation point of the update
-  std::vector<Stage> scratch_stages_;  // trial points (line search, finite differences)
-  std::vector<X> dxs_;                 // state tangents of one sweep
-  std::vector<Block> blocks_;          // preconditioner at the linearisation
-  std::vector<double> sol_, udot_, f_, f1_, b_, trial_, delta_;
+  std::vector<Stage> stages_;                // linearisation point of the update
+  std::vector<Stage> scratch_stages_;        // trial points (line search, finite differences)
+  std::vector<std::array<double, nx>> dxs_;  // state tangents of one sweep
+  std::vector<Block> blocks_;                // preconditioner at the linearisation
+  std::vector<double> sol_, udot_, f_, f1_, trial_, delta_;
   Gmres gmres_;
 };
 

@@ -9,21 +9,41 @@
 
 namespace quadtrack::control::detail {
 
-// Dot product with eight independent sums (vectorises; Eigen's dynamic-size
-// reductions trip a g++ 12 false -Wmaybe-uninitialized with AVX-512).
+// Dot product with 32 independent sums (vectorises and hides the FMA
+// latency; Eigen's dynamic-size reductions also trip a g++ 12 false
+// -Wmaybe-uninitialized with AVX-512).
 inline double dot(const double* a, const double* b, int n) {
-  double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  constexpr int kLanes = 32;
+  double acc[kLanes] = {};
   int i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    for (int k = 0; k < kLanes; ++k) acc[k] += a[i + k] * b[i + k];
+  }
   for (; i + 8 <= n; i += 8) {
     for (int k = 0; k < 8; ++k) acc[k] += a[i + k] * b[i + k];
   }
-  double sum = 0;
-  for (; i < n; ++i) sum += a[i] * b[i];
-  for (int k = 0; k < 8; ++k) sum += acc[k];
+  for (; i < n; ++i) acc[0] += a[i] * b[i];
+  for (int width = kLanes / 2; width > 0; width /= 2) {  // a tree, not a serial chain
+    for (int k = 0; k < width; ++k) acc[k] += acc[k + width];
+  }
+  const double sum = acc[0];
   return sum;
 }
 
 inline double norm(const double* a, int n) { return std::sqrt(dot(a, a, n)); }
+
+// True if no element is NaN or infinite (a * 0 is NaN exactly for those).
+inline bool all_finite(const double* a, int n) {
+  double acc[8] = {};
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (int k = 0; k < 8; ++k) acc[k] += a[i + k] * 0.0;
+  }
+  for (; i < n; ++i) acc[0] += a[i] * 0.0;
+  double sum = 0;
+  for (int k = 0; k < 8; ++k) sum += acc[k];
+  return sum == 0.0;
+}
 
 class Gmres {
  public:
@@ -47,17 +67,17 @@ class Gmres {
   // Improves x towards A x = b with at most `iterations` (<= max_iterations())
   // Arnoldi steps on A M (right preconditioning); matvec(in, out) writes A in
   // and precondition(in, out) writes M in to out (all dim() long, out != in).
-  // x is the initial guess on entry. Returns the steps done; `residual` is the
-  // estimate ||b - A x|| at the end.
+  // x is the initial guess on entry and r0 = b - A x must already be in
+  // initial_residual() (callers often get it cheaper than b and A x apart).
+  // Returns the steps done; `residual` is the estimate ||b - A x|| at the end.
+  double* initial_residual() { return basis_.data(); }
+
   template <typename MatVec, typename Preconditioner>
-  int solve(MatVec&& matvec, Preconditioner&& precondition, const double* b, double* x,
-            int iterations, double& residual) {
+  int solve(MatVec&& matvec, Preconditioner&& precondition, double* x, int iterations,
+            double& residual) {
     iterations = std::min(iterations, kmax_);
-    ConstVector bv(b, dim_);
     Vector xv(x, dim_);
     Vector v0 = column(0);
-    matvec(x, v0.data());
-    v0 = bv - v0;
     const double beta = norm(v0.data(), dim_);
     residual = beta;
     if (!(beta > 0) || !std::isfinite(beta)) return 0;

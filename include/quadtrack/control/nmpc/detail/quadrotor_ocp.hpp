@@ -5,20 +5,40 @@
 //   eval_f(stage)                  stage.f = f(stage.x, stage.u)   (forward pass)
 //   linearize(stage)               stage.fx, stage.hx at .x, .u, .lmd (backward pass)
 //   hu(stage)                      dH/du without the bound terms
-//   df(stage, dx, du)              f_x dx + f_u du
-//   dhx(stage, dx, du, dlmd)       H_xx dx + H_xu du + f_x' dlmd
-//   dhu(stage, dx, du, dlmd)       H_ux dx + H_uu du + f_u' dlmd (without bound terms)
-//   phix(x), dphix(dx)             terminal cost gradient and its tangent
+//   df(stage, dx, du, out)         out = f_x dx + f_u du
+//   dhx(stage, dx, du, dlmd, out)  out = H_xx dx + H_xu du + f_x' dlmd
+//   dhu(stage, dx, du, dlmd, out)  out = H_ux dx + H_uu du + f_u' dlmd (without bound terms)
+//   phix(x), dphix(dx, out)        terminal cost gradient and its tangent
+// (the tangents on plain arrays)
 //   huu_diagonal(stage)            diag(H_uu) without bound terms (for the preconditioner)
 // with H = L + lmd' f, L = (x - x_des)' Q (x - x_des) + u' R u (no 1/2, as eq. 4).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
+#include <stdexcept>
 
+#include "quadtrack/control/nmpc/detail/sparse_matrix.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
 namespace quadtrack::control::detail {
+
+// Where the model's Jacobians can be non-zero (eq. 3): rows x and y depend on
+// psi and the velocities, the velocity rows on themselves (damping); each
+// input drives one state. The values always come from the model; a test
+// checks the model against these patterns.
+inline constexpr std::array<Entry, 8> kStateJacobianPattern{{{model::kX, model::kPsi},
+                                                             {model::kX, model::kVx},
+                                                             {model::kX, model::kVy},
+                                                             {model::kY, model::kPsi},
+                                                             {model::kY, model::kVx},
+                                                             {model::kY, model::kVy},
+                                                             {model::kVx, model::kVx},
+                                                             {model::kVy, model::kVy}}};
+inline constexpr std::array<Entry, 4> kControlJacobianPattern{{{model::kZ, model::kUz},
+                                                               {model::kPsi, model::kUpsi},
+                                                               {model::kVx, model::kUf},
+                                                               {model::kVy, model::kUs}}};
 
 class QuadrotorOcp {
  public:
@@ -31,77 +51,107 @@ class QuadrotorOcp {
 
   using X = Eigen::Matrix<double, nx, 1>;
   using U = Eigen::Matrix<double, nu, 1>;
+  using StateJacobian = SparseMatrix<nx, nx, kStateJacobianPattern>;
+  using ControlJacobian = SparseMatrix<nx, nu, kControlJacobianPattern>;
 
   struct Stage {
     X x;    // x_i
     U u;    // u_i
     X lmd;  // lambda_{i+1}
-    model::StateJacobian fx;
-    X f;   // f(x_i, u_i)
-    X hx;  // dH/dx(x_i, u_i, lambda_{i+1})
+    X f;    // f(x_i, u_i)
+    X hx;   // dH/dx(x_i, u_i, lambda_{i+1})
+    StateJacobian fx;
+    double g_pp, g_pvx, g_pvy;  // lmd' f_xx: see add_rotation_curvature
   };
 
   QuadrotorOcp(const model::ModelParameters& parameters, const X& q, const U& r, const X& qf)
-      : model_(parameters), fu_(model_.control_jacobian()), q2_(2 * q), r2_(2 * r), qf2_(2 * qf) {}
+      : model_(parameters) {
+    for (int k = 0; k < nx; ++k) {
+      q2_[k] = 2 * q(k);
+      qf2_[k] = 2 * qf(k);
+    }
+    for (int k = 0; k < nu; ++k) r2_[k] = 2 * r(k);
+    const model::ControlJacobian fu = model_.control_jacobian();
+    if (!ControlJacobian::covers(fu)) throw std::logic_error("f_u outside its sparsity pattern");
+    fu_.gather(fu);
+  }
 
   X x_des = X::Zero();  // the target, constant over the horizon
 
   void eval_f(Stage& s) const { s.f = model_.dynamics(s.x, s.u); }
 
   void linearize(Stage& s) const {
-    s.fx = model_.state_jacobian(s.x);
-    s.hx.noalias() = q2_.cwiseProduct(s.x - x_des) + s.fx.transpose() * s.lmd;
+    s.fx.gather(model_.state_jacobian(s.x));
+    for (int k = 0; k < nx; ++k) s.hx(k) = q2_[k] * (s.x(k) - x_des(k));
+    s.fx.add_transpose_product(s.lmd.data(), s.hx.data());
+    // Eq. (3) rotates the vehicle velocity into the world frame,
+    // [xdot; ydot] = R(psi) [vx; vy]; the model gives f and f_x but not the
+    // second derivative lmd' f_xx. With R(psi) read off the model's Jacobian
+    // (columns vx, vy of rows x, y) and dR/dpsi = R J, J = [0 -1; 1 0]:
+    //   g = lmd_xy' R v,  g_psipsi = -lmd_xy' R v,  g_psi,v = (R J)' lmd_xy.
+    using model::kVx;
+    using model::kX;
+    using model::kY;
+    const double c = s.fx.at<kX, kVx>();
+    const double sn = s.fx.at<kY, kVx>();
+    const double lx = s.lmd(kX);
+    const double ly = s.lmd(kY);
+    s.g_pp = -(lx * s.f(kX) + ly * s.f(kY));
+    s.g_pvx = -lx * sn + ly * c;
+    s.g_pvy = -lx * c - ly * sn;
   }
 
-  U hu(const Stage& s) const { return r2_.cwiseProduct(s.u) + fu_.transpose() * s.lmd; }
-
-  X df(const Stage& s, const X& dx, const U& du) const { return s.fx * dx + fu_ * du; }
-
-  X dhx(const Stage& s, const X& dx, const U& /*du: f_u is constant, H_xu = 0*/,
-        const X& dlmd) const {
-    X out = q2_.cwiseProduct(dx) + s.fx.transpose() * dlmd;
-    add_rotation_curvature(s, dx, out);
+  U hu(const Stage& s) const {
+    U out;
+    for (int k = 0; k < nu; ++k) out(k) = r2_[k] * s.u(k);
+    fu_.add_transpose_product(s.lmd.data(), out.data());
     return out;
   }
 
-  U dhu(const Stage& /*s*/, const X& /*dx*/, const U& du, const X& dlmd) const {
-    return r2_.cwiseProduct(du) + fu_.transpose() * dlmd;
+  // The tangents work on plain arrays (nx, nu long) so that the sweeps stay in registers.
+  void df(const Stage& s, const double* dx, const double* du, double* out) const {
+    for (int k = 0; k < nx; ++k) out[k] = 0;
+    s.fx.add_product(dx, out);
+    fu_.add_product(du, out);
   }
 
-  U huu_diagonal(const Stage& /*s*/) const { return r2_; }
-
-  X phix(const X& x) const { return qf2_.cwiseProduct(x - x_des); }
-  X dphix(const X& dx) const { return qf2_.cwiseProduct(dx); }
-
- private:
-  // lmd' f_xx dx. Eq. (3) rotates the vehicle velocity into the world frame,
-  // [xdot; ydot] = R(psi) [vx; vy]; the model gives f and f_x but not this
-  // second derivative. With R(psi) read off the model's Jacobian
-  // (columns vx, vy of rows x, y), dR/dpsi = R J, J = [0 -1; 1 0]:
-  //   g = lmd_xy' R v,  g_psipsi = -lmd_xy' R v,  g_psi,v = (R J)' lmd_xy.
-  static void add_rotation_curvature(const Stage& s, const X& dx, X& out) {
+  void dhx(const Stage& s, const double* dx, const double* /*du: f_u is constant, H_xu = 0*/,
+           const double* dlmd, double* out) const {
     using model::kPsi;
     using model::kVx;
     using model::kVy;
-    using model::kX;
-    using model::kY;
-    const double c = s.fx(kX, kVx);
-    const double sn = s.fx(kY, kVx);
-    const double lx = s.lmd(kX);
-    const double ly = s.lmd(kY);
-    const double g_pp = -(lx * s.f(kX) + ly * s.f(kY));  // -lmd_xy' R v
-    const double g_pvx = -lx * sn + ly * c;
-    const double g_pvy = -lx * c - ly * sn;
-    out(kPsi) += g_pp * dx(kPsi) + g_pvx * dx(kVx) + g_pvy * dx(kVy);
-    out(kVx) += g_pvx * dx(kPsi);
-    out(kVy) += g_pvy * dx(kPsi);
+    for (int k = 0; k < nx; ++k) out[k] = q2_[k] * dx[k];
+    s.fx.add_transpose_product(dlmd, out);
+    out[kPsi] += s.g_pp * dx[kPsi] + s.g_pvx * dx[kVx] + s.g_pvy * dx[kVy];
+    out[kVx] += s.g_pvx * dx[kPsi];
+    out[kVy] += s.g_pvy * dx[kPsi];
   }
 
+  void dhu(const Stage& /*s*/, const double* /*dx*/, const double* du, const double* dlmd,
+           double* out) const {
+    for (int k = 0; k < nu; ++k) out[k] = r2_[k] * du[k];
+    fu_.add_transpose_product(dlmd, out);
+  }
+
+  U huu_diagonal(const Stage& /*s*/) const { return Eigen::Map<const U>(r2_.data()); }
+
+  X phix(const X& x) const {
+    X out;
+    for (int k = 0; k < nx; ++k) out(k) = qf2_[k] * (x(k) - x_des(k));
+    return out;
+  }
+  void dphix(const double* dx, double* out) const {
+    for (int k = 0; k < nx; ++k) out[k] = qf2_[k] * dx[k];
+  }
+
+  const model::QuadrotorModel& model() const { return model_; }
+
+ private:
   model::QuadrotorModel model_;
-  model::ControlJacobian fu_;
-  X q2_;
-  U r2_;
-  X qf2_;
+  ControlJacobian fu_;
+  std::array<double, nx> q2_;
+  std::array<double, nu> r2_;
+  std::array<double, nx> qf2_;
 };
 
 }  // namespace quadtrack::control::detail
