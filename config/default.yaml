@@ -12,7 +12,23 @@ model:
 
 # --- control: NMPC (control.nmpc), TPC (control.tpc), loop ------------------
 control:
-  # (control.nmpc section)
+  nmpc:                    # the CGMRES NMPC of OCP (4)-(8) (Ohtsuka's continuation/GMRES)
+    horizon_s: 1.0         # s, [0.01, 30]; T_f of the horizon T(t) = T_f (1 - exp(-alpha t)); default 1
+    horizon_alpha: 1.0     # 1/s, [0.01, 1000]; growth rate alpha of T(t) after initialisation; default 1
+    steps: 20              # [1, 500]; N forward-Euler steps over the horizon (fixed at start); default 20
+    gmres_iterations: 5    # [1, 100]; k_max GMRES iterations per update; default 5
+    zeta: 100.0            # 1/s, [0.01, 1e6]; continuation stabilisation gain (steps are clamped to 1/zeta); default 100
+    q: [1, 1, 8, 3, 1.5, 1.5]     # each [0, 1e6]; diag(Q) on [x, y, z, psi, vx_V, vy_V], eq. (8); default as shown
+    r: [1.5, 1.5, 3.0, 3.1]       # each [1e-6, 1e6]; diag(R) on [u_f, u_s, u_z, u_psi], eq. (8); default as shown
+    qf: [0, 0, 0, 0, 0, 0]        # each [0, 1e6]; diag of a terminal weight (the paper has none); default zeros
+    dummy_weight: 0.01     # [1e-6, 10]; r_d of the dummy-input penalty -r_d v_i of the bounds |u_i| <= 1; default 0.01
+    jacobian: analytic     # analytic (linearise once per update, linear sweeps) | finite_difference (Ohtsuka); default analytic
+    fd_step: 1.0e-8        # [1e-12, 1e-2]; h of the forward differences (finite_difference mode); default 1e-8
+    max_dt_s: 0.1          # s, [1e-4, 10]; longest continuation step (longer gaps are clamped); default 0.1
+    init_tolerance: 1.0e-8 # [1e-14, 1]; ||F|| at which the Newton-GMRES cold start stops; default 1e-8
+    init_max_iterations: 50     # [1, 1000]; Newton iterations of the cold start; default 50
+    init_gmres_iterations: 40   # [1, 1000]; GMRES iterations per Newton step of the cold start; default 40
+    divergence_threshold: 1000  # [1e-9, 1e12]; ||F|| above this is a fault: no command, caller hovers; default 1000
   rate_hz: 100             # Hz, [1, 1000]; control loop rate (one Controller::step per tick)
   estimator:               # the state [x, y, z, psi, vx_V, vy_V] from mocap poses and navdata
     velocity_source: auto  # mocap | navdata | auto (navdata while fresh, else mocap); default auto
