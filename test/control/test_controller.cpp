@@ -119,7 +119,7 @@ TEST_CASE("an absurd state is a solver fault, never a command") {
   CHECK(out.u(model::kUf) < 0);  // back toward the square's corner at x = 0
 }
 
-TEST_CASE("a stale or missing estimate hovers; not flying is idle") {
+TEST_CASE("a stale or missing estimate hovers, not flying is idle") {
   ControllerSettings settings;
   settings.estimator.pose_timeout_s = 0.1;
   Controller controller(settings, square());

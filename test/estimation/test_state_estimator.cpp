@@ -25,7 +25,7 @@ EstimatorSettings mocap_only() {
 }
 }  // namespace
 
-TEST_CASE("wrap_angle maps into (-pi, pi]") {
+TEST_CASE("wrap_angle maps angles into -pi exclusive to pi inclusive") {
   CHECK(wrap_angle(0.0) == 0.0);
   CHECK(wrap_angle(3 * std::numbers::pi) == Approx(std::numbers::pi));
   CHECK(wrap_angle(-std::numbers::pi) == Approx(std::numbers::pi));
