@@ -28,6 +28,7 @@ struct Message {
   std::string type;
   std::string name;  // descriptions: the name defined; UDP description: the host
   std::int32_t id = 0;
+  std::vector<std::uint8_t> payload;
 };
 
 // Decodes a whole recorded TCP stream (cookie first).
@@ -48,6 +49,7 @@ inline std::vector<Message> decode_stream(const std::vector<std::uint8_t>& bytes
       m.header = d.header;
       m.sender = std::string(d.sender);
       m.type = std::string(d.type);
+      m.payload.assign(d.payload.begin(), d.payload.end());
       if (const auto* n = std::get_if<vrpn::NameDescription>(&d.body)) {
         m.name = std::string(n->name);
         m.id = n->id;
