@@ -107,19 +107,54 @@ TEST_CASE("analytic Jacobian-vector products match forward differences of F") {
   }
 }
 
-TEST_CASE("the stage-block preconditioner inverts F_U where the horizon is zero") {
-  // At T = 0 the stages decouple, so F_U is exactly the stage-diagonal part M^-1.
+TEST_CASE("the condensed operator is the full Jacobian with the bound rows held") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> dist(-1.0, 1.0);
+  CgmresSettings settings;
+  settings.steps = 8;
+  Cgmres<QuadrotorOcp> c(make_ocp(X::Zero()), settings);
+  c.ocp().x_des << 0.5, 1, 1.5, -0.4, 0, 0;
+  const int n = c.dim();
+  const int m = c.reduced_dim();
+  REQUIRE(m * 3 == n);
+  for (int trial = 0; trial < 10; ++trial) {
+    for (int i = 0; i < n; ++i) c.solution()[i] = dist(rng);
+    for (int i = 0; i < settings.steps; ++i) {  // v, mu > 0, as the solver keeps them
+      for (int j = 4; j < 12; ++j) c.solution()[i * 12 + j] = 0.1 + std::abs(dist(rng));
+    }
+    X x0;
+    for (int i = 0; i < 6; ++i) x0(i) = dist(rng);
+    c.linearize(x0, 0.8);
+    std::vector<double> du(m), expanded(n), full(n), reduced(m), back(m);
+    for (auto& e : du) e = dist(rng);
+    c.expand(du.data(), expanded.data());
+    c.jacobian_product(expanded.data(), full.data());
+    c.reduced_product(du.data(), reduced.data());
+    for (int i = 0; i < settings.steps; ++i) {
+      for (int k = 0; k < 4; ++k) {
+        CHECK(full[i * 12 + k] == Approx(reduced[i * 4 + k]).margin(1e-10));  // u rows
+        CHECK(std::abs(full[i * 12 + 4 + k]) < 1e-12);                        // H_v rows held
+        CHECK(std::abs(full[i * 12 + 8 + k]) < 1e-12);                        // C rows held
+      }
+    }
+    c.reduce(full.data(), back.data());  // on such a vector, reducing only drops the zero rows
+    CHECK(max_abs_difference(back, reduced) < 1e-9 * (1 + max_abs(reduced)));
+  }
+}
+
+TEST_CASE("the diagonal preconditioner inverts the condensed operator where the horizon is zero") {
+  // At T = 0 the stages decouple and F_uu + D is diagonal.
   CgmresSettings settings;
   settings.steps = 5;
   Cgmres<QuadrotorOcp> c(make_ocp(X::Zero()), settings);
-  std::mt19937 rng(5);
+  std::mt19937 rng(9);
   std::uniform_real_distribution<double> dist(0.2, 0.9);
-  const int n = c.dim();
-  for (int i = 0; i < n; ++i) c.solution()[i] = dist(rng);  // v, mu > 0
+  for (int i = 0; i < c.dim(); ++i) c.solution()[i] = dist(rng);
   c.linearize(X::Zero(), 0.0);
-  std::vector<double> in(n), z(n), back(n);
+  const int m = c.reduced_dim();
+  std::vector<double> in(m), z(m), back(m);
   for (auto& e : in) e = dist(rng) - 0.5;
   c.precondition(in.data(), z.data());
-  c.jacobian_product(z.data(), back.data());
+  c.reduced_product(z.data(), back.data());
   CHECK(max_abs_difference(back, in) < 1e-12);
 }
