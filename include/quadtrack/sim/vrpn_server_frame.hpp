@@ -11,6 +11,10 @@
 
 namespace quadtrack::sim {
 
+// A level body (no roll, no pitch: the model of eq. (3)) at `position`,
+// heading `yaw`: the pose source of a simulated vehicle.
+mocap::WorldPose level_pose(const Eigen::Vector3d& position, double yaw);
+
 class WorldToMocap {
  public:
   explicit WorldToMocap(const mocap::FrameSettings& settings = {});

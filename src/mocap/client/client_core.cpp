@@ -260,6 +260,7 @@ void ClientCore::on_cookie() {
   }
   linked_ = true;
   link_start_ = Clock::now();
+  for (auto& sub : subscriptions_) sub->new_link = true;
   ++counters_.links;
   if (counters_.links > 1) ++counters_.reconnects;
   set_state(LinkState::kLinked);
@@ -470,12 +471,13 @@ void ClientCore::on_pos_quat(const vrpn::Decoded& message, SteadyTime now) {
       ++counters_.rejected_pose;
       continue;
     }
-    if (sub.sequence > 0) {
+    if (!sub.new_link) {
       const double dt = std::chrono::duration<double>(now - sub.last_receive).count();
       sub.interval_s =
           sub.interval_s > 0 ? (1 - kRateSmoothing) * sub.interval_s + kRateSmoothing * dt : dt;
     }
     sub.last_receive = now;
+    sub.new_link = false;
     TrackedPose pose;
     pose.position = {world.position.x(), world.position.y(), world.position.z()};
     pose.orientation = {world.orientation.x(), world.orientation.y(), world.orientation.z(),

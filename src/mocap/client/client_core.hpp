@@ -49,6 +49,7 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
     LatestValue<TrackedPose> slot;
     SteadyTime last_receive{};
     double interval_s = 0;  // smoothed time between reports
+    bool new_link = true;   // the next interval spans an outage: not a report interval
     std::uint64_t sequence = 0;
   };
 

@@ -13,6 +13,14 @@ Eigen::Quaterniond up_rotation(mocap::UpAxis axis) {
 
 }  // namespace
 
+mocap::WorldPose level_pose(const Eigen::Vector3d& position, double yaw) {
+  mocap::WorldPose pose;
+  pose.position = position;
+  pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  pose.yaw = mocap::yaw_from_quaternion(pose.orientation);
+  return pose;
+}
+
 WorldToMocap::WorldToMocap(const mocap::FrameSettings& settings)
     : inverse_rotation_(mocap::FrameConverter(settings).rotation().conjugate()),
       up_(up_rotation(settings.up_axis)),

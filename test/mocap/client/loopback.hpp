@@ -13,6 +13,7 @@
 
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 #include "quadtrack/sim/vrpn_server.hpp"
+#include "quadtrack/sim/vrpn_server_frame.hpp"
 
 namespace loopback {
 
@@ -67,11 +68,7 @@ inline quadtrack::mocap::ClientSettings client_settings(std::uint16_t port, bool
 }
 
 inline quadtrack::mocap::WorldPose world_pose(double x, double y, double z, double yaw) {
-  quadtrack::mocap::WorldPose pose;
-  pose.position = {x, y, z};
-  pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-  pose.yaw = yaw;
-  return pose;
+  return quadtrack::sim::level_pose({x, y, z}, yaw);
 }
 
 inline quadtrack::sim::MocapPoseSource fixed_source(const quadtrack::mocap::WorldPose& pose) {

@@ -305,3 +305,46 @@ TEST_CASE("latest() can be read from another thread while the io thread writes")
   CHECK(wrong == 0);
   CHECK(backwards == 0);
 }
+
+TEST_CASE("server noise, dropouts and untracked sensors") {
+  loopback::quiet_logs();
+  asio::io_context io;
+  auto settings = loopback::server_settings();
+  settings.trackers = {{"drone1", 2}};
+  settings.position_noise_m = 0.01;
+  settings.dropout_probability = 0.2;
+  settings.dropout_cycles = 3;
+  settings.noise_seed = 7;
+  sim::VrpnServer server(io, settings);
+  server.set_pose_source([](std::int32_t sensor) {
+    // Sensor 1 is never seen by the cameras.
+    return sensor == 1 ? std::nullopt : std::optional(loopback::world_pose(1.0, 2.0, 3.0, 0.0));
+  });
+  server.start();
+  auto client_settings = loopback::client_settings(server.port(), false);
+  client_settings.subscriptions = {{"drone1", 0}, {"drone1", 1}};
+  mocap::VrpnClient client(io, client_settings);
+  std::vector<double> xs;
+  client.on_pose([&](std::size_t index, const mocap::TrackedPose& pose) {
+    if (index == 0) xs.push_back(pose.position[0]);
+  });
+  client.start();
+  REQUIRE(run_until(io, [&] { return xs.size() >= 300; }));
+  CHECK_FALSE(has_pose(client, 1));
+
+  double mean = 0;
+  for (const double x : xs) mean += x;
+  mean /= static_cast<double>(xs.size());
+  double variance = 0;
+  for (const double x : xs) variance += (x - mean) * (x - mean);
+  const double sigma = std::sqrt(variance / static_cast<double>(xs.size() - 1));
+  // 300+ samples of N(1, 0.01): the mean within 5 sigma/sqrt(n), sigma within 30 %.
+  CHECK(mean == Approx(1.0).margin(5 * 0.01 / std::sqrt(300.0)));
+  CHECK(sigma == Approx(0.01).epsilon(0.3));
+
+  const auto s = server.counters();
+  CHECK(s.dropped_reports > 0);
+  // Dropouts are reports never sent (as a body out of view), not network loss.
+  CHECK(client.counters().udp_lost == 0);
+  CHECK(client.counters().reports_ignored == 0);
+}
