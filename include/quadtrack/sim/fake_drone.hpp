@@ -31,6 +31,7 @@ struct FakeDroneCounters {
   std::uint64_t configs_applied = 0;
   std::uint64_t configs_ignored = 0;    // multi-config session active, ids missing or wrong
   std::uint64_t config_bad_values = 0;  // acknowledged, but the value did not parse
+  std::uint64_t ftrims = 0;             // flat trims on the ground
   std::uint64_t ftrim_in_flight = 0;    // ignored, as the guide says it must never be sent
   std::uint64_t emergency_toggles = 0;
   std::uint64_t triggers = 0;

@@ -70,7 +70,7 @@ void Session::receive() {
           if (sender_ == navdata_endpoint_) {
             core_.on_navdata(std::span<const std::uint8_t>(receive_buffer_.data(), n),
                              SessionClock::now());
-            publish(status_.load().compute_time_s);
+            publish(last_compute_time_s_);
             log_changes();
           } else {
             // Not the drone: counted in the next tick's status (never decoded).
@@ -118,7 +118,8 @@ void Session::tick() {
   for (const AtBatch& datagram : output_.datagrams())
     send(datagram.bytes(), at_endpoint_, at_socket_);
 
-  publish(std::chrono::duration<double>(SessionClock::now() - start).count());
+  last_compute_time_s_ = std::chrono::duration<double>(SessionClock::now() - start).count();
+  publish(last_compute_time_s_);
   log_changes();
   schedule();
 }

@@ -237,7 +237,9 @@ void SessionCore::begin_request(SessionTime now) {
       }
       if (!landed_now())
         return finish_op(RequestState::kFailed, SessionError::kTakeoffRefused, now);
-      takeoff_ = true;
+      // Flat trim on the ground first (notes §3.4, §7 step 7); the take-off bit follows.
+      takeoff_ = false;
+      ftrim_ticks_left_ = kFtrimTicks;
       airborne_confirmed_ = false;
       takeoff_started_ = false;
       op_ = Op::kTakeoff;
@@ -254,6 +256,7 @@ void SessionCore::track_op(SessionTime now) {
     case Op::kNone:
       return;
     case Op::kTakeoff:
+      if (ftrim_ticks_left_ > 0) return;  // time-outs run from the take-off bit
       if (emergency) {
         takeoff_ = false;
         return finish_op(RequestState::kFailed, SessionError::kUnexpectedEmergency, now);
@@ -328,9 +331,16 @@ void SessionCore::build_stream(SessionTime now, const SessionCommand& command,
                     status_.link == LinkState::kReady && op_ == Op::kNone &&
                     (major == CtrlState::kHovering || major == CtrlState::kFlying);
   const Pcmd pcmd = move ? pcmd_from_control(command.u) : Pcmd::hover();
+  const bool trimming = op_ == Op::kTakeoff && ftrim_ticks_left_ > 0 && landed_now();
+  if (trimming) sequence_.append([&](std::uint32_t seq) { return stream.ftrim(seq); });
   const std::uint32_t ref = ref_bits::make(takeoff_, emergency_bit_);
   sequence_.append([&](std::uint32_t seq) { return stream.ref(seq, ref); });
   sequence_.append([&](std::uint32_t seq) { return stream.pcmd(seq, pcmd); });
+  if (op_ == Op::kTakeoff && ftrim_ticks_left_ > 0 && (!trimming || --ftrim_ticks_left_ == 0)) {
+    ftrim_ticks_left_ = 0;
+    takeoff_ = true;  // from the next tick on
+    op_start_ = now;
+  }
   if (has_bit(n, state_bits::kComWatchdog) && !n.bootstrap()) {
     if (sequence_.append([&](std::uint32_t seq) { return stream.comwdg(seq); }))
       ++status_.counters.comwdg_sent;

@@ -113,7 +113,7 @@ void FakeDrone::handle(const ardrone::AtCommand& command, FakeDroneTime now) {
       return;
     }
     case AtCommandType::kFtrim:
-      if (vehicle_.airborne()) ++counters_.ftrim_in_flight;
+      ++(vehicle_.airborne() ? counters_.ftrim_in_flight : counters_.ftrims);
       return;
     case AtCommandType::kConfigIds:
       pending_ids_ = {to_id(command.config_session()), to_id(command.config_profile()),

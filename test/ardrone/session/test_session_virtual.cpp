@@ -127,6 +127,15 @@ TEST_CASE("session takes off, hovers, moves on each axis the way u says, and lan
   take_off(link);
   CHECK(link.truth().state(model::kZ) == Approx(1.0));
   CHECK(link.status().ref_takeoff);
+  // Flat trim on the ground, before the first REF with the take-off bit.
+  std::size_t first_ftrim = link.sent.size();
+  std::size_t first_takeoff = link.sent.size();
+  for (std::size_t i = 0; i < link.sent.size(); ++i) {
+    if (contains(link.sent[i].text, "AT*FTRIM=")) first_ftrim = std::min(first_ftrim, i);
+    if (contains(link.sent[i].text, ",290718208\r")) first_takeoff = std::min(first_takeoff, i);
+  }
+  CHECK(first_ftrim < first_takeoff);
+  CHECK(link.drone->counters().ftrims == SessionCore::kFtrimTicks);
 
   // Hover: the drone holds position.
   const model::State hover = move(link, model::Control::Zero(), 0ms);
@@ -159,6 +168,7 @@ TEST_CASE("session takes off, hovers, moves on each axis the way u says, and lan
   CHECK(link.truth().state(model::kZ) == 0.0);
   CHECK_FALSE(link.status().ref_takeoff);
   CHECK(link.status().error == SessionError::kNone);
+  CHECK(link.drone->counters().ftrim_in_flight == 0);
 }
 
 TEST_CASE("session connecting to a drone that is flying keeps it flying") {
@@ -426,4 +436,20 @@ TEST_CASE("session reports no navdata after connect_timeout_ms and keeps trigger
   CHECK(core.status().error == SessionError::kNoNavdata);
   CHECK(core.status().link == LinkState::kConnecting);
   CHECK(triggers == Approx(15).margin(1));  // every 200 ms (210 on a 30 ms tick)
+}
+
+TEST_CASE("session asks for full navdata when navdata_demo is false") {
+  SessionSettings s = session_settings();
+  s.navdata_demo = false;
+  VirtualLink link(s, FakeDroneSettings{});
+  connect(link);
+  CHECK_FALSE(link.drone->demo_mode());
+  link.run_for(2000ms);
+  const SessionStatus& st = link.status();
+  CHECK_FALSE(state_bits::has(st.navdata.state, state_bits::kNavdataDemo));
+  CHECK(st.navdata.has_demo);
+  CHECK(st.navdata.has_time);
+  CHECK(st.navdata.option_count == 29);  // 28 data blocks and the checksum
+  CHECK(st.counters.navdata_rate_hz == Approx(200.0).margin(5.0));
+  CHECK(st.counters.navdata_stale == 0);
 }

@@ -26,6 +26,7 @@ namespace quadtrack::ardrone {
 class Session {
  public:
   Session(asio::io_context& io, const SessionSettings& settings);
+  // Destroy on the io thread or after io.run() returned (as stop()).
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -81,6 +82,7 @@ class Session {
   std::uint32_t request_counter_ = 0;           // writer side
   std::uint32_t request_seen_ = 0;              // io side
   std::uint64_t foreign_ = 0;                   // navdata-socket datagrams not from the drone
+  double last_compute_time_s_ = 0.0;
   detail::LatestValue<SessionStatus> status_;
 
   // For logging transitions (io thread only).

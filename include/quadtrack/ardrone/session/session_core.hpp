@@ -46,6 +46,9 @@ class SessionCore {
   // to have renumbered its navdata (rebooted or dropped us): node-ar-drone
   // drops such a stream for ever (notes §5.3); we re-establish the session.
   static constexpr int kRenumberedAfterStalePackets = 5;
+  // FTRIM is not acknowledged; clients repeat it (node-ar-drone 10 times). We
+  // send it on this many ticks before setting the take-off bit.
+  static constexpr int kFtrimTicks = 3;
 
   explicit SessionCore(const SessionSettings& settings);
 
@@ -112,6 +115,7 @@ class SessionCore {
   bool airborne_confirmed_ = false;  // we saw it hover/fly since the take-off bit was set
   Op op_ = Op::kNone;
   bool takeoff_started_ = false;
+  int ftrim_ticks_left_ = 0;
   SessionTime op_start_{};
   FlightRequest pending_ = FlightRequest::kNone;  // latched, not yet begun
   bool request_new_ = false;
