@@ -79,7 +79,7 @@ void split_with_overlap(std::vector<StoredPacket>& packets, std::size_t index, s
 
 }  // namespace
 
-TEST_CASE("retransmitted, overlapping and reordered segments decode as the clean stream") {
+TEST_CASE("retransmitted overlapping and reordered segments decode as the clean stream") {
   auto clean_packets = load("c_tcp_only_vel_acc.pcap");
   const Replay clean = replay(clean_packets);
   REQUIRE(clean.reports.size() == 400);
@@ -115,7 +115,7 @@ TEST_CASE("retransmitted, overlapping and reordered segments decode as the clean
   CHECK(same(messy.reports, clean.reports));
 }
 
-TEST_CASE("a segment that never arrives is a gap; the direction stops there") {
+TEST_CASE("a segment that never arrives is a gap and the direction stops there") {
   auto packets = load("c_tcp_only_vel_acc.pcap");
   std::size_t dropped = 0, seen = 0;
   for (std::size_t i = 0; i < packets.size(); ++i) {

@@ -280,7 +280,7 @@ TEST_CASE("padding bytes are skipped whatever they contain") {
   CHECK(reader.next(m) == ReadStatus::kEnd);
 }
 
-TEST_CASE("several messages in one datagram, the last one without its padding") {
+TEST_CASE("several messages in one datagram and the last one without its padding") {
   LinkDecoder decoder;
   describe_server(decoder);
   std::vector<std::uint8_t> buffer(kMaxDatagramSize);
@@ -309,7 +309,7 @@ TEST_CASE("several messages in one datagram, the last one without its padding") 
   CHECK(decoder.counters().udp_lost == 99 - 16);  // seqno 0..15, then 99
 }
 
-TEST_CASE("UDP sequence gaps are counted as loss, late datagrams as out of order") {
+TEST_CASE("UDP sequence gaps are counted as loss and late datagrams as out of order") {
   LinkDecoder decoder;
   describe_server(decoder);
   std::vector<std::uint8_t> buffer(128);
@@ -338,7 +338,8 @@ TEST_CASE("UDP sequence gaps are counted as loss, late datagrams as out of order
   CHECK(decoder.counters().udp_messages == 10);
 }
 
-TEST_CASE("descriptions can arrive at any time; messages before them are counted, not crashed on") {
+TEST_CASE(
+    "descriptions can arrive at any time and messages before them are counted not crashed on") {
   LinkDecoder decoder;
   Decoded m;
   {

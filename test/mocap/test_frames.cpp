@@ -19,7 +19,8 @@ vrpn::Quaternion about(double ax, double ay, double az, double angle) {
 vrpn::Quaternion negated(const vrpn::Quaternion& q) { return {-q[0], -q[1], -q[2], -q[3]}; }
 }  // namespace
 
-TEST_CASE("Z-up: positions pass through, yaw is the rotation about z for both quaternion signs") {
+TEST_CASE(
+    "Z-up: positions pass through and yaw is the rotation about z for both quaternion signs") {
   const FrameConverter converter;
   for (const double yaw : {0.0, 0.3, 1.5, 3.0, -2.0, -3.1}) {
     for (const bool flip : {false, true}) {
@@ -100,7 +101,7 @@ TEST_CASE("a fixed rotation and offset place the mocap frame in the world") {
   CHECK(pose.yaw == Approx(kPi / 2 + 0.25).margin(1e-12));
 }
 
-TEST_CASE("unusable quaternions are refused, unnormalised ones normalised") {
+TEST_CASE("unusable quaternions are refused and unnormalised ones normalised") {
   const FrameConverter converter;
   WorldPose pose;
   pose.yaw = 42;

@@ -113,7 +113,7 @@ TEST_CASE("inspect --json reads back bit for bit to the reference client's CSV")
   }
 }
 
-TEST_CASE("inspect plain mode prints one line per message, system messages too") {
+TEST_CASE("inspect plain mode prints one line per message including system messages") {
   std::string log;
   const std::string text = run_dissector("a_full_session_udp.pcap", false, &log);
   CHECK(text.find("connection request: call back '127.0.0.1' port 34921") != std::string::npos);

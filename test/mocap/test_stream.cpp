@@ -145,7 +145,7 @@ TEST_CASE("an absurd length is fatal for the stream and is never buffered") {
   CHECK(stream.error() == Error::kLengthTooLarge);
 }
 
-TEST_CASE("a bad cookie is fatal; a full buffer takes only what fits") {
+TEST_CASE("a bad cookie is fatal and a full buffer takes only what fits") {
   LinkDecoder decoder;
   StreamReader stream(decoder);
   auto cookie = make_cookie();
