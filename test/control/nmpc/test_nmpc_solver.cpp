@@ -129,6 +129,33 @@ TEST_CASE("Newton-GMRES converges a cold start at the full horizon") {
   CHECK(out.u.cwiseAbs().maxCoeff() <= 1.0);
 }
 
+TEST_CASE("Newton-GMRES cold starts far from the target stay within the bounds") {
+  for (const auto jacobian :
+       {control::NmpcJacobian::kAnalytic, control::NmpcJacobian::kFiniteDifference}) {
+    for (const double offset : {3.0, 10.0}) {
+      for (const double t : {0.5, 10.0}) {
+        NmpcSettings settings;
+        settings.jacobian = jacobian;
+        NmpcSolver solver(settings);
+        NmpcInput in;
+        NmpcOutput out;
+        in.x << 0, 0, 1.5, 0.5, 0.3, -0.2;
+        in.x_des = hover(offset, -offset, 1.5 + offset / 2);
+        in.t = t;
+        INFO("offset " << offset << " m, t = " << t << " s, finite differences: "
+                       << (jacobian == control::NmpcJacobian::kFiniteDifference));
+        REQUIRE(solver.initialize(in, out) == NmpcStatus::kOk);
+        for (int i = 0; i < settings.steps; ++i) {
+          CHECK(solver.input(i).cwiseAbs().maxCoeff() <= 1.0 + 1e-9);
+        }
+        CHECK(out.u(model::kUz) > 0.99);  // climbing 1.5 m or more: on the bound
+        // The exact products converge all of these; forward differences not always.
+        if (jacobian == control::NmpcJacobian::kAnalytic) CHECK(out.residual_norm < 1e-8);
+      }
+    }
+  }
+}
+
 TEST_CASE("update before initialize and after reset commands nothing") {
   NmpcSolver solver(NmpcSettings{});
   NmpcInput in;

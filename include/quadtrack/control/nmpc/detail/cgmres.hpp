@@ -256,6 +256,7 @@ class Cgmres {
       bool accepted = false;
       for (int halvings = 0; halvings < 30 && !accepted; ++halvings, step *= 0.5) {
         advance(sol_.data(), delta_.data(), step, trial_.data());
+        project_bounds(trial_.data());
         residual(trial_.data(), x0, dtau, f1_.data(), scratch_stages_.data());
         const double trial_norm = norm(f1_.data(), dim_);
         accepted = std::isfinite(trial_norm) && trial_norm <= (1.0 - 1e-4 * step) * fnorm;
@@ -296,13 +297,16 @@ class Cgmres {
                        preconditioner(), du_.data(), s_.gmres_iterations, gmres_residual);
     } else {
       // Ohtsuka's forward differences: the products at (x + h xdot, t + h), and
-      // F_U Udot + F_x xdot + F_t ~ (F(U + h Udot, x + h xdot, t + h) - F) / h.
+      // F_U Udot + F_x xdot + F_t ~ (F(U + h Udot, x + h xdot, t + h) - F) / h
+      // (with h shortened for a long Udot).
       const double h = s_.fd_step;
       const X x1 = x0 + h * xdot;
       const double dtau1 = horizon(t + h) / n_;
       residual(sol_.data(), x1, dtau1, f1_.data(), scratch_stages_.data());
       expand(du_.data(), expanded_.data());
-      fd_product(expanded_.data(), x1, dtau1, f_.data(), product_.data());
+      const double h0 = fd_step_for(expanded_.data());
+      fd_product(expanded_.data(), x0 + h0 * xdot, horizon(t + h0) / n_, f_.data(), product_.data(),
+                 h0);
       for (int i = 0; i < dim_; ++i) product_[i] = -s_.zeta * f_[i] - product_[i];
       reduce(product_.data(), r0);
       result.iterations =
@@ -320,12 +324,16 @@ class Cgmres {
   }
 
   // (F(sol + h in; x, dtau) - f_base) / h, for the finite-difference mode.
-  void fd_product(const double* in, const X& x, double dtau, const double* f_base, double* out) {
-    const double h = s_.fd_step;
+  void fd_product(const double* in, const X& x, double dtau, const double* f_base, double* out,
+                  double h) {
     for (int i = 0; i < dim_; ++i) trial_[i] = sol_[i] + h * in[i];
     residual(trial_.data(), x, dtau, out, scratch_stages_.data());
     for (int i = 0; i < dim_; ++i) out[i] = (out[i] - f_base[i]) / h;
   }
+  // The difference step for a direction: fd_step for |d| <= 1, shorter for
+  // longer ones (the eliminated dv, dmu grow like 1/v^2 near a bound), so the
+  // perturbation of U stays within fd_step.
+  double fd_step_for(const double* d) const { return s_.fd_step / std::max(1.0, norm(d, dim_)); }
 
  private:
   struct Elimination {  // per stage, at the linearisation; see the file comment
@@ -380,7 +388,7 @@ class Cgmres {
   void reduced_fd_product(const double* du, const X& x, double dtau, const double* f_base,
                           double* out) {
     expand(du, expanded_.data());
-    fd_product(expanded_.data(), x, dtau, f_base, product_.data());
+    fd_product(expanded_.data(), x, dtau, f_base, product_.data(), fd_step_for(expanded_.data()));
     reduce(product_.data(), out);
   }
 

@@ -9,25 +9,22 @@
 
 namespace quadtrack::control::detail {
 
-// Dot product with 32 independent sums (vectorises and hides the FMA
-// latency; Eigen's dynamic-size reductions also trip a g++ 12 false
-// -Wmaybe-uninitialized with AVX-512).
+// Dot product with 16 independent sums and a tree at the end (vectorises and
+// hides the FMA latency; Eigen's dynamic-size reductions also trip a g++ 12
+// false -Wmaybe-uninitialized with AVX-512).
 inline double dot(const double* a, const double* b, int n) {
-  constexpr int kLanes = 32;
-  double acc[kLanes] = {};
+  double acc[16] = {};
   int i = 0;
-  for (; i + kLanes <= n; i += kLanes) {
-    for (int k = 0; k < kLanes; ++k) acc[k] += a[i + k] * b[i + k];
+  for (; i + 16 <= n; i += 16) {
+    for (int k = 0; k < 16; ++k) acc[k] += a[i + k] * b[i + k];
   }
-  for (; i + 8 <= n; i += 8) {
-    for (int k = 0; k < 8; ++k) acc[k] += a[i + k] * b[i + k];
+  for (; i + 4 <= n; i += 4) {
+    for (int k = 0; k < 4; ++k) acc[k] += a[i + k] * b[i + k];
   }
   for (; i < n; ++i) acc[0] += a[i] * b[i];
-  for (int width = kLanes / 2; width > 0; width /= 2) {  // a tree, not a serial chain
-    for (int k = 0; k < width; ++k) acc[k] += acc[k + width];
-  }
-  const double sum = acc[0];
-  return sum;
+  for (int k = 0; k < 8; ++k) acc[k] += acc[k + 8];
+  for (int k = 0; k < 4; ++k) acc[k] += acc[k + 4];
+  return (acc[0] + acc[2]) + (acc[1] + acc[3]);
 }
 
 inline double norm(const double* a, int n) { return std::sqrt(dot(a, a, n)); }
