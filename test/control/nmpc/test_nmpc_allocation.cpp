@@ -41,7 +41,7 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 
 using namespace quadtrack;
 
-TEST_CASE("update() allocates nothing, in either Jacobian mode") {
+TEST_CASE("update() and initialize() allocate nothing, in either Jacobian mode") {
   for (const auto jacobian :
        {control::NmpcJacobian::kAnalytic, control::NmpcJacobian::kFiniteDifference}) {
     control::NmpcSettings settings;
@@ -73,6 +73,11 @@ TEST_CASE("update() allocates nothing, in either Jacobian mode") {
       plant.step(out.u, 0.01);
     }
     CHECK(in_update == 0);
+    // A re-initialisation (after a fault, say) reuses the same storage.
+    const long before = g_allocations.load();
+    in.t = 0;
+    REQUIRE(solver.initialize(in, out) == control::NmpcStatus::kOk);
+    CHECK(g_allocations.load() - before == 0);
     CHECK(ok == 2999);
     CHECK(faults == 1);
   }
