@@ -133,7 +133,8 @@ void SessionCore::on_navdata(std::span<const std::uint8_t> packet, SessionTime n
 void SessionCore::adopt(const Navdata& navdata, SessionTime /*now*/) {
   // Never impose a state on a drone we just (re)connected to (notes §7 step 3).
   const bool emergency = state_bits::has(navdata.state, state_bits::kEmergency);
-  takeoff_ = airborne_now() && !emergency;
+  // ... unless the caller asked it to land: a reconnect must not undo that.
+  takeoff_ = airborne_now() && !emergency && !want_landed_;
   airborne_confirmed_ = takeoff_;
   emergency_bit_ = false;
   seen_non_bootstrap_ = !navdata.bootstrap();
@@ -206,6 +207,7 @@ void SessionCore::begin_request(SessionTime now) {
     case FlightRequest::kNone:
       return;
     case FlightRequest::kLand:
+      want_landed_ = true;
       takeoff_ = false;
       airborne_confirmed_ = false;
       if (landed_now()) return finish_op(RequestState::kDone, SessionError::kNone, now);
@@ -231,6 +233,7 @@ void SessionCore::begin_request(SessionTime now) {
       if ((n.state & state_bits::kPreflightFaults) != 0)
         return finish_op(RequestState::kFailed, SessionError::kTakeoffRefused, now);
       if (airborne_now()) {
+        want_landed_ = false;
         takeoff_ = true;
         airborne_confirmed_ = true;
         return finish_op(RequestState::kDone, SessionError::kNone, now);
@@ -238,6 +241,7 @@ void SessionCore::begin_request(SessionTime now) {
       if (!landed_now())
         return finish_op(RequestState::kFailed, SessionError::kTakeoffRefused, now);
       // Flat trim on the ground first (notes §3.4, §7 step 7); the take-off bit follows.
+      want_landed_ = false;
       takeoff_ = false;
       ftrim_ticks_left_ = kFtrimTicks;
       airborne_confirmed_ = false;

@@ -453,3 +453,54 @@ TEST_CASE("session asks for full navdata when navdata_demo is false") {
   CHECK(st.counters.navdata_rate_hz == Approx(200.0).margin(5.0));
   CHECK(st.counters.navdata_stale == 0);
 }
+
+TEST_CASE("session times out a take-off the drone never starts, and clears the take-off bit") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  connect(link);
+  // The drone never hears a take-off (its REF datagrams are lost).
+  link.at_filter = [](std::string_view text) {
+    return text.find(",290718208\r") == std::string_view::npos;
+  };
+  link.request(FlightRequest::kTakeoff);
+  REQUIRE(
+      link.run_until([&] { return link.status().request_state == RequestState::kFailed; }, 5000ms));
+  CHECK(link.status().error == SessionError::kTakeoffTimeout);
+  CHECK(link.status().error_ctrl_major == static_cast<std::uint16_t>(CtrlState::kLanded));
+  CHECK_FALSE(link.status().ref_takeoff);
+  CHECK(contains(describe_error(link.status()), "takeoff_timeout (ctrl_state landed"));
+  CHECK(link.truth().mode == VehicleMode::kLanded);
+}
+
+TEST_CASE("session times out a landing the drone does not perform") {
+  SessionSettings s = session_settings();
+  s.land_timeout_ms = 1000;  // fails before the deaf drone drops the client (2 s)
+  VirtualLink link(s, FakeDroneSettings{});
+  take_off(link);
+  // The drone never hears the land (REF without bit 9 lost): it holds its last REF.
+  link.at_filter = [](std::string_view text) {
+    return text.find(",290717696\r") == std::string_view::npos;
+  };
+  link.request(FlightRequest::kLand);
+  REQUIRE(
+      link.run_until([&] { return link.status().request_state == RequestState::kFailed; }, 4000ms));
+  CHECK(link.status().error == SessionError::kLandTimeout);
+  CHECK(link.status().error_ctrl_major == static_cast<std::uint16_t>(CtrlState::kHovering));
+  CHECK_FALSE(link.status().ref_takeoff);  // still asking it to land
+  link.at_filter = nullptr;
+  REQUIRE(link.run_until([&] { return link.truth().mode == VehicleMode::kLanded; }, 5000ms));
+}
+
+TEST_CASE("session keeps a land request across a reconnect") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.link_up = false;  // the link goes before the land gets through
+  link.request(FlightRequest::kLand);
+  link.run_for(3000ms);
+  CHECK(link.status().link == LinkState::kConnecting);
+  CHECK(link.truth().mode == VehicleMode::kHovering);  // the drone's watchdog: it hovers
+  link.link_up = true;
+  REQUIRE(
+      link.run_until([&] { return link.status().request_state == RequestState::kDone; }, 8000ms));
+  CHECK(link.truth().mode == VehicleMode::kLanded);
+  CHECK_FALSE(link.status().ref_takeoff);
+}

@@ -113,6 +113,7 @@ class SessionCore {
   bool takeoff_ = false;
   bool emergency_bit_ = false;
   bool airborne_confirmed_ = false;  // we saw it hover/fly since the take-off bit was set
+  bool want_landed_ = false;         // a land request stands (until a take-off request)
   Op op_ = Op::kNone;
   bool takeoff_started_ = false;
   int ftrim_ticks_left_ = 0;
