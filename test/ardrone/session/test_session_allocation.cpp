@@ -1,0 +1,97 @@
+// SessionCore::on_navdata() and update() must not allocate: this executable's
+// global operator new counts every allocation, and the test sums the count
+// around the session's calls only (the fake drone and the test may allocate).
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "quadtrack/ardrone/session/session_core.hpp"
+#include "quadtrack/sim/fake_drone.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+
+void* counted(std::size_t size, std::size_t alignment) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (size == 0) size = 1;
+  void* p = alignment <= alignof(std::max_align_t)
+                ? std::malloc(size)
+                : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+}  // namespace
+
+void* operator new(std::size_t size) { return counted(size, 0); }
+void* operator new[](std::size_t size) { return counted(size, 0); }
+void* operator new(std::size_t size, std::align_val_t a) {
+  return counted(size, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t size, std::align_val_t a) {
+  return counted(size, static_cast<std::size_t>(a));
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+using namespace std::chrono_literals;
+using namespace quadtrack::ardrone;
+
+TEST_CASE("session core allocates nothing per packet or tick, through a whole flight") {
+  SessionSettings settings;
+  settings.host = "127.0.0.1";
+  SessionCore core(settings);
+  SessionTime now = SessionTime{} + 1000s;
+  quadtrack::sim::FakeDrone drone(quadtrack::sim::FakeDroneSettings{}, now);
+  SessionOutput out;
+  SessionCommand command;
+
+  // The counter works: a vector allocates.
+  const long probe = g_allocations.load();
+  { std::vector<double> v(3); }
+  REQUIRE(g_allocations.load() == probe + 1);
+
+  long in_session = 0;
+  const auto count = [&](auto&& call) {
+    const long before = g_allocations.load();
+    call();
+    in_session += g_allocations.load() - before;
+  };
+  count([&] { core.start(now); });
+  SessionTime next_tick = now;
+  bool navdata_up = true;
+  bool flew = false;
+  // Connect, take off, move, link loss and recovery, emergency, clear.
+  for (int ms = 0; ms < 30000; ++ms) {
+    now += 1ms;
+    if (ms % 5 == 0) {
+      const auto packet = drone.update(now);
+      if (!packet.empty() && navdata_up) count([&] { core.on_navdata(packet, now); });
+    }
+    if (ms == 3000) count([&] { core.request(FlightRequest::kTakeoff, now); });
+    if (ms == 8000) command = SessionCommand{quadtrack::model::Control(0.5, 0.2, 0.1, -0.3), false};
+    if (ms == 10000) navdata_up = false;
+    if (ms == 13000) navdata_up = true;
+    if (ms == 20000) count([&] { core.request(FlightRequest::kEmergency, now); });
+    if (ms == 23000) count([&] { core.request(FlightRequest::kClearEmergency, now); });
+    flew |= drone.vehicle().mode() == quadtrack::sim::VehicleMode::kFlying;
+    if (now >= next_tick) {
+      next_tick += settings.period();
+      count([&] { core.update(now, command, now, out); });
+      if (out.send_trigger) drone.on_navdata_trigger(now);
+      for (const AtBatch& datagram : out.datagrams()) drone.on_at_datagram(datagram.bytes(), now);
+    }
+  }
+  CHECK(flew);
+  CHECK(core.status().counters.reconnects >= 1);  // the loss really happened
+  CHECK(drone.counters().emergency_toggles == 2);
+  CHECK(core.status().counters.navdata.accepted > 300);
+  CHECK(in_session == 0);
+}
