@@ -3,8 +3,11 @@
 // previous solution; the first solution is converged by Newton-GMRES.
 //
 // Input bounds |u_i| <= 1 are equality constraints u_i^2 + v_i^2 - 1 = 0 with
-// dummy inputs v_i, multipliers mu_i and a small linear penalty -r_d v_i.
-// update() allocates nothing; its compute time is reported, never asserted.
+// dummy inputs v_i, multipliers mu_i and a small linear penalty -r_d v_i; after
+// each step every (u_i, v_i) is put back on its circle, so no command leaves
+// the bounds. initialize() and update() allocate nothing; their compute time is
+// reported, never asserted. Internals: detail/cgmres.hpp (the method, generic
+// over an OCP type) and detail/quadrotor_ocp.hpp (this OCP).
 #pragma once
 
 #include <array>
@@ -76,14 +79,15 @@ struct NmpcInput {
   model::State x = model::State::Zero();      // measured state
   model::State x_des = model::State::Zero();  // target over the whole horizon
   double t = 0;                               // s since initialize() (sets the horizon T(t))
-  double dt = 0.01;                           // s since the last update (clamped to [0, max_dt_s])
+  double dt = 0.01;  // s since the last update; the step is clamped to [0, min(max_dt_s, 1/zeta)]
 };
 
 struct NmpcOutput {
   model::Control u = model::Control::Zero();  // first input of the solution; zero unless kOk
-  double residual_norm =
-      0;               // ||F|| of the solution at this input's state and time, before the step
-  int iterations = 0;  // GMRES iterations (update) or Newton iterations (initialize)
+  // ||F|| of the solution at this input's state and time: before the step
+  // (update), after the Newton iterations (initialize).
+  double residual_norm = 0;
+  int iterations = 0;        // GMRES iterations (update) or Newton iterations (initialize)
   double solve_time_us = 0;  // compute time of this call (steady_clock), for reports only
   NmpcStatus status = NmpcStatus::kNotInitialized;
 };
