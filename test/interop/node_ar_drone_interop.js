@@ -44,7 +44,7 @@ function finish(code, message) {
     client._udpNavdatasStream.removeAllListeners();
   }
   if (sim) sim.kill('SIGTERM');
-  setTimeout(() => process.exit(code), 200);
+  setTimeout(() => process.exit(code), 500);
 }
 setTimeout(() => finish(1, 'deadline (45 s) passed'), 45000).unref();
 
@@ -72,6 +72,7 @@ async function main() {
       if (m) done({ host: m[1], at: Number(m[2]), navdata: Number(m[3]) });
     });
   });
+  sim.stdout.on('data', (chunk) => process.stdout.write(`sim: ${chunk}`));  // its counters at exit
   if (ports.host !== LOOPBACK) throw new Error(`fake drone is not on loopback: ${ports.host}`);
   console.log(`fake drone on ${ports.host} AT ${ports.at} navdata ${ports.navdata}`);
 
