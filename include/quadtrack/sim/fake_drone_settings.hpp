@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "quadtrack/plant/plant.hpp"
 
@@ -12,6 +13,11 @@ class Config;
 }
 
 namespace quadtrack::sim {
+
+namespace detail {
+// A multi-config id: exactly 8 hex digits (notes §3.7).
+bool is_config_id(std::string_view text);
+}  // namespace detail
 
 // The simulated airframe: flight-state timing, battery and how PCMD drives the plant.
 struct FakeVehicleSettings {

@@ -31,12 +31,6 @@ bool parse_bool(std::string_view text, bool& out) {
   return false;
 }
 
-bool is_hex_id(std::string_view text) {
-  return text.size() == 8 && std::all_of(text.begin(), text.end(), [](char c) {
-           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
-         });
-}
-
 std::array<char, 8> to_id(std::string_view text) {
   std::array<char, 8> id = kDefaultId;
   std::copy_n(text.begin(), std::min<std::size_t>(8, text.size()), id.begin());
@@ -50,11 +44,11 @@ bool apply_id(std::string_view value, std::array<char, 8>& id) {
     id = kDefaultId;
     return true;
   }
-  if (value.size() == 9 && value[0] == '-' && is_hex_id(value.substr(1))) {
+  if (value.size() == 9 && value[0] == '-' && detail::is_config_id(value.substr(1))) {
     if (to_id(value.substr(1)) == id) id = kDefaultId;
     return true;
   }
-  if (!is_hex_id(value)) return false;
+  if (!detail::is_config_id(value)) return false;
   id = to_id(value);
   return true;
 }

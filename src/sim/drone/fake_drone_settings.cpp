@@ -1,5 +1,6 @@
 #include "quadtrack/sim/fake_drone_settings.hpp"
 
+#include <algorithm>
 #include <asio/ip/address_v4.hpp>
 #include <cctype>
 #include <system_error>
@@ -7,6 +8,12 @@
 #include "quadtrack/config/config.hpp"
 
 namespace quadtrack::sim {
+
+bool detail::is_config_id(std::string_view text) {
+  return text.size() == 8 && std::all_of(text.begin(), text.end(), [](char c) {
+           return std::isxdigit(static_cast<unsigned char>(c)) != 0;
+         });
+}
 
 FakeVehicleSettings FakeVehicleSettings::from_config(const config::Config& config,
                                                      const std::string& prefix,
@@ -46,10 +53,7 @@ FakeDroneSettings FakeDroneSettings::from_config(const config::Config& config,
   s.full_rate_hz = config.get_double(key("full_rate_hz"), d.full_rate_hz, 1.0, 1000.0);
   s.bootstrap_after_drop = config.get_bool(key("bootstrap_after_drop"), d.bootstrap_after_drop);
   s.initial_session_id = config.get_string(key("initial_session_id"), d.initial_session_id);
-  bool hex = s.initial_session_id.size() == 8;
-  for (const char c : s.initial_session_id)
-    hex = hex && std::isxdigit(static_cast<unsigned char>(c)) != 0;
-  if (!hex)
+  if (!detail::is_config_id(s.initial_session_id))
     throw config::ConfigError(key("initial_session_id"),
                               "'" + s.initial_session_id + "' is not an id of 8 hex digits");
   s.vehicle = FakeVehicleSettings::from_config(config, prefix, plant_prefix);
