@@ -15,6 +15,9 @@ namespace vrpn = mocap::vrpn;
 constexpr std::string_view kCookiePrefix = "vrpn: ver. ";
 // Out-of-order bytes held per direction before a hole is declared permanent.
 constexpr std::size_t kMaxHeldBytes = 1 << 20;
+// Links kept (about 0.5 MB each): beyond this the oldest closed one is
+// forgotten, so that a long capture of reconnects stays bounded.
+constexpr std::size_t kMaxLinks = 64;
 
 bool starts_like_cookie(std::span<const std::uint8_t> payload) {
   const std::size_t n = std::min(payload.size(), kCookiePrefix.size());
@@ -63,7 +66,8 @@ void add(vrpn::Counters& sum, const vrpn::Counters& c) {
 struct VrpnCapture::Direction {
   vrpn::LinkDecoder decoder;
   std::optional<vrpn::StreamReader> stream;
-  bool started = false;  // the first sequence number is known
+  bool started = false;              // the first sequence number is known
+  std::optional<std::uint32_t> isn;  // from the SYN, if seen
   std::uint32_t next_seq = 0;
   std::map<std::uint32_t, std::vector<std::uint8_t>> held;  // by offset from next_seq at arrival
   std::size_t held_bytes = 0;
@@ -76,6 +80,8 @@ struct VrpnCapture::Link {
   int server_side = -1;  // 0 = a, 1 = b, -1 not known yet
   Direction side[2];     // side[0]: bytes sent by a
   std::optional<Endpoint> udp_receiver[2];  // where side i receives UDP (its UDP_DESCRIPTION)
+  bool fin[2] = {false, false};
+  bool closed = false;  // both FINs or a RST: a new SYN on these ports is a new link
   Endpoint endpoint(int i) const { return i == 0 ? a : b; }
 };
 
@@ -110,12 +116,19 @@ VrpnCapture::Link* VrpnCapture::classify(const CapturedPacket& packet, bool& for
   if (server < 0 && !starts_like_cookie(packet.payload)) return nullptr;
   if (server < 0 && !syn && packet.payload.empty()) return nullptr;
   auto link = std::make_unique<Link>();
-  link->index = links_.size();
+  link->index = counters_.links;
   // The opener is a: the SYN's source, the SYN-ACK's destination.
   forward = !(syn && ack);
   link->a = forward ? packet.source : packet.destination;
   link->b = forward ? packet.destination : packet.source;
   if (server >= 0) link->server_side = (server == 0) == forward ? 0 : 1;
+  if (links_.size() >= kMaxLinks) {
+    auto victim =
+        std::find_if(links_.begin(), links_.end(), [](const auto& l) { return l->closed; });
+    if (victim == links_.end()) victim = links_.begin();
+    links_.erase(victim);
+    ++counters_.links_forgotten;
+  }
   links_.push_back(std::move(link));
   ++counters_.links;
   return links_.back().get();
@@ -127,7 +140,12 @@ bool VrpnCapture::feed(const CapturedPacket& packet, const Handler& handler) {
     Link* link = find_link(packet, forward);
     const bool new_syn =
         (packet.tcp_flags & tcp_flags::kSyn) != 0 && (packet.tcp_flags & tcp_flags::kAck) == 0;
-    if (link != nullptr && new_syn && link->side[forward ? 0 : 1].started) link = nullptr;  // reuse
+    if (link != nullptr && new_syn) {
+      // A SYN with another initial sequence number reuses the ports: a new link.
+      // (The same one again is a retransmitted SYN.)
+      const auto& isn = link->side[forward ? 0 : 1].isn;
+      if (link->closed || (isn && *isn != packet.tcp_sequence)) link = nullptr;
+    }
     if (link == nullptr) link = classify(packet, forward);
     if (link == nullptr) return false;
     ++counters_.packets;
@@ -153,7 +171,7 @@ bool VrpnCapture::feed(const CapturedPacket& packet, const Handler& handler) {
           callback_listeners_.end())
         callback_listeners_.push_back(listener);
     }
-    event.link = links_.size();  // the link it asks for (if the server answers)
+    event.link = counters_.links;  // the link it asks for (if the server answers)
     handler(event);
     return true;
   }
@@ -175,9 +193,14 @@ void VrpnCapture::feed_tcp(Link& link, bool forward, const CapturedPacket& packe
                            const Handler& handler) {
   const int side = forward ? 0 : 1;
   Direction& dir = link.side[side];
+  if ((packet.tcp_flags & tcp_flags::kFin) != 0) link.fin[side] = true;
+  if ((packet.tcp_flags & tcp_flags::kRst) != 0 || (link.fin[0] && link.fin[1])) link.closed = true;
   if ((packet.tcp_flags & tcp_flags::kSyn) != 0) {
-    dir.started = true;
-    dir.next_seq = packet.tcp_sequence + 1;
+    if (!dir.isn) {
+      dir.isn = packet.tcp_sequence;
+      dir.started = true;
+      dir.next_seq = packet.tcp_sequence + 1;
+    }
     return;
   }
   if (packet.payload.empty() || dir.stopped) return;

@@ -89,10 +89,11 @@ class VrpnDissector final : public Dissector {
     capture_.finish([&](const VrpnEvent& event) { print(event, out); });
     const auto c = capture_.counters();
     const auto& d = c.decoder;
-    log << "vrpn: " << c.packets << " packets, " << c.links << " links, " << c.connection_requests
-        << " connection requests (" << c.bad_connection_requests << " bad), " << c.tcp_segments
-        << " tcp segments (" << c.tcp_duplicates << " duplicate, " << c.tcp_out_of_order
-        << " out of order, " << c.tcp_gaps << " gaps), " << c.udp_datagrams << " udp datagrams\n";
+    log << "vrpn: " << c.packets << " packets, " << c.links << " links (" << c.links_forgotten
+        << " forgotten), " << c.connection_requests << " connection requests ("
+        << c.bad_connection_requests << " bad), " << c.tcp_segments << " tcp segments ("
+        << c.tcp_duplicates << " duplicate, " << c.tcp_out_of_order << " out of order, "
+        << c.tcp_gaps << " gaps), " << c.udp_datagrams << " udp datagrams\n";
     log << "vrpn: " << d.messages << " messages (" << d.tcp_messages << " tcp, " << d.udp_messages
         << " udp):";
     for (std::size_t k = 0; k < vrpn::kMessageKindCount; ++k)

@@ -133,3 +133,71 @@ TEST_CASE("a segment that never arrives is a gap and the direction stops there")
   CHECK(result.reports.size() >= 95);
   CHECK(result.reports.size() < 100);
 }
+
+TEST_CASE("a capture of many reconnects keeps a bounded number of links and decodes them all") {
+  const auto session = load("f_raw_tcp.pcap");
+  std::vector<StoredPacket> packets;
+  constexpr int kSessions = 100;
+  for (int i = 0; i < kSessions; ++i) {
+    for (auto stored : session) {  // the client reconnects from the next port
+      if (stored.packet.source.port != 3883) stored.packet.source.port += i;
+      if (stored.packet.destination.port != 3883) stored.packet.destination.port += i;
+      packets.push_back(stored);
+      if ((stored.packet.tcp_flags & inspect::tcp_flags::kSyn) != 0 && i % 10 == 0)
+        packets.push_back(stored);  // a retransmitted SYN is not a new link
+    }
+  }
+  const Replay result = replay(packets);
+  CHECK(result.counters.links == kSessions);
+  CHECK(result.counters.links_forgotten == kSessions - 64);
+  CHECK(result.reports.size() == 202u * kSessions);
+  CHECK(result.counters.decoder.rejected.total() == 0);
+}
+
+TEST_CASE("random packets and mutated real packets never crash the capture follower") {
+  auto packets = load("a_full_session_udp.pcap");
+  auto more = load("c_tcp_only_vel_acc.pcap");
+  packets.insert(packets.end(), more.begin(), more.end());
+  std::mt19937 rng(99);
+  auto chaos = packets;
+  for (auto& stored : chaos) {
+    switch (rng() % 6) {
+      case 0:
+        stored.packet.tcp_sequence = static_cast<std::uint32_t>(rng());
+        break;
+      case 1:
+        stored.packet.tcp_flags = static_cast<std::uint8_t>(rng());
+        break;
+      case 2:
+        if (!stored.payload.empty()) stored.payload[rng() % stored.payload.size()] ^= 0xff;
+        break;
+      case 3:
+        stored.payload.resize(rng() % (stored.payload.size() + 1));
+        break;
+      default:
+        break;
+    }
+  }
+  const Replay broken = replay(chaos);
+  CHECK(broken.counters.packets > 0);
+  // Holes stop a TCP direction; the damage is counted, not crashed on.
+  CHECK(broken.counters.tcp_gaps + broken.counters.decoder.rejected.total() > 0);
+
+  // Damaged UDP datagrams cost only themselves.
+  auto flipped = load("a_full_session_udp.pcap");
+  int damaged = 0;
+  for (auto& stored : flipped) {
+    if (stored.packet.transport != inspect::Transport::kUdp || stored.payload.size() != 88)
+      continue;
+    if (rng() % 10 != 0) continue;
+    stored.payload[32 + rng() % 56] = 0xff;  // a double becomes NaN or some other number
+    stored.payload[80] = 0xff;               // quat w (bytes 80..87): 0xffff... is NaN
+    stored.payload[81] = 0xff;
+    ++damaged;
+  }
+  REQUIRE(damaged > 20);
+  const Replay result = replay(flipped);
+  CHECK(result.reports.size() == 498u - static_cast<unsigned>(damaged));
+  CHECK(result.counters.decoder.rejected[mocap::vrpn::Error::kNonFinite] ==
+        static_cast<std::uint64_t>(damaged));
+}

@@ -43,8 +43,9 @@ struct VrpnEvent {
 };
 
 struct VrpnCaptureCounters {
-  std::uint64_t packets = 0;  // packets claimed as VRPN
-  std::uint64_t links = 0;    // TCP links followed
+  std::uint64_t packets = 0;          // packets claimed as VRPN
+  std::uint64_t links = 0;            // TCP links followed
+  std::uint64_t links_forgotten = 0;  // oldest links dropped to bound memory (then unmatched)
   std::uint64_t connection_requests = 0;
   std::uint64_t bad_connection_requests = 0;
   std::uint64_t tcp_segments = 0;      // with payload
