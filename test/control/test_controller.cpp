@@ -1,6 +1,7 @@
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <new>
 #include <numbers>
@@ -14,25 +15,53 @@
 #include "quadtrack/control/path_reference.hpp"
 #include "quadtrack/plant/plant.hpp"
 
-// Counts every heap allocation in this test executable.
+// Counts every heap allocation in this test executable. Every form of new and
+// delete is replaced so that they all pair malloc with free (sanitizers check).
 namespace {
 std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t size) {
+void* counted_alloc(std::size_t size, std::size_t align) noexcept {
   ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  if (align <= alignof(std::max_align_t)) return std::malloc(size == 0 ? 1 : size);
+  return std::aligned_alloc(align, (size + align - 1) / align * align);
+}
+void* counted_alloc_or_throw(std::size_t size, std::size_t align) {
+  if (void* p = counted_alloc(size, align)) return p;
   throw std::bad_alloc();
 }
-void* operator new(std::size_t size, std::align_val_t align) {
-  ++g_allocations;
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
+constexpr std::size_t kDefaultAlign = alignof(std::max_align_t);
+}  // namespace
+void* operator new(std::size_t n) { return counted_alloc_or_throw(n, kDefaultAlign); }
+void* operator new[](std::size_t n) { return counted_alloc_or_throw(n, kDefaultAlign); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  return counted_alloc_or_throw(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return counted_alloc_or_throw(n, static_cast<std::size_t>(a));
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return counted_alloc(n, kDefaultAlign);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return counted_alloc(n, kDefaultAlign);
+}
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted_alloc(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted_alloc(n, static_cast<std::size_t>(a));
 }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace quadtrack;
 using namespace quadtrack::control;
@@ -74,6 +103,10 @@ TEST_CASE("Controller::step allocates nothing after construction") {
   }
   CHECK(g_allocations.load() - before == 0);
   CHECK(ok == 2990);
+  // The counter does see allocations (the check above can fail).
+  const long counted = g_allocations.load();
+  auto probe = std::make_unique<ControllerOutputs>();
+  CHECK(g_allocations.load() == counted + 1);
 }
 
 TEST_CASE("a solver fault gives a hover command and is reported") {
