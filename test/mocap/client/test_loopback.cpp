@@ -348,3 +348,22 @@ TEST_CASE("server noise, dropouts and untracked sensors") {
   CHECK(client.counters().udp_lost == 0);
   CHECK(client.counters().reports_ignored == 0);
 }
+
+TEST_CASE("a quaternion sent with w < 0 gives the same pose") {
+  loopback::quiet_logs();
+  asio::io_context io;
+  auto flipped = loopback::world_pose(0.1, 0.2, 0.3, 2.0);
+  flipped.orientation.coeffs() *= -1.0;  // the same rotation, as VRPN may send it
+  // What goes on the wire (the server's own conversion): w really is negative.
+  REQUIRE(sim::WorldToMocap().convert(flipped, 0).quat[3] < -0.5);
+  sim::VrpnServer server(io, loopback::server_settings());
+  server.set_pose_source(loopback::fixed_source(flipped));
+  server.start();
+  mocap::VrpnClient client(io, loopback::client_settings(server.port(), true));
+  client.start();
+  REQUIRE(run_until(io, [&] { return has_pose(client); }));
+  mocap::TrackedPose pose;
+  REQUIRE(client.latest(0, pose));
+  check_pose(pose, 0.1, 0.2, 0.3, 2.0);
+  CHECK(pose.orientation[2] == Approx(std::sin(1.0)).margin(1e-12));
+}
