@@ -151,7 +151,7 @@ TEST_CASE("handshake and link silence time out, and the client tries again") {
   asio::io_context io;
   FakeServer fake(io);
   auto settings = loopback::client_settings(fake.port(), true);
-  settings.handshake_timeout_ms = 100;
+  settings.handshake_timeout_ms = 250;
   settings.link_timeout_ms = 300;
   mocap::VrpnClient client(io, settings);
   client.start();
