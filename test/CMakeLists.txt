@@ -30,3 +30,9 @@ quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
 include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
+
+# The simulator as a user runs it (needs the quadtrack-sim program).
+quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
+if(TARGET quadtrack-test-sim)
+  add_dependencies(quadtrack-test-sim quadtrack-sim)
+endif()

@@ -1,3 +1,6 @@
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
 #include <iostream>
 #include <string>
 #include <vector>
@@ -6,7 +9,8 @@
 
 namespace {
 constexpr const char* kUsage =
-    "usage: quadtrack-sim run --config FILE [--set key=value ...] [--duration S] [--out flight.csv]\n"
+    "usage: quadtrack-sim run --config FILE [--set key=value ...] [--duration S] [--out "
+    "flight.csv]\n"
     "       quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n";
 }
 
@@ -15,6 +19,8 @@ int main(int argc, char** argv) {
     std::cerr << kUsage;
     return 64;
   }
+  // stdout carries what scripts parse (the JSON summary, the ports line): logs go to stderr.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("quadtrack-sim"));
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "run") return quadtrack::sim_tool::run_command(args);

@@ -17,6 +17,8 @@
 #include "commands.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/sim/fake_drone_endpoint.hpp"
+#include "quadtrack/sim/vrpn_server.hpp"
+#include "quadtrack/sim/vrpn_server_frame.hpp"
 
 namespace quadtrack::sim_tool {
 namespace {
@@ -69,10 +71,12 @@ int serve_command(const std::vector<std::string>& args) {
 
   std::optional<config::Config> config;
   sim::FakeDroneEndpointSettings drone_settings;
+  sim::VrpnServerSettings vrpn_settings;
   try {
     config = config::load_layered(options.config_path, options.assignments);
     drone_settings = sim::FakeDroneEndpointSettings::from_config(*config);
-    config->reject_unknown({"sim.drone"});
+    vrpn_settings = sim::VrpnServerSettings::from_config(*config, "sim.vrpn");
+    config->reject_unknown({"sim.drone", "sim.vrpn"});
   } catch (const config::ConfigError& error) {
     std::cerr << "quadtrack-sim serve: config error: " << error.what() << "\n";
     return config::kConfigExitCode;
@@ -88,15 +92,28 @@ int serve_command(const std::vector<std::string>& args) {
               << "): " << error.what() << "\n";
     return 69;  // EX_UNAVAILABLE
   }
-  // More endpoints join here on the same io_context; the mocap server, for
-  // one, publishes the vehicle's true pose:
-  //   drone->set_observer([&](const sim::VehicleTruth& truth) { vrpn.publish(truth); });
+  std::optional<sim::VrpnServer> vrpn;
+  try {
+    vrpn.emplace(io, vrpn_settings);
+  } catch (const std::system_error& error) {
+    std::cerr << "quadtrack-sim serve: cannot serve VRPN on " << vrpn_settings.address << ":"
+              << vrpn_settings.port << ": " << error.what() << "\n";
+    return 69;  // EX_UNAVAILABLE
+  }
+  // The mocap server publishes the vehicle's true pose; both endpoints run on
+  // this one io thread, so the newest truth needs no lock.
+  sim::VehicleTruth truth;
+  drone->set_observer([&truth](const sim::VehicleTruth& newest) { truth = newest; });
+  vrpn->set_pose_source([&truth](std::int32_t) {
+    return std::optional(sim::level_pose(truth.state.head<3>(), truth.state(model::kPsi)));
+  });
   drone->start();
+  vrpn->start();
 
   // One line that scripts and tests parse for the (possibly ephemeral) ports.
-  std::printf("quadtrack-sim serve: drone %s at_port=%u navdata_port=%u\n",
+  std::printf("quadtrack-sim serve: drone %s at_port=%u navdata_port=%u vrpn_port=%u\n",
               drone->address().c_str(), static_cast<unsigned>(drone->at_port()),
-              static_cast<unsigned>(drone->navdata_port()));
+              static_cast<unsigned>(drone->navdata_port()), static_cast<unsigned>(vrpn->port()));
   std::fflush(stdout);
 
   asio::signal_set signals(io, SIGINT, SIGTERM);
@@ -112,6 +129,7 @@ int serve_command(const std::vector<std::string>& args) {
     });
   }
   io.run();
+  vrpn->stop();
   drone->stop();
 
   const sim::FakeDroneSnapshot s = drone->snapshot();
@@ -121,6 +139,10 @@ int serve_command(const std::vector<std::string>& args) {
       s.counters.at.datagrams, s.counters.at.commands, s.counters.at.rejected_total(),
       s.counters.sequence_rejected, s.counters.navdata_sent, s.counters.clients_dropped,
       sim::to_string(s.truth.mode), s.truth.state(model::kZ));
+  const sim::VrpnServerCounters v = vrpn->counters();
+  spdlog::info(
+      "vrpn server: {} links ({} TCP-only), {} report cycles, {} reports over UDP, {} over TCP",
+      v.links, v.links_tcp_only, v.cycles, v.reports_udp, v.reports_tcp);
   return 0;
 }
 

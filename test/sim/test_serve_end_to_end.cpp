@@ -1,0 +1,148 @@
+// End to end, as a user runs it: the `quadtrack-sim serve` process (fake drone
+// + VRPN server, config/sim.yaml, ephemeral loopback ports) flown by the
+// AR.Drone session, with the pose read back by the VRPN client in both modes.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <asio/io_context.hpp>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/config/config.hpp"
+#include "quadtrack/mocap/client/vrpn_client.hpp"
+
+using namespace quadtrack;
+using namespace std::chrono_literals;
+
+namespace {
+
+// The serve process; killed (SIGTERM) and reaped on destruction.
+class ServeProcess {
+ public:
+  explicit ServeProcess(double duration_s) {
+    int fds[2];
+    REQUIRE(::pipe(fds) == 0);
+    const std::string duration = std::to_string(duration_s);
+    pid_ = ::fork();
+    REQUIRE(pid_ >= 0);
+    if (pid_ == 0) {
+      ::dup2(fds[1], STDOUT_FILENO);
+      ::close(fds[0]);
+      ::close(fds[1]);
+      ::execl(QUADTRACK_BINARY_DIR "/quadtrack-sim", "quadtrack-sim", "serve", "--config",
+              QUADTRACK_SOURCE_DIR "/config/sim.yaml", "--set", "drone.at_port=0", "--set",
+              "drone.navdata_port=0", "--set", "sim.vrpn.port=0", "--set",
+              "sim.drone.takeoff_s=1.0", "--duration", duration.c_str(),
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    out_ = ::fdopen(fds[0], "r");
+  }
+  ~ServeProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      int status = 0;
+      ::waitpid(pid_, &status, 0);
+    }
+    if (out_ != nullptr) std::fclose(out_);
+  }
+  // The first line names the bound ports.
+  bool read_ports(unsigned& at, unsigned& navdata, unsigned& vrpn) {
+    char line[512];
+    if (std::fgets(line, sizeof line, out_) == nullptr) return false;
+    return std::sscanf(line,
+                       "quadtrack-sim serve: drone %*s at_port=%u navdata_port=%u vrpn_port=%u",
+                       &at, &navdata, &vrpn) == 3;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* out_ = nullptr;
+};
+
+// Polls `done` every 20 ms for at most `limit`.
+bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (done()) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return done();
+}
+
+}  // namespace
+
+TEST_CASE("serve: the session flies the simulator and VRPN reports the motion") {
+  const bool tcp_only = GENERATE(false, true);
+  INFO("VRPN mode: " << (tcp_only ? "tcp://" : "call-back"));
+  ServeProcess serve(30.0);
+  unsigned at_port = 0, navdata_port = 0, vrpn_port = 0;
+  REQUIRE(serve.read_ports(at_port, navdata_port, vrpn_port));
+
+  const std::string tracker = std::string("drone1@") + (tcp_only ? "tcp://" : "") +
+                              "127.0.0.1:" + std::to_string(vrpn_port);
+  const auto cfg = config::load_layered(
+      QUADTRACK_SOURCE_DIR "/config/sim.yaml",
+      {"drone.at_port=" + std::to_string(at_port),
+       "drone.navdata_port=" + std::to_string(navdata_port), "mocap.tracker=" + tracker});
+
+  asio::io_context io;
+  ardrone::Session session(io, ardrone::SessionSettings::from_config(cfg));
+  mocap::VrpnClient client(io, mocap::ClientSettings::from_config(cfg, "mocap"));
+  session.start();
+  client.start();
+  std::thread io_thread([&io] { io.run(); });
+
+  const auto pose = [&client] {
+    mocap::TrackedPose p;
+    return client.latest(0, p) ? std::optional(p) : std::nullopt;
+  };
+  const auto airborne_state = [&session] {
+    const auto s = session.status();
+    return s.has_navdata && ardrone::is_airborne(s.navdata.demo.major());
+  };
+
+  CHECK(wait_for([&] { return session.status().link == ardrone::LinkState::kReady; }, 10s));
+  CHECK(session.status().configured);
+  REQUIRE(wait_for([&] { return pose().has_value(); }, 10s));
+  CHECK(pose()->position[2] == Approx(0.0).margin(0.01));  // on the ground
+
+  session.request(ardrone::FlightRequest::kTakeoff);
+  CHECK(wait_for([&] { return session.status().request_state == ardrone::RequestState::kDone; },
+                 10s));
+  CHECK(airborne_state());
+  CHECK(wait_for([&] { return pose()->position[2] > 0.5; }, 10s));
+
+  // Forward (u_f > 0) moves the vehicle along world +x (yaw 0), as VRPN sees it.
+  const double x0 = pose()->position[0];
+  ardrone::SessionCommand forward;
+  forward.hover = false;
+  forward.u(model::kUf) = 0.5;
+  const auto forward_until = std::chrono::steady_clock::now() + 1500ms;
+  while (std::chrono::steady_clock::now() < forward_until) {
+    session.set_command(forward);
+    std::this_thread::sleep_for(30ms);
+  }
+  session.set_command(ardrone::SessionCommand{});  // hover
+  CHECK(pose()->position[0] > x0 + 0.2);
+  CHECK(std::abs(pose()->position[1]) < 0.1);
+
+  session.request(ardrone::FlightRequest::kLand);
+  CHECK(wait_for([&] { return pose()->position[2] < 0.05; }, 15s));
+  CHECK(wait_for([&] { return !airborne_state(); }, 5s));
+
+  asio::post(io, [&] {
+    client.stop();
+    session.stop();
+  });
+  io_thread.join();
+  CHECK(client.counters().poses > 0);
+}
