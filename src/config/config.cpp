@@ -182,8 +182,8 @@ double Config::get_double(const std::string& key, double default_value, double m
   }
   if (!std::isfinite(value)) throw ConfigError(key, "must be finite, got " + format_number(value));
   if (value < min || value > max) {
-    throw ConfigError(key, format_number(value) + " is out of range [" + format_number(min) +
-                               ", " + format_number(max) + "]");
+    throw ConfigError(key, format_number(value) + " is out of range [" + format_number(min) + ", " +
+                               format_number(max) + "]");
   }
   return value;
 }

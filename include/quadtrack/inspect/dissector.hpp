@@ -28,8 +28,10 @@ class Dissector {
   virtual void finish(std::ostream& out, std::ostream& log) = 0;
 };
 
-std::unique_ptr<Dissector> make_ardrone_dissector(const Options& options);  // src/inspect/ardrone_dissector.cpp
-std::unique_ptr<Dissector> make_vrpn_dissector(const Options& options);     // src/inspect/vrpn_dissector.cpp
+std::unique_ptr<Dissector> make_ardrone_dissector(
+    const Options& options);  // src/inspect/ardrone_dissector.cpp
+std::unique_ptr<Dissector> make_vrpn_dissector(
+    const Options& options);  // src/inspect/vrpn_dissector.cpp
 
 // `--navdata FILE`: one raw navdata packet per file (src/inspect/ardrone_dissector.cpp).
 int inspect_navdata_file(const std::string& path, const Options& options, std::ostream& out);

@@ -34,7 +34,9 @@ struct CapturedPacket {
   std::uint32_t tcp_sequence = 0;
   std::uint8_t tcp_flags = 0;
   std::span<const std::uint8_t> payload;  // valid until the next call to next()
-  double time_s() const { return static_cast<double>(ts_sec) + 1e-6 * static_cast<double>(ts_usec); }
+  double time_s() const {
+    return static_cast<double>(ts_sec) + 1e-6 * static_cast<double>(ts_usec);
+  }
 };
 
 class PcapReader {

@@ -17,12 +17,12 @@ using model::Control;
 using model::State;
 
 struct PlantSettings {
-  double rate_hz = 500.0;            // RK4 integration rate
-  model::ModelParameters model;      // the plant's own coefficients (default: the paper's)
-  double input_lag_s = 0.0;          // first-order lag on the applied inputs (0 = none)
-  double actuation_delay_s = 0.0;    // pure delay between command and actuation
-  double position_noise_m = 0.0;     // std. dev. of mocap position noise
-  double yaw_noise_rad = 0.0;        // std. dev. of mocap yaw noise
+  double rate_hz = 500.0;          // RK4 integration rate
+  model::ModelParameters model;    // the plant's own coefficients (default: the paper's)
+  double input_lag_s = 0.0;        // first-order lag on the applied inputs (0 = none)
+  double actuation_delay_s = 0.0;  // pure delay between command and actuation
+  double position_noise_m = 0.0;   // std. dev. of mocap position noise
+  double yaw_noise_rad = 0.0;      // std. dev. of mocap yaw noise
   std::uint64_t noise_seed = 1;
 
   // Reads `<prefix>.rate_hz`, `<prefix>.model.*`, ... (prefix "plant").
