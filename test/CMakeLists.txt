@@ -1,6 +1,7 @@
 include(Catch)
-add_library(quadtrack_test_main STATIC test_main.cpp)
+add_library(quadtrack_test_main STATIC test_main.cpp support/allocation_counter.cpp)
 target_link_libraries(quadtrack_test_main PUBLIC Catch2::Catch2)
+target_include_directories(quadtrack_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(quadtrack_test_main PUBLIC
   QUADTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QUADTRACK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

@@ -14,54 +14,7 @@
 #include "quadtrack/control/flight_record.hpp"
 #include "quadtrack/control/path_reference.hpp"
 #include "quadtrack/plant/plant.hpp"
-
-// Counts every heap allocation in this test executable. Every form of new and
-// delete is replaced so that they all pair malloc with free (sanitizers check).
-namespace {
-std::atomic<long> g_allocations{0};
-void* counted_alloc(std::size_t size, std::size_t align) noexcept {
-  ++g_allocations;
-  if (align <= alignof(std::max_align_t)) return std::malloc(size == 0 ? 1 : size);
-  return std::aligned_alloc(align, (size + align - 1) / align * align);
-}
-void* counted_alloc_or_throw(std::size_t size, std::size_t align) {
-  if (void* p = counted_alloc(size, align)) return p;
-  throw std::bad_alloc();
-}
-constexpr std::size_t kDefaultAlign = alignof(std::max_align_t);
-}  // namespace
-void* operator new(std::size_t n) { return counted_alloc_or_throw(n, kDefaultAlign); }
-void* operator new[](std::size_t n) { return counted_alloc_or_throw(n, kDefaultAlign); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  return counted_alloc_or_throw(n, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return counted_alloc_or_throw(n, static_cast<std::size_t>(a));
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  return counted_alloc(n, kDefaultAlign);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  return counted_alloc(n, kDefaultAlign);
-}
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return counted_alloc(n, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return counted_alloc(n, static_cast<std::size_t>(a));
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+#include "support/allocation_counter.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::control;
@@ -94,19 +47,19 @@ TEST_CASE("Controller::step allocates nothing after construction") {
     const auto out = controller.step(pose_input(plant.state(), k * dt), k * dt);
     plant.step(out.u, dt);
   }
-  const long before = g_allocations.load();
+  const long before = quadtrack::test::allocation_count();
   int ok = 0;
   for (; k < 3000; ++k) {  // 30 s: every corner of the square, TPC resets included
     const auto out = controller.step(pose_input(plant.state(), k * dt), k * dt);
     ok += out.nmpc_status == NmpcStatus::kOk;
     plant.step(out.u, dt);
   }
-  CHECK(g_allocations.load() - before == 0);
+  CHECK(quadtrack::test::allocation_count() - before == 0);
   CHECK(ok == 2990);
   // The counter does see allocations (the check above can fail).
-  const long counted = g_allocations.load();
+  const long counted = quadtrack::test::allocation_count();
   auto probe = std::make_unique<ControllerOutputs>();
-  CHECK(g_allocations.load() == counted + 1);
+  CHECK(quadtrack::test::allocation_count() == counted + 1);
 }
 
 TEST_CASE("a solver fault gives a hover command and is reported") {

@@ -9,37 +9,7 @@
 
 #include "quadtrack/ardrone/session/session_core.hpp"
 #include "quadtrack/sim/fake_drone.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-
-void* counted(std::size_t size, std::size_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (size == 0) size = 1;
-  void* p = alignment <= alignof(std::max_align_t)
-                ? std::malloc(size)
-                : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted(size, 0); }
-void* operator new[](std::size_t size) { return counted(size, 0); }
-void* operator new(std::size_t size, std::align_val_t a) {
-  return counted(size, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return counted(size, static_cast<std::size_t>(a));
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "support/allocation_counter.hpp"
 
 using namespace std::chrono_literals;
 using namespace quadtrack::ardrone;
@@ -54,15 +24,15 @@ TEST_CASE("session core allocates nothing per packet or tick, through a whole fl
   SessionCommand command;
 
   // The counter works: a vector allocates.
-  const long probe = g_allocations.load();
+  const long probe = quadtrack::test::allocation_count();
   { std::vector<double> v(3); }
-  REQUIRE(g_allocations.load() == probe + 1);
+  REQUIRE(quadtrack::test::allocation_count() == probe + 1);
 
   long in_session = 0;
   const auto count = [&](auto&& call) {
-    const long before = g_allocations.load();
+    const long before = quadtrack::test::allocation_count();
     call();
-    in_session += g_allocations.load() - before;
+    in_session += quadtrack::test::allocation_count() - before;
   };
   count([&] { core.start(now); });
   SessionTime next_tick = now;

@@ -7,37 +7,7 @@
 
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
 #include "quadtrack/plant/plant.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-
-void* counted(std::size_t size, std::size_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (size == 0) size = 1;
-  void* p = alignment <= alignof(std::max_align_t)
-                ? std::malloc(size)
-                : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted(size, 0); }
-void* operator new[](std::size_t size) { return counted(size, 0); }
-void* operator new(std::size_t size, std::align_val_t a) {
-  return counted(size, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return counted(size, static_cast<std::size_t>(a));
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "support/allocation_counter.hpp"
 
 using namespace quadtrack;
 
@@ -55,9 +25,9 @@ TEST_CASE("update() and initialize() allocate nothing, in either Jacobian mode")
     REQUIRE(solver.initialize(in, out) == control::NmpcStatus::kOk);
 
     // The counter works: a vector allocates.
-    const long probe = g_allocations.load();
+    const long probe = quadtrack::test::allocation_count();
     { std::vector<double> v(3); }
-    REQUIRE(g_allocations.load() == probe + 1);
+    REQUIRE(quadtrack::test::allocation_count() == probe + 1);
 
     int ok = 0, faults = 0;
     long in_update = 0;  // counted around update() alone, not the plant
@@ -66,18 +36,18 @@ TEST_CASE("update() and initialize() allocate nothing, in either Jacobian mode")
       in.x = plant.state();
       in.x_des(model::kX) = 1 + 0.2 * in.t;           // a moving target
       if (k == 1500) in.x(model::kY) = std::nan("");  // a refused input on the way
-      const long before = g_allocations.load();
+      const long before = quadtrack::test::allocation_count();
       const auto status = solver.update(in, out);
-      in_update += g_allocations.load() - before;
+      in_update += quadtrack::test::allocation_count() - before;
       (status == control::NmpcStatus::kOk ? ok : faults) += 1;
       plant.step(out.u, 0.01);
     }
     CHECK(in_update == 0);
     // A re-initialisation (after a fault, say) reuses the same storage.
-    const long before = g_allocations.load();
+    const long before = quadtrack::test::allocation_count();
     in.t = 0;
     REQUIRE(solver.initialize(in, out) == control::NmpcStatus::kOk);
-    CHECK(g_allocations.load() - before == 0);
+    CHECK(quadtrack::test::allocation_count() - before == 0);
     CHECK(ok == 2999);
     CHECK(faults == 1);
   }
