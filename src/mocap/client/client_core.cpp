@@ -424,7 +424,7 @@ void ClientCore::on_datagram(std::size_t size) {
   const std::uint64_t gen = generation_;
   const auto now = Clock::now();
   last_receive_ = now;
-  decoder_.count_datagram();
+  // The reader counts the datagram itself.
   vrpn::DatagramReader reader(decoder_, std::span<const std::uint8_t>(datagram_.data(), size));
   for (vrpn::Decoded message;;) {
     const vrpn::ReadStatus status = reader.next(message);

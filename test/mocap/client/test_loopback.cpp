@@ -30,7 +30,10 @@ TEST_CASE("call-back mode: reports arrive over UDP") {
   loopback::quiet_logs();
   asio::io_context io;
   sim::VrpnServer server(io, loopback::server_settings());
-  server.set_pose_source(loopback::fixed_source(loopback::world_pose(1.5, -2.25, 0.75, 0.6)));
+  bool tracked = true;  // false: the body leaves the cameras' view and the reports stop
+  server.set_pose_source([&](std::int32_t) {
+    return tracked ? std::optional(loopback::world_pose(1.5, -2.25, 0.75, 0.6)) : std::nullopt;
+  });
   server.start();
   REQUIRE(server.port() != 0);
   mocap::VrpnClient client(io, loopback::client_settings(server.port(), false));
@@ -61,6 +64,17 @@ TEST_CASE("call-back mode: reports arrive over UDP") {
   CHECK(s.reports_udp >= 20);
   CHECK(s.rejected.total() == 0);
   CHECK(server.link_count() == 1);
+
+  // Once the reports stop and the last datagrams have landed, the client has
+  // read exactly the datagrams and reports the server sent: each counted once.
+  tracked = false;
+  REQUIRE(run_until(
+      io, [&] { return client.counters().udp_messages == server.counters().reports_udp; }));
+  loopback::run_for(io, std::chrono::milliseconds(50));  // nothing more is on its way
+  const auto after = client.counters();
+  CHECK(after.udp_messages == server.counters().reports_udp);
+  CHECK(after.datagrams == server.counters().datagrams);
+  CHECK(after.datagrams >= 20);
 }
 
 TEST_CASE("tcp-only mode: everything arrives over the one TCP stream") {
