@@ -272,3 +272,14 @@ TEST_CASE("the shipped configs' mocap and sim.vrpn sections parse, with no unkno
     CHECK(server.address == "127.0.0.1");
   }
 }
+
+TEST_CASE("no test name here holds a semicolon that would split it in ctest") {
+  // catch_discover_tests reads the names as a CMake list: a ';' cuts one test
+  // into two bogus entries that match nothing (',' and '[' are escaped).
+  const auto& tests = Catch::getRegistryHub().getTestCaseRegistry().getAllTests();
+  REQUIRE(tests.size() > 30);
+  for (const auto& test : tests) {
+    INFO(test.name);
+    CHECK(test.name.find(';') == std::string::npos);
+  }
+}

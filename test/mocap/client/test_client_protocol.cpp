@@ -104,7 +104,7 @@ TEST_CASE("the client's pings are answered by the project's server") {
   CHECK(server.counters().pings_answered >= 2);
 }
 
-TEST_CASE("an absurd length on TCP drops the link; the client reconnects") {
+TEST_CASE("an absurd length on TCP drops the link and the client reconnects") {
   loopback::quiet_logs();
   asio::io_context io;
   FakeServer fake(io);
@@ -207,7 +207,7 @@ TEST_CASE("datagrams from another address than the server's are rejected") {
   CHECK(client.counters().rejected_source == 1);
 }
 
-TEST_CASE("a malformed datagram from the server's address is counted; the link goes on") {
+TEST_CASE("a malformed datagram from the server's address is counted and the link goes on") {
   loopback::quiet_logs();
   asio::io_context io;
   sim::VrpnServer server(io, loopback::server_settings());

@@ -181,7 +181,9 @@ TEST_CASE("a cookie of another major version makes the server close the link") {
   REQUIRE(run_until(io, [&] { return count_pos_quat(*minor) >= 1; }));
 }
 
-TEST_CASE("call-back: the server dials back, announces UDP, reports over UDP; ICMP drops it") {
+TEST_CASE(
+    "call-back: the server dials back, announces UDP, reports over UDP until an ICMP rejection "
+    "drops the link") {
   loopback::quiet_logs();
   asio::io_context io;
   sim::VrpnServer server(io, loopback::server_settings());
