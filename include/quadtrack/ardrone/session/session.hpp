@@ -18,8 +18,8 @@
 #include <cstdint>
 
 #include "quadtrack/ardrone/navdata.hpp"
-#include "quadtrack/ardrone/session/latest_value.hpp"
 #include "quadtrack/ardrone/session/session_core.hpp"
+#include "quadtrack/common/latest_value.hpp"
 
 namespace quadtrack::ardrone {
 
@@ -77,13 +77,13 @@ class Session {
   std::uint16_t local_at_port_ = 0;
   std::uint16_t local_navdata_port_ = 0;
 
-  detail::LatestValue<CommandSlot> command_;
+  LatestValue<CommandSlot> command_;
   std::atomic<std::uint64_t> request_word_{0};  // id << 8 | FlightRequest
   std::uint32_t request_counter_ = 0;           // writer side
   std::uint32_t request_seen_ = 0;              // io side
   std::uint64_t foreign_ = 0;                   // navdata-socket datagrams not from the drone
   double last_compute_time_s_ = 0.0;
-  detail::LatestValue<SessionStatus> status_;
+  LatestValue<SessionStatus> status_;
 
   // For logging transitions (io thread only).
   LinkState logged_link_ = LinkState::kIdle;
