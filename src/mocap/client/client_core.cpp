@@ -76,6 +76,14 @@ void ClientCore::stop() {
   set_state(LinkState::kStopped);
 }
 
+bool ClientCore::inject_udp_unreachable() {
+  if (!udp_.is_open()) return false;
+  asio::error_code ignored;
+  udp_.close(ignored);  // the pending receive completes as aborted
+  udp_port_.store(0, std::memory_order_relaxed);
+  return true;
+}
+
 bool ClientCore::latest(std::size_t index, TrackedPose& out) const {
   return index < subscriptions_.size() && subscriptions_[index]->slot.load(out);
 }
@@ -411,7 +419,8 @@ void ClientCore::receive_udp() {
         if (!self->current(gen) || error == asio::error::operation_aborted) return;
         // Other errors (a stray ICMP report) do not end the socket: keep reading.
         if (!error) self->on_datagram(size);
-        if (self->current(gen)) self->receive_udp();
+        // A socket closed under a completed receive would fail at once, forever.
+        if (self->current(gen) && self->udp_.is_open()) self->receive_udp();
       });
 }
 

@@ -29,6 +29,7 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
 
   void start();
   void stop();
+  bool inject_udp_unreachable();
 
   // Readable from any thread.
   const ClientSettings& settings() const { return settings_; }

@@ -74,5 +74,6 @@ ClientCounters VrpnClient::counters() const { return core_->counters(); }
 LinkState VrpnClient::state() const { return core_->state(); }
 std::uint16_t VrpnClient::tcp_listen_port() const { return core_->tcp_listen_port(); }
 std::uint16_t VrpnClient::udp_port() const { return core_->udp_port(); }
+bool VrpnClient::inject_udp_unreachable() { return core_->inject_udp_unreachable(); }
 
 }  // namespace quadtrack::mocap

@@ -156,6 +156,49 @@ TEST_CASE("the client reconnects when the server drops the link") {
   CHECK(server.counters().links == 2);
 }
 
+TEST_CASE("an ICMP rejection of the client's UDP port drops the link and the client reconnects") {
+  loopback::quiet_logs();
+  asio::io_context io;
+  sim::VrpnServer server(io, loopback::server_settings());
+  server.set_pose_source(loopback::fixed_source(loopback::world_pose(2.0, -1.0, 0.5, -0.75)));
+  server.start();
+  mocap::VrpnClient client(io, loopback::client_settings(server.port(), false));
+  client.start();
+  REQUIRE(run_until(io, [&] { return client.counters().udp_messages >= 5; }));
+  REQUIRE(client.inject_udp_unreachable());
+  const auto before = client.counters();
+  CHECK(before.links == 1);
+  CHECK(client.udp_port() == 0);
+  CHECK(client.state() == mocap::LinkState::kLinked);  // TCP is still up
+  CHECK_FALSE(client.inject_udp_unreachable());        // nothing left to close
+
+  // The server's next datagram meets the closed port, the kernel answers with
+  // ICMP port-unreachable, and the server's following send fails: it drops
+  // the whole link, and the client sees TCP close.
+  REQUIRE(run_until(io, [&] { return server.counters().drops_udp_error == 1; }));
+  REQUIRE(run_until(io, [&] { return client.counters().drop(mocap::DropReason::kClosed) == 1; }));
+
+  // The client calls again, announces a fresh UDP socket, and poses resume over UDP.
+  REQUIRE(run_until(io, [&] {
+    const auto c = client.counters();
+    return c.reconnects == 1 && c.udp_messages >= before.udp_messages + 5;
+  }));
+  CHECK(client.state() == mocap::LinkState::kLinked);
+  CHECK(client.udp_port() != 0);
+  mocap::TrackedPose pose;
+  REQUIRE(client.latest(0, pose));
+  check_pose(pose, 2.0, -1.0, 0.5, -0.75);
+  CHECK(pose.channel == mocap::vrpn::Channel::kUdp);
+  CHECK(pose.sequence > before.poses);
+  const auto after = client.counters();
+  CHECK(after.links == 2);
+  CHECK(after.rejected_total() == 0);
+  const auto s = server.counters();
+  CHECK(s.links == 2);
+  CHECK(s.drops_udp_error == 1);  // one rejection, one drop: the new link is steady
+  CHECK(server.link_count() == 1);
+}
+
 TEST_CASE("a 3-sensor tracker: each sensor is selected on its own") {
   loopback::quiet_logs();
   const bool tcp_only = GENERATE(false, true);

@@ -133,6 +133,14 @@ class VrpnClient {
   std::uint16_t tcp_listen_port() const;
   std::uint16_t udp_port() const;
 
+  // Test and fault-injection hook (io thread only): closes the UDP report
+  // socket of the current call-back link and keeps TCP up, as a host firewall
+  // that starts rejecting the port would. The kernel answers the server's
+  // next datagram with ICMP port-unreachable, the server drops the link
+  // (vrpn.md §12), and the client reconnects with a fresh UDP socket.
+  // Returns false (and does nothing) without an open UDP socket.
+  bool inject_udp_unreachable();
+
  private:
   std::shared_ptr<detail::ClientCore> core_;
 };
