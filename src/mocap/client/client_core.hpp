@@ -12,8 +12,8 @@
 #include <memory>
 #include <vector>
 
+#include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/mocap/client/backoff.hpp"
-#include "quadtrack/mocap/client/latest_value.hpp"
 #include "quadtrack/mocap/client/tcp_write_queue.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 #include "quadtrack/mocap/frames.hpp"

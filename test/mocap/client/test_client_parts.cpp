@@ -1,5 +1,5 @@
 // The client's parts that need no socket: tracker names, back-off, the
-// latest-value slot, settings from config, and the server's world -> mocap
+// latest-value slot (common/), settings from config, and the server's world -> mocap
 // frame (the inverse of the codec's conversion).
 #include <atomic>
 #include <catch2/catch.hpp>
@@ -8,10 +8,10 @@
 #include <random>
 #include <thread>
 
+#include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/mocap/client/backoff.hpp"
 #include "quadtrack/mocap/client/client_settings.hpp"
-#include "quadtrack/mocap/client/latest_value.hpp"
 #include "quadtrack/mocap/client/tracker_address.hpp"
 #include "quadtrack/sim/vrpn_server_frame.hpp"
 #include "quadtrack/sim/vrpn_server_settings.hpp"
@@ -86,7 +86,7 @@ struct Sample {
 }  // namespace
 
 TEST_CASE("the latest-value slot never yields a torn value") {
-  mocap::LatestValue<Sample> slot;
+  LatestValue<Sample> slot;  // the shared slot, as the client uses it
   Sample out;
   CHECK_FALSE(slot.load(out));
   constexpr std::uint64_t kStores = 200000;
