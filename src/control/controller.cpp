@@ -43,6 +43,7 @@ ControllerSettings ControllerSettings::from_config(const config::Config& c,
   s.rate_hz = c.get_double(prefix + ".rate_hz", s.rate_hz, 1, 1000);
   s.feedforward_velocity =
       c.get_bool(prefix + ".nmpc.feedforward_velocity", s.feedforward_velocity);
+  s.feedforward_input = c.get_bool(prefix + ".nmpc.feedforward_input", s.feedforward_input);
   s.estimator = estimation::EstimatorSettings::from_config(c, prefix + ".estimator");
   s.tpc = TpcSettings::from_config(c, prefix + ".tpc");
   s.nmpc = NmpcSettings::from_config(c, prefix + ".nmpc");
@@ -107,14 +108,27 @@ ControllerOutputs Controller::step(const ControllerInputs& in, double t) {
   NmpcInput nmpc_in;
   nmpc_in.x = out.x;
   nmpc_in.x_des.head<4>() = out.tpc.x_des;
-  if (settings_.feedforward_velocity) {
-    // The reference's world velocity in the vehicle frame.
+  if (settings_.feedforward_velocity || settings_.feedforward_input) {
+    // The reference's world velocity in the vehicle frame, v_V = R(-psi) dw/dt.
     const double c = std::cos(out.x(kPsi));
     const double s = std::sin(out.x(kPsi));
     const double vx_W = out.reference.w_dot(0);
     const double vy_W = out.reference.w_dot(1);
-    nmpc_in.x_des(kVx) = c * vx_W + s * vy_W;
-    nmpc_in.x_des(kVy) = -s * vx_W + c * vy_W;
+    const double vx_V = c * vx_W + s * vy_W;
+    const double vy_V = -s * vx_W + c * vy_W;
+    if (settings_.feedforward_velocity) {
+      nmpc_in.x_des(kVx) = vx_V;
+      nmpc_in.x_des(kVy) = vy_V;
+    }
+    if (settings_.feedforward_input) {
+      // Eq. (3) at steady state: 0 = damping v + gain u, zdot = climb u_z, psidot = yaw u_psi.
+      const model::ModelParameters& m = settings_.nmpc.model;
+      const auto bounded = [](double u) { return std::clamp(u, -1.0, 1.0); };
+      nmpc_in.u_ref(model::kUf) = bounded(-m.velocity_damping * vx_V / m.velocity_gain);
+      nmpc_in.u_ref(model::kUs) = bounded(-m.velocity_damping * vy_V / m.velocity_gain);
+      nmpc_in.u_ref(model::kUz) = bounded(out.reference.w_dot(2) / m.climb_gain);
+      nmpc_in.u_ref(model::kUpsi) = bounded(out.reference.w_dot(3) / m.yaw_rate_gain);
+    }
   }
   out.x_des = nmpc_in.x_des;
   nmpc_in.dt = dt;

@@ -181,11 +181,14 @@ TEST_CASE("velocity feed-forward puts dw/dt in the vehicle frame into x_des") {
 TEST_CASE("controller settings read the contract keys and nothing is left unread") {
   auto cfg = config::Config::from_file(std::string(QUADTRACK_SOURCE_DIR) + "/config/default.yaml");
   cfg.set("control.nmpc.feedforward_velocity", "true");
+  cfg.set("control.nmpc.feedforward_input", "true");
   cfg.set("control.nmpc.steps", "30");
   cfg.set("control.tpc.x.ki", "0.3");
   const auto s = ControllerSettings::from_config(cfg, "control");
   CHECK(s.rate_hz == 100.0);
   CHECK(s.feedforward_velocity);
+  CHECK(s.feedforward_input);
+  CHECK_FALSE(ControllerSettings{}.feedforward_input);  // off unless asked for
   CHECK(s.nmpc.steps == 30);
   CHECK(s.nmpc.horizon_s == 1.0);
   CHECK(s.tpc.gains[0].ki == 0.3);

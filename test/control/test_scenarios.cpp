@@ -179,3 +179,25 @@ TEST_CASE("square: TPC halves the RMS tracking error within the input bounds (Fi
     for (const auto& row : r->rows) REQUIRE(row.u.cwiseAbs().maxCoeff() <= 1.0 + 1e-3);
   }
 }
+
+TEST_CASE("velocity and input feed-forward halve the lag but do not reach 2 cm (about 0.126 m)") {
+  // u_ref = the steady input of v0 (u_f = 0.5092 * 0.2 / 1.458 = 0.0698) removes
+  // the control-effort lag, but the OCP still holds x_des = w(t) still over the
+  // horizon while asking for v = v0: it trades the predicted overshoot of w
+  // against the speed error. The continuous-time lag of that (the x channel's
+  // Riccati solution with the drift v0 over T_f = 1 s) is 0.126 m; 0.127 m at
+  // N = 20 and 0.1265 m at N = 50 in forward Euler. A target that moves over
+  // the horizon, w + tau dw/dt, would remove it.
+  const auto velocity_only = fly("ramp.yaml", {"control.nmpc.feedforward_velocity=true"});
+  for (const int steps : {20, 50}) {
+    const auto r = fly("ramp.yaml", {"control.nmpc.feedforward_velocity=true",
+                                     "control.nmpc.feedforward_input=true",
+                                     "control.nmpc.steps=" + std::to_string(steps)});
+    INFO("both feed-forwards, N = " << steps << ": d(30) = " << d_at(r, 30.0)
+                                    << "; velocity only, N = 20: " << d_at(velocity_only, 30.0));
+    CHECK(r.summary.solver_faults == 0);
+    CHECK(d_at(r, 30.0) == Approx(0.126).epsilon(0.05));
+    CHECK(d_at(r, 30.0) < 0.5 * d_at(velocity_only, 30.0));
+    CHECK(r.summary.max_abs_u <= 1.0 + 1e-3);
+  }
+}

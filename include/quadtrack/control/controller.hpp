@@ -26,11 +26,15 @@ struct ControllerSettings {
   // Beyond the paper: the NMPC's velocity targets are the reference's
   // derivative (in the vehicle frame) instead of 0.
   bool feedforward_velocity = false;
+  // Beyond the paper: the NMPC's input reference u_ref is the model's steady
+  // input for the reference velocity (instead of 0), so the cost u' R u no
+  // longer fights the input that holds the speed. Usually with the above.
+  bool feedforward_input = false;
   estimation::EstimatorSettings estimator;
   TpcSettings tpc;
   NmpcSettings nmpc;
 
-  // Reads `<prefix>.rate_hz`, `<prefix>.nmpc.*` (with `feedforward_velocity`),
+  // Reads `<prefix>.rate_hz`, `<prefix>.nmpc.*` (with the `feedforward_*` keys),
   // `<prefix>.tpc.*`, `<prefix>.estimator.*` and the top-level `model.*`.
   static ControllerSettings from_config(const config::Config& config,
                                         const std::string& prefix = "control");

@@ -57,6 +57,7 @@ TEST_CASE("analytic Jacobian-vector products match forward differences of F") {
   settings.steps = 12;
   Cgmres<QuadrotorOcp> c(make_ocp(qf), settings);
   c.ocp().x_des << 1, -2, 1.5, 0.3, 0.1, -0.2;
+  c.ocp().u_ref << 0.3, -0.2, 0.1, -0.4;  // the input reference shifts F, not its Jacobian
   const int n = c.dim();
   const double t = 0.7;
   const double dtau = c.horizon(t) / c.steps();

@@ -296,3 +296,101 @@ TEST_CASE("both Jacobian modes fly the same closed loop") {
   CHECK(worst < 1e-4);
   CHECK(worst > 0);  // they are different computations
 }
+
+namespace {
+
+constexpr double kV0 = 0.2;  // m/s, the ramp speed of eq. (9)
+
+// The steady input that holds kV0 forward against the drag: 0.5092 * 0.2 / 1.458.
+model::Control steady_input() {
+  const model::ModelParameters m;
+  model::Control u = model::Control::Zero();
+  u(model::kUf) = -m.velocity_damping * kV0 / m.velocity_gain;
+  return u;
+}
+
+// Flies 20 s at a velocity target of kV0 with the position weights of x and y
+// off (a pure speed target); returns the final forward-speed error.
+double speed_error(const model::Control& u_ref) {
+  NmpcSettings settings;
+  settings.q[model::kX] = 0;
+  settings.q[model::kY] = 0;
+  // The bounds' barrier -r_d v biases u by O(r_d): 1.4e-4 m/s of speed at the
+  // default r_d = 0.01, 1.4e-6 m/s at this one.
+  settings.dummy_weight = 1e-4;
+  NmpcSolver solver(settings);
+  plant::Plant plant(plant::PlantSettings{}, hover(0, 0, 1.5));
+  NmpcInput in;
+  NmpcOutput out;
+  in.x = plant.state();
+  in.x_des = hover(0, 0, 1.5);
+  in.x_des(model::kVx) = kV0;
+  in.u_ref = u_ref;
+  REQUIRE(solver.initialize(in, out) == NmpcStatus::kOk);
+  for (int k = 0; k < 2000; ++k) {
+    in.t = k * kDt;
+    in.x = plant.state();
+    REQUIRE(solver.update(in, out) == NmpcStatus::kOk);
+    plant.step(out.u, kDt);
+  }
+  return kV0 - plant.state()(model::kVx);
+}
+
+}  // namespace
+
+TEST_CASE("u_ref is the input the cost pulls towards: the steady input leaves no speed lag") {
+  // With u_ref = 0 the cost (v - v0)^2 q + u^2 r settles below v0; with the
+  // steady input as u_ref, v = v0, u = u_ref is the optimum and the loop holds it.
+  const double without = speed_error(model::Control::Zero());
+  const double with = speed_error(steady_input());
+  INFO("speed error without u_ref " << without << " m/s, with " << with << " m/s");
+  CHECK(without > 0.01);
+  CHECK(std::abs(with) < 1e-5);
+}
+
+TEST_CASE("both Jacobian modes fly the same ramp with a nonzero u_ref") {
+  NmpcSettings analytic;
+  NmpcSettings fd = analytic;
+  fd.jacobian = control::NmpcJacobian::kFiniteDifference;
+  NmpcSolver a(analytic), b(fd);
+  plant::Plant plant(plant::PlantSettings{}, hover(0, 0, 1.5));
+  NmpcInput in;
+  NmpcOutput oa, ob;
+  in.x = plant.state();
+  in.x_des = hover(0, 0, 1.5);
+  in.u_ref = steady_input();
+  in.u_ref(model::kUpsi) = 0.1;  // a yaw-rate reference as well: every input's row is exercised
+  REQUIRE(a.initialize(in, oa) == NmpcStatus::kOk);
+  REQUIRE(b.initialize(in, ob) == NmpcStatus::kOk);
+  double worst = 0;
+  for (int k = 0; k < 500; ++k) {
+    in.t = k * kDt;
+    in.x = plant.state();
+    in.x_des(model::kX) = kV0 * in.t;  // the ramp, with its velocity target
+    in.x_des(model::kVx) = kV0;
+    REQUIRE(a.update(in, oa) == NmpcStatus::kOk);
+    REQUIRE(b.update(in, ob) == NmpcStatus::kOk);
+    worst = std::max(worst, (oa.u - ob.u).cwiseAbs().maxCoeff());
+    plant.step(oa.u, kDt);
+  }
+  CHECK(worst < 1e-4);
+  CHECK(worst > 0);
+  CHECK(oa.u(model::kUf) > 0.05);  // u_ref acts: near the steady input, not 0
+}
+
+TEST_CASE("a non-finite u_ref is refused") {
+  NmpcSolver solver(NmpcSettings{});
+  NmpcInput in;
+  NmpcOutput out;
+  in.x = hover(0, 0, 1.5);
+  in.x_des = hover(1, 0, 1.5);
+  in.u_ref(model::kUz) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(solver.initialize(in, out) == NmpcStatus::kInvalidInput);
+  in.u_ref.setZero();
+  REQUIRE(solver.initialize(in, out) == NmpcStatus::kOk);
+  in.u_ref(model::kUf) = std::numeric_limits<double>::infinity();
+  in.t = kDt;
+  CHECK(solver.update(in, out) == NmpcStatus::kInvalidInput);
+  CHECK(out.u == model::Control::Zero());
+  CHECK(solver.initialized());
+}

@@ -58,7 +58,7 @@ struct NmpcSettings {
 
   // Reads `<prefix>.*` and the top-level `model.*`; throws config::ConfigError
   // naming the key, the value and the limit. Does not read
-  // `<prefix>.feedforward_velocity` (the controller's key).
+  // `<prefix>.feedforward_velocity` or `<prefix>.feedforward_input` (the controller's keys).
   static NmpcSettings from_config(const config::Config& config,
                                   const std::string& prefix = "control.nmpc");
   // Checks the invariants from_config enforces (for settings built in code);
@@ -69,7 +69,7 @@ struct NmpcSettings {
 enum class NmpcStatus {
   kOk,
   kNotInitialized,  // update() before initialize(), or after reset() or a fault
-  kInvalidInput,    // a non-finite state, target, t or dt: the solution is left untouched
+  kInvalidInput,    // a non-finite state, target, u_ref, t or dt: the solution is left untouched
   kNotFinite,       // the solution became NaN/inf: it is dropped (initialize() again)
   kDiverged,        // ||F|| above divergence_threshold: it is dropped (initialize() again)
 };
@@ -78,7 +78,10 @@ const char* to_string(NmpcStatus status);
 struct NmpcInput {
   model::State x = model::State::Zero();      // measured state
   model::State x_des = model::State::Zero();  // target over the whole horizon
-  double t = 0;                               // s since initialize() (sets the horizon T(t))
+  // Input the cost R pulls towards, (u - u_ref)' R (u - u_ref); 0 is the paper's
+  // u' R u. Beyond the paper: the steady input of the target (input feed-forward).
+  model::Control u_ref = model::Control::Zero();
+  double t = 0;      // s since initialize() (sets the horizon T(t))
   double dt = 0.01;  // s since the last update; the step is clamped to [0, min(max_dt_s, 1/zeta)]
 };
 

@@ -11,7 +11,8 @@
 //   phix(x), dphix(dx, out)        terminal cost gradient and its tangent
 // (the tangents on plain arrays)
 //   huu_diagonal(stage)            diag(H_uu) without bound terms (for the preconditioner)
-// with H = L + lmd' f, L = (x - x_des)' Q (x - x_des) + u' R u (no 1/2, as eq. 4).
+// with H = L + lmd' f, L = (x - x_des)' Q (x - x_des) + (u - u_ref)' R (u - u_ref)
+// (no 1/2, as eq. 4; u_ref = 0 is the paper's u' R u).
 #pragma once
 
 #include <Eigen/Core>
@@ -77,6 +78,7 @@ class QuadrotorOcp {
   }
 
   X x_des = X::Zero();  // the target, constant over the horizon
+  U u_ref = U::Zero();  // the input the cost pulls towards (0 in the paper); H_uu does not see it
 
   void eval_f(Stage& s) const { s.f = model_.dynamics(s.x, s.u); }
 
@@ -103,7 +105,7 @@ class QuadrotorOcp {
 
   U hu(const Stage& s) const {
     U out;
-    for (int k = 0; k < nu; ++k) out(k) = r2_[k] * s.u(k);
+    for (int k = 0; k < nu; ++k) out(k) = r2_[k] * (s.u(k) - u_ref(k));
     fu_.add_transpose_product(s.lmd.data(), out.data());
     return out;
   }
