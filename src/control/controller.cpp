@@ -44,6 +44,8 @@ ControllerSettings ControllerSettings::from_config(const config::Config& c,
   s.feedforward_velocity =
       c.get_bool(prefix + ".nmpc.feedforward_velocity", s.feedforward_velocity);
   s.feedforward_input = c.get_bool(prefix + ".nmpc.feedforward_input", s.feedforward_input);
+  s.feedforward_target_motion =
+      c.get_bool(prefix + ".nmpc.feedforward_target_motion", s.feedforward_target_motion);
   s.estimator = estimation::EstimatorSettings::from_config(c, prefix + ".estimator");
   s.tpc = TpcSettings::from_config(c, prefix + ".tpc");
   s.nmpc = NmpcSettings::from_config(c, prefix + ".nmpc");
@@ -129,6 +131,9 @@ ControllerOutputs Controller::step(const ControllerInputs& in, double t) {
       nmpc_in.u_ref(model::kUz) = bounded(out.reference.w_dot(2) / m.climb_gain);
       nmpc_in.u_ref(model::kUpsi) = bounded(out.reference.w_dot(3) / m.yaw_rate_gain);
     }
+  }
+  if (settings_.feedforward_target_motion) {
+    nmpc_in.x_des_rate.head<4>() = out.reference.w_dot;  // x, y, z, psi move; v_V targets hold
   }
   out.x_des = nmpc_in.x_des;
   nmpc_in.dt = dt;

@@ -182,6 +182,7 @@ TEST_CASE("controller settings read the contract keys and nothing is left unread
   auto cfg = config::Config::from_file(std::string(QUADTRACK_SOURCE_DIR) + "/config/default.yaml");
   cfg.set("control.nmpc.feedforward_velocity", "true");
   cfg.set("control.nmpc.feedforward_input", "true");
+  cfg.set("control.nmpc.feedforward_target_motion", "true");
   cfg.set("control.nmpc.steps", "30");
   cfg.set("control.tpc.x.ki", "0.3");
   const auto s = ControllerSettings::from_config(cfg, "control");
@@ -189,6 +190,8 @@ TEST_CASE("controller settings read the contract keys and nothing is left unread
   CHECK(s.feedforward_velocity);
   CHECK(s.feedforward_input);
   CHECK_FALSE(ControllerSettings{}.feedforward_input);  // off unless asked for
+  CHECK(s.feedforward_target_motion);
+  CHECK_FALSE(ControllerSettings{}.feedforward_target_motion);
   CHECK(s.nmpc.steps == 30);
   CHECK(s.nmpc.horizon_s == 1.0);
   CHECK(s.tpc.gains[0].ki == 0.3);

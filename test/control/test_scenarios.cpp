@@ -187,7 +187,7 @@ TEST_CASE("velocity and input feed-forward halve the lag but do not reach 2 cm (
   // against the speed error. The continuous-time lag of that (the x channel's
   // Riccati solution with the drift v0 over T_f = 1 s) is 0.126 m; 0.127 m at
   // N = 20 and 0.1265 m at N = 50 in forward Euler. A target that moves over
-  // the horizon, w + tau dw/dt, would remove it.
+  // the horizon, w + tau dw/dt, removes it (next test).
   const auto velocity_only = fly("ramp.yaml", {"control.nmpc.feedforward_velocity=true"});
   for (const int steps : {20, 50}) {
     const auto r = fly("ramp.yaml", {"control.nmpc.feedforward_velocity=true",
@@ -200,4 +200,25 @@ TEST_CASE("velocity and input feed-forward halve the lag but do not reach 2 cm (
     CHECK(d_at(r, 30.0) < 0.5 * d_at(velocity_only, 30.0));
     CHECK(r.summary.max_abs_u <= 1.0 + 1e-3);
   }
+}
+
+TEST_CASE("full feed-forward (target motion, velocity, input): d(30 s) < 2 cm without TPC") {
+  // With target(tau) = w + tau dw/dt, v_V = dw/dt and u_ref the steady input,
+  // the ramp is followed exactly at zero cost (forward Euler is exact for a
+  // constant velocity), so only the transient and the bounds' barrier remain.
+  const std::vector<std::string> feedforward{"control.nmpc.feedforward_target_motion=true",
+                                             "control.nmpc.feedforward_velocity=true",
+                                             "control.nmpc.feedforward_input=true"};
+  for (const int steps : {20, 50}) {
+    auto overrides = feedforward;
+    overrides.push_back("control.nmpc.steps=" + std::to_string(steps));
+    const auto r = fly("ramp.yaml", overrides);
+    INFO("N = " << steps << ": d(30) = " << d_at(r, 30.0));
+    CHECK(r.summary.solver_faults == 0);
+    CHECK(d_at(r, 30.0) < 0.02);
+    CHECK(r.summary.max_abs_u <= 1.0 + 1e-3);
+  }
+  // Target motion alone is not enough: the velocity and input costs still fight it.
+  const auto motion_only = fly("ramp.yaml", {feedforward[0]});
+  CHECK(d_at(motion_only, 30.0) > 0.1);
 }

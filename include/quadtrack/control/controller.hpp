@@ -30,6 +30,10 @@ struct ControllerSettings {
   // input for the reference velocity (instead of 0), so the cost u' R u no
   // longer fights the input that holds the speed. Usually with the above.
   bool feedforward_input = false;
+  // Beyond the paper: the NMPC's position target moves along the horizon at
+  // the reference's velocity (target(tau) = x_des + tau dw/dt) instead of
+  // standing still; with both feed-forwards a ramp is feasible at zero cost.
+  bool feedforward_target_motion = false;
   estimation::EstimatorSettings estimator;
   TpcSettings tpc;
   NmpcSettings nmpc;

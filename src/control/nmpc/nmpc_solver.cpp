@@ -42,8 +42,8 @@ CgmresSettings make_cgmres_settings(const NmpcSettings& s) {
 }
 
 bool finite_input(const NmpcInput& in) {
-  return in.x.allFinite() && in.x_des.allFinite() && in.u_ref.allFinite() && std::isfinite(in.t) &&
-         std::isfinite(in.dt);
+  return in.x.allFinite() && in.x_des.allFinite() && in.x_des_rate.allFinite() &&
+         in.u_ref.allFinite() && std::isfinite(in.t) && std::isfinite(in.dt);
 }
 
 double microseconds_since(std::chrono::steady_clock::time_point start) {
@@ -112,6 +112,7 @@ NmpcStatus NmpcSolver::initialize(const NmpcInput& input, NmpcOutput& output) {
     output.status = NmpcStatus::kInvalidInput;
   } else {
     e.ocp().x_des = input.x_des;
+    e.ocp().x_des_rate = input.x_des_rate;
     e.ocp().u_ref = input.u_ref;
     e.horizon_s = e.horizon(input.t);
     const auto result = e.initialize(input.x, input.t);
@@ -132,6 +133,7 @@ NmpcStatus NmpcSolver::update(const NmpcInput& input, NmpcOutput& output) {
     output.status = NmpcStatus::kInvalidInput;
   } else {
     e.ocp().x_des = input.x_des;
+    e.ocp().x_des_rate = input.x_des_rate;
     e.ocp().u_ref = input.u_ref;
     e.horizon_s = e.horizon(input.t);
     const auto result = e.update(input.x, input.t, input.dt);

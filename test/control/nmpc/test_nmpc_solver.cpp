@@ -394,3 +394,37 @@ TEST_CASE("a non-finite u_ref is refused") {
   CHECK(out.u == model::Control::Zero());
   CHECK(solver.initialized());
 }
+
+TEST_CASE("a non-finite target rate is refused") {
+  NmpcSolver solver(NmpcSettings{});
+  NmpcInput in;
+  NmpcOutput out;
+  in.x = hover(0, 0, 1.5);
+  in.x_des = hover(1, 0, 1.5);
+  in.x_des_rate(model::kX) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(solver.initialize(in, out) == NmpcStatus::kInvalidInput);
+  in.x_des_rate.setZero();
+  REQUIRE(solver.initialize(in, out) == NmpcStatus::kOk);
+  in.x_des_rate(model::kY) = std::numeric_limits<double>::infinity();
+  in.t = kDt;
+  CHECK(solver.update(in, out) == NmpcStatus::kInvalidInput);
+  CHECK(out.u == model::Control::Zero());
+}
+
+TEST_CASE("a moving target pulls the predicted path along the horizon") {
+  // Same state and start target; a target moving along +x makes the solver
+  // accelerate harder forward than a still one.
+  NmpcSettings settings;
+  NmpcSolver still(settings), moving(settings);
+  NmpcInput in;
+  NmpcOutput out_still, out_moving;
+  in.x = hover(0, 0, 1.5);
+  in.x_des = hover(0, 0, 1.5);
+  in.t = 5.0;  // the horizon has (nearly) its full length
+  REQUIRE(still.initialize(in, out_still) == NmpcStatus::kOk);
+  in.x_des_rate(model::kX) = 0.2;
+  REQUIRE(moving.initialize(in, out_moving) == NmpcStatus::kOk);
+  CHECK(out_still.u(model::kUf) == Approx(0.0).margin(1e-6));
+  CHECK(out_moving.u(model::kUf) > 0.01);
+  CHECK(std::abs(out_moving.u(model::kUs)) < 1e-6);
+}

@@ -69,7 +69,8 @@ struct NmpcSettings {
 enum class NmpcStatus {
   kOk,
   kNotInitialized,  // update() before initialize(), or after reset() or a fault
-  kInvalidInput,    // a non-finite state, target, u_ref, t or dt: the solution is left untouched
+  kInvalidInput,    // a non-finite state, target, target rate, u_ref, t or dt: the solution is left
+                    // untouched
   kNotFinite,       // the solution became NaN/inf: it is dropped (initialize() again)
   kDiverged,        // ||F|| above divergence_threshold: it is dropped (initialize() again)
 };
@@ -77,7 +78,10 @@ const char* to_string(NmpcStatus status);
 
 struct NmpcInput {
   model::State x = model::State::Zero();      // measured state
-  model::State x_des = model::State::Zero();  // target over the whole horizon
+  model::State x_des = model::State::Zero();  // target at the start of the horizon
+  // Its motion along the horizon, target(tau) = x_des + tau x_des_rate; 0 (the
+  // paper) holds the target still. Beyond the paper: the reference's velocity.
+  model::State x_des_rate = model::State::Zero();
   // Input the cost R pulls towards, (u - u_ref)' R (u - u_ref); 0 is the paper's
   // u' R u. Beyond the paper: the steady input of the target (input feed-forward).
   model::Control u_ref = model::Control::Zero();

@@ -132,11 +132,12 @@ class Cgmres {
     for (int i = 0; i < n_; ++i) {
       Stage& s = st[i];
       s.x = x;
+      s.tau = i * dtau;
       s.u = Eigen::Map<const U>(sol + i * nw);
       ocp_.eval_f(s);
       x = s.x + dtau * s.f;
     }
-    X lmd = ocp_.phix(x);
+    X lmd = ocp_.phix(x, n_ * dtau);
     for (int i = n_ - 1; i >= 0; --i) {
       Stage& s = st[i];
       s.lmd = lmd;

@@ -8,7 +8,7 @@
 //   df(stage, dx, du, out)         out = f_x dx + f_u du
 //   dhx(stage, dx, du, dlmd, out)  out = H_xx dx + H_xu du + f_x' dlmd
 //   dhu(stage, dx, du, dlmd, out)  out = H_ux dx + H_uu du + f_u' dlmd (without bound terms)
-//   phix(x), dphix(dx, out)        terminal cost gradient and its tangent
+//   phix(x, tau), dphix(dx, out)   terminal cost gradient (target at tau) and its tangent
 // (the tangents on plain arrays)
 //   huu_diagonal(stage)            diag(H_uu) without bound terms (for the preconditioner)
 // with H = L + lmd' f, L = (x - x_des)' Q (x - x_des) + (u - u_ref)' R (u - u_ref)
@@ -56,11 +56,12 @@ class QuadrotorOcp {
   using ControlJacobian = SparseMatrix<nx, nu, kControlJacobianPattern>;
 
   struct Stage {
-    X x;    // x_i
-    U u;    // u_i
-    X lmd;  // lambda_{i+1}
-    X f;    // f(x_i, u_i)
-    X hx;   // dH/dx(x_i, u_i, lambda_{i+1})
+    double tau = 0;  // stage time within the horizon, s (where the moving target is)
+    X x;             // x_i
+    U u;             // u_i
+    X lmd;           // lambda_{i+1}
+    X f;             // f(x_i, u_i)
+    X hx;            // dH/dx(x_i, u_i, lambda_{i+1})
     StateJacobian fx;
     double g_pp, g_pvx, g_pvy;  // lmd' f_xx: see add_rotation_curvature
   };
@@ -77,14 +78,15 @@ class QuadrotorOcp {
     fu_.gather(fu);
   }
 
-  X x_des = X::Zero();  // the target, constant over the horizon
+  X x_des = X::Zero();       // the target at the start of the horizon
+  X x_des_rate = X::Zero();  // its motion along the horizon: target(tau) = x_des + tau x_des_rate
   U u_ref = U::Zero();  // the input the cost pulls towards (0 in the paper); H_uu does not see it
 
   void eval_f(Stage& s) const { s.f = model_.dynamics(s.x, s.u); }
 
   void linearize(Stage& s) const {
     s.fx.gather(model_.state_jacobian(s.x));
-    for (int k = 0; k < nx; ++k) s.hx(k) = q2_[k] * (s.x(k) - x_des(k));
+    for (int k = 0; k < nx; ++k) s.hx(k) = q2_[k] * (s.x(k) - x_des(k) - s.tau * x_des_rate(k));
     s.fx.add_transpose_product(s.lmd.data(), s.hx.data());
     // Eq. (3) rotates the vehicle velocity into the world frame,
     // [xdot; ydot] = R(psi) [vx; vy]; the model gives f and f_x but not the
@@ -137,9 +139,9 @@ class QuadrotorOcp {
 
   U huu_diagonal(const Stage& /*s*/) const { return Eigen::Map<const U>(r2_.data()); }
 
-  X phix(const X& x) const {
+  X phix(const X& x, double tau) const {
     X out;
-    for (int k = 0; k < nx; ++k) out(k) = qf2_[k] * (x(k) - x_des(k));
+    for (int k = 0; k < nx; ++k) out(k) = qf2_[k] * (x(k) - x_des(k) - tau * x_des_rate(k));
     return out;
   }
   void dphix(const double* dx, double* out) const {
