@@ -1,6 +1,7 @@
 // The solver in closed loop on the simulated plant, and its fault handling.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
@@ -378,37 +379,26 @@ TEST_CASE("both Jacobian modes fly the same ramp with a nonzero u_ref") {
   CHECK(oa.u(model::kUf) > 0.05);  // u_ref acts: near the steady input, not 0
 }
 
-TEST_CASE("a non-finite u_ref is refused") {
-  NmpcSolver solver(NmpcSettings{});
-  NmpcInput in;
-  NmpcOutput out;
-  in.x = hover(0, 0, 1.5);
-  in.x_des = hover(1, 0, 1.5);
-  in.u_ref(model::kUz) = std::numeric_limits<double>::quiet_NaN();
-  CHECK(solver.initialize(in, out) == NmpcStatus::kInvalidInput);
-  in.u_ref.setZero();
-  REQUIRE(solver.initialize(in, out) == NmpcStatus::kOk);
-  in.u_ref(model::kUf) = std::numeric_limits<double>::infinity();
-  in.t = kDt;
-  CHECK(solver.update(in, out) == NmpcStatus::kInvalidInput);
-  CHECK(out.u == model::Control::Zero());
-  CHECK(solver.initialized());
-}
-
-TEST_CASE("a non-finite target rate is refused") {
-  NmpcSolver solver(NmpcSettings{});
-  NmpcInput in;
-  NmpcOutput out;
-  in.x = hover(0, 0, 1.5);
-  in.x_des = hover(1, 0, 1.5);
-  in.x_des_rate(model::kX) = std::numeric_limits<double>::quiet_NaN();
-  CHECK(solver.initialize(in, out) == NmpcStatus::kInvalidInput);
-  in.x_des_rate.setZero();
-  REQUIRE(solver.initialize(in, out) == NmpcStatus::kOk);
-  in.x_des_rate(model::kY) = std::numeric_limits<double>::infinity();
-  in.t = kDt;
-  CHECK(solver.update(in, out) == NmpcStatus::kInvalidInput);
-  CHECK(out.u == model::Control::Zero());
+TEST_CASE("a non-finite u_ref or target rate is refused") {
+  const auto poison_u_ref = [](NmpcInput& in, double value) { in.u_ref(model::kUz) = value; };
+  const auto poison_rate = [](NmpcInput& in, double value) { in.x_des_rate(model::kX) = value; };
+  for (const auto& poison : {std::function<void(NmpcInput&, double)>(poison_u_ref),
+                             std::function<void(NmpcInput&, double)>(poison_rate)}) {
+    NmpcSolver solver(NmpcSettings{});
+    NmpcInput in;
+    NmpcOutput out;
+    in.x = hover(0, 0, 1.5);
+    in.x_des = hover(1, 0, 1.5);
+    poison(in, std::numeric_limits<double>::quiet_NaN());
+    CHECK(solver.initialize(in, out) == NmpcStatus::kInvalidInput);
+    poison(in, 0.0);
+    REQUIRE(solver.initialize(in, out) == NmpcStatus::kOk);
+    poison(in, std::numeric_limits<double>::infinity());
+    in.t = kDt;
+    CHECK(solver.update(in, out) == NmpcStatus::kInvalidInput);
+    CHECK(out.u == model::Control::Zero());
+    CHECK(solver.initialized());
+  }
 }
 
 TEST_CASE("a moving target pulls the predicted path along the horizon") {
