@@ -4,7 +4,7 @@ target_link_libraries(quadtrack_test_main PUBLIC Catch2::Catch2)
 target_include_directories(quadtrack_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(quadtrack_test_main PUBLIC
   QUADTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  QUADTRACK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  QUADTRACK_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   QUADTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 # One test executable per folder: test/<path>/*.cpp -> quadtrack-test-<path with ->.

@@ -7,7 +7,7 @@ using namespace quadtrack::inspect;
 TEST_CASE("pcap reader walks the VRPN capture's UDP and TCP packets") {
   std::string error;
   auto reader =
-      PcapReader::open(QUADTRACK_SHARED_DIR "/captures/vrpn/a_full_session_udp.pcap", error);
+      PcapReader::open(QUADTRACK_DATA_DIR "/vrpn/a_full_session_udp.pcap", error);
   REQUIRE(reader);
   CapturedPacket packet;
   int udp = 0, tcp = 0, syn = 0;

@@ -16,7 +16,7 @@
 
 namespace quadtrack::test {
 
-inline const std::string kCaptureDir = QUADTRACK_SHARED_DIR "/captures/vrpn/";
+inline const std::string kCaptureDir = QUADTRACK_DATA_DIR "/vrpn/";
 
 // One Pos_Quat / Velocity / Acceleration as decoded: vec is pos, vel or acc.
 struct Report {

@@ -1,4 +1,4 @@
-// Every tracker report in every capture of ../shared/captures/vrpn decodes to
+// Every tracker report in every capture of test/data/vrpn decodes to
 // exactly (bit for bit) the values in its ground-truth CSVs.
 #include <algorithm>
 #include <catch2/catch.hpp>

@@ -14,7 +14,7 @@ using namespace quadtrack::mocap::vrpn;
 
 namespace {
 
-const std::string kUdpCapture = QUADTRACK_SHARED_DIR "/captures/vrpn/d_udp_vel_acc.pcap";
+const std::string kUdpCapture = QUADTRACK_DATA_DIR "/vrpn/d_udp_vel_acc.pcap";
 
 // A decoder that knows sender 1 "drone1" and types 4/5/6 Pos_Quat/Velocity/Acceleration.
 struct Fixture {
@@ -165,7 +165,7 @@ TEST_CASE("seeded random mutations of real traffic never crash or grow the decod
   const auto datagrams = quadtrack::test::datagrams_to(kUdpCapture, 37804);
   REQUIRE(datagrams.size() == 400);  // vrpn.md E8: pos+vel+acc datagrams of capture d
   const auto stream_bytes = quadtrack::test::tcp_stream_from(
-      QUADTRACK_SHARED_DIR "/captures/vrpn/c_tcp_only_vel_acc.pcap", 3883);
+      QUADTRACK_DATA_DIR "/vrpn/c_tcp_only_vel_acc.pcap", 3883);
   REQUIRE(stream_bytes.size() > 10000);
 
   std::mt19937 rng(20240531);

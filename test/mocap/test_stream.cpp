@@ -12,7 +12,7 @@ using namespace quadtrack::mocap::vrpn;
 
 namespace {
 
-const std::string kTcpOnly = QUADTRACK_SHARED_DIR "/captures/vrpn/c_tcp_only_vel_acc.pcap";
+const std::string kTcpOnly = QUADTRACK_DATA_DIR "/vrpn/c_tcp_only_vel_acc.pcap";
 
 struct Seen {
   ReadStatus status;

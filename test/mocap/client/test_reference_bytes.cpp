@@ -29,7 +29,7 @@ struct Recorded {
 
 Recorded record(const std::string& file) {
   Recorded recorded;
-  const std::string path = QUADTRACK_SHARED_DIR "/captures/vrpn/" + file;
+  const std::string path = QUADTRACK_DATA_DIR "/vrpn/" + file;
   std::string error;
   auto reader = inspect::PcapReader::open(path, error);
   REQUIRE(reader);
@@ -203,7 +203,7 @@ TEST_CASE("the client reads the reference server's TCP stream as the reference c
     std::array<double, 4> quat;
   };
   std::vector<Row> rows;
-  std::ifstream csv(QUADTRACK_SHARED_DIR "/captures/vrpn/c_client_decoded.csv");
+  std::ifstream csv(QUADTRACK_DATA_DIR "/vrpn/c_client_decoded.csv");
   REQUIRE(csv);
   std::string line;
   std::getline(csv, line);  // header
