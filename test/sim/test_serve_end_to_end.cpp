@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/common/clock.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 
@@ -70,8 +71,8 @@ class ServeProcess {
 
 // Polls `done` every 20 ms for at most `limit`.
 bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds limit) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < deadline) {
+  const auto deadline = quadtrack::Clock::now() + limit;
+  while (quadtrack::Clock::now() < deadline) {
     if (done()) return true;
     std::this_thread::sleep_for(20ms);
   }
@@ -126,8 +127,8 @@ TEST_CASE("serve: the session flies the simulator and VRPN reports the motion") 
   ardrone::SessionCommand forward;
   forward.hover = false;
   forward.u(model::kUf) = 0.5;
-  const auto forward_until = std::chrono::steady_clock::now() + 1500ms;
-  while (std::chrono::steady_clock::now() < forward_until) {
+  const auto forward_until = quadtrack::Clock::now() + 1500ms;
+  while (quadtrack::Clock::now() < forward_until) {
     session.set_command(forward);
     std::this_thread::sleep_for(30ms);
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench.hpp"
+#include "quadtrack/common/clock.hpp"
 #include "quadtrack/mocap/frames.hpp"
 #include "quadtrack/mocap/vrpn_encoder.hpp"
 #include "quadtrack/mocap/vrpn_stream.hpp"
@@ -16,7 +17,6 @@ namespace quadtrack::bench {
 namespace {
 
 namespace vrpn = mocap::vrpn;
-using Clock = std::chrono::steady_clock;
 
 constexpr int kRuns = 5;
 constexpr std::size_t kPosesPerRun = 400000;

@@ -17,13 +17,11 @@
 
 #include "quadtrack/ardrone/at_parser.hpp"
 #include "quadtrack/ardrone/navdata_encoder.hpp"
+#include "quadtrack/common/clock.hpp"
 #include "quadtrack/sim/fake_drone_settings.hpp"
 #include "quadtrack/sim/fake_drone_vehicle.hpp"
 
 namespace quadtrack::sim {
-
-using FakeDroneClock = std::chrono::steady_clock;
-using FakeDroneTime = FakeDroneClock::time_point;
 
 struct FakeDroneCounters {
   ardrone::AtCounters at;               // datagrams, parsed commands, rejected by reason
@@ -41,15 +39,15 @@ struct FakeDroneCounters {
 
 class FakeDrone {
  public:
-  FakeDrone(const FakeDroneSettings& settings, FakeDroneTime now);
+  FakeDrone(const FakeDroneSettings& settings, TimePoint now);
 
   // One datagram received on the AT port (any source port).
-  void on_at_datagram(std::span<const std::uint8_t> datagram, FakeDroneTime now);
+  void on_at_datagram(std::span<const std::uint8_t> datagram, TimePoint now);
   // One datagram received on the navdata port: navdata goes to its sender from now on.
-  void on_navdata_trigger(FakeDroneTime now);
+  void on_navdata_trigger(TimePoint now);
   // Advances the vehicle and the link to `now`. Returns the navdata packet due
   // now (empty if none or no client); valid until the next call.
-  std::span<const std::uint8_t> update(FakeDroneTime now);
+  std::span<const std::uint8_t> update(TimePoint now);
 
   bool streaming() const { return streaming_; }          // a navdata client is registered
   bool session_active() const { return has_sequence_; }  // an AT client is being heard
@@ -65,7 +63,7 @@ class FakeDrone {
   using Id = std::array<char, 8>;
 
   bool accept_sequence(std::uint32_t sequence);
-  void handle(const ardrone::AtCommand& command, FakeDroneTime now);
+  void handle(const ardrone::AtCommand& command, TimePoint now);
   void handle_config(const ardrone::AtCommand& command);
   bool apply_config(std::string_view key, std::string_view value);
   void drop_client();
@@ -75,13 +73,13 @@ class FakeDrone {
   FakeVehicle vehicle_;
   FakeDroneCounters counters_;
   ardrone::NavdataWriter writer_;
-  FakeDroneTime last_update_;
+  TimePoint last_update_;
   double time_s_ = 0.0;
 
   // AT link.
   bool has_sequence_ = false;
   std::uint32_t last_sequence_ = 0;
-  FakeDroneTime last_command_{};
+  TimePoint last_command_{};
   bool com_watchdog_ = true;  // set at boot: no traffic yet
   bool ids_pending_ = false;  // the previous command was CONFIG_IDS
   std::array<Id, 3> pending_ids_{};
@@ -92,7 +90,7 @@ class FakeDrone {
   bool ref_emergency_ = false;
   bool pcmd_progressive_ = false;
   model::Control pcmd_u_ = model::Control::Zero();
-  FakeDroneTime pcmd_time_{};
+  TimePoint pcmd_time_{};
 
   // Configuration state.
   bool ack_ = false;
@@ -103,8 +101,8 @@ class FakeDrone {
 
   // Navdata stream.
   bool streaming_ = false;
-  FakeDroneTime stream_start_{};
-  FakeDroneTime next_navdata_{};
+  TimePoint stream_start_{};
+  TimePoint next_navdata_{};
   std::uint32_t navdata_sequence_ = 0;
 };
 

@@ -66,7 +66,7 @@ class FakeDroneEndpoint {
   asio::ip::udp::endpoint client_;              // where navdata goes
   std::array<std::uint8_t, 4096> at_buffer_{};  // > 1024: too-large datagrams are seen as such
   std::array<std::uint8_t, 256> trigger_buffer_{};
-  FakeDroneClock::time_point next_tick_{};
+  Clock::time_point next_tick_{};
   std::uint16_t at_port_ = 0;
   std::uint16_t navdata_port_ = 0;
   bool running_ = false;

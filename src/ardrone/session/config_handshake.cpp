@@ -60,7 +60,7 @@ void ConfigHandshake::fail_current() {
   next_entry();
 }
 
-void ConfigHandshake::update(SessionTime now, std::uint32_t drone_state, SequenceCounter& sequence,
+void ConfigHandshake::update(TimePoint now, std::uint32_t drone_state, SequenceCounter& sequence,
                              AtBatch& stream, AtBatch& config) {
   if (done()) return;
   const bool ack = state_bits::has(drone_state, state_bits::kCommandAck);

@@ -27,7 +27,7 @@ void Session::start() {
   local_at_port_ = at_socket_.local_endpoint().port();
   local_navdata_port_ = navdata_socket_.local_endpoint().port();
   running_ = true;
-  const SessionTime now = SessionClock::now();
+  const TimePoint now = Clock::now();
   core_.start(now);
   next_tick_ = now;
   spdlog::info("ardrone: connecting to {}:{} (AT) / {} (navdata) from local ports {} / {}",
@@ -51,7 +51,7 @@ void Session::set_command(const SessionCommand& command) {
   CommandSlot slot;
   for (int i = 0; i < 4; ++i) slot.u[static_cast<std::size_t>(i)] = command.u(i);
   slot.hover = command.hover;
-  slot.time = SessionClock::now();
+  slot.time = Clock::now();
   command_.store(slot);
 }
 
@@ -69,7 +69,7 @@ void Session::receive() {
         if (!error) {
           if (sender_ == navdata_endpoint_) {
             core_.on_navdata(std::span<const std::uint8_t>(receive_buffer_.data(), n),
-                             SessionClock::now());
+                             Clock::now());
             publish(last_compute_time_s_);
             log_changes();
           } else {
@@ -83,7 +83,7 @@ void Session::receive() {
 
 void Session::schedule() {
   next_tick_ += core_.settings().period();
-  const SessionTime now = SessionClock::now();
+  const TimePoint now = Clock::now();
   if (next_tick_ < now) next_tick_ = now;  // late (stalled thread): do not burst to catch up
   timer_.expires_at(next_tick_);
   timer_.async_wait([this](const asio::error_code& error) {
@@ -100,7 +100,7 @@ void Session::send(std::span<const std::uint8_t> bytes, const udp::endpoint& to,
 }
 
 void Session::tick() {
-  const SessionTime start = SessionClock::now();
+  const TimePoint start = Clock::now();
   const std::uint64_t word = request_word_.load(std::memory_order_acquire);
   const auto id = static_cast<std::uint32_t>(word >> 8);
   if (id != request_seen_) {
@@ -118,7 +118,7 @@ void Session::tick() {
   for (const AtBatch& datagram : output_.datagrams())
     send(datagram.bytes(), at_endpoint_, at_socket_);
 
-  last_compute_time_s_ = std::chrono::duration<double>(SessionClock::now() - start).count();
+  last_compute_time_s_ = std::chrono::duration<double>(Clock::now() - start).count();
   publish(last_compute_time_s_);
   log_changes();
   schedule();

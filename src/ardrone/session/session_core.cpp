@@ -23,7 +23,7 @@ CtrlState major_of(const Navdata& n) {
 SessionCore::SessionCore(const SessionSettings& settings)
     : settings_(settings), handshake_(settings) {}
 
-void SessionCore::start(SessionTime now) {
+void SessionCore::start(TimePoint now) {
   status_.link = LinkState::kConnecting;
   status_.has_navdata = false;
   status_.configured = false;
@@ -40,7 +40,7 @@ void SessionCore::start(SessionTime now) {
   status_.at_sequence = 0;
 }
 
-void SessionCore::raise(SessionError error, SessionTime now, const char* key) {
+void SessionCore::raise(SessionError error, TimePoint now, const char* key) {
   status_.error = error;
   status_.error_key = key;
   status_.error_state = status_.navdata.state;
@@ -49,7 +49,7 @@ void SessionCore::raise(SessionError error, SessionTime now, const char* key) {
   ++status_.counters.errors;
 }
 
-void SessionCore::restart_link(SessionTime now, SessionError reason) {
+void SessionCore::restart_link(TimePoint now, SessionError reason) {
   ++status_.counters.reconnects;
   raise(reason, now);
   // Land and emergency survive the reconnect (applied once navdata is read again);
@@ -66,7 +66,7 @@ void SessionCore::restart_link(SessionTime now, SessionError reason) {
   start(now);
 }
 
-std::uint32_t SessionCore::request(FlightRequest request, SessionTime /*now*/) {
+std::uint32_t SessionCore::request(FlightRequest request, TimePoint /*now*/) {
   pending_ = request;
   request_new_ = request != FlightRequest::kNone;
   status_.request = request;
@@ -85,7 +85,7 @@ bool SessionCore::landed_now() const {
   return !n.has_demo || major_of(n) == CtrlState::kLanded;
 }
 
-bool SessionCore::accept_sequence(const Navdata& navdata, SessionTime now) {
+bool SessionCore::accept_sequence(const Navdata& navdata, TimePoint now) {
   const bool connected = status_.link != LinkState::kConnecting;
   bool renumbered = false;
   if (accept_any_sequence_) {
@@ -107,7 +107,7 @@ bool SessionCore::accept_sequence(const Navdata& navdata, SessionTime now) {
   return true;
 }
 
-void SessionCore::on_navdata(std::span<const std::uint8_t> packet, SessionTime now) {
+void SessionCore::on_navdata(std::span<const std::uint8_t> packet, TimePoint now) {
   if (status_.link == LinkState::kIdle) return;
   Navdata navdata;
   const NavdataError error = decode_navdata(packet, navdata);
@@ -130,7 +130,7 @@ void SessionCore::on_navdata(std::span<const std::uint8_t> packet, SessionTime n
   if (status_.link == LinkState::kConnecting) adopt(navdata, now);
 }
 
-void SessionCore::adopt(const Navdata& navdata, SessionTime /*now*/) {
+void SessionCore::adopt(const Navdata& navdata, TimePoint /*now*/) {
   // Never impose a state on a drone we just (re)connected to (notes §7 step 3).
   const bool emergency = state_bits::has(navdata.state, state_bits::kEmergency);
   // ... unless the caller asked it to land: a reconnect must not undo that.
@@ -144,7 +144,7 @@ void SessionCore::adopt(const Navdata& navdata, SessionTime /*now*/) {
   status_.configured = false;
 }
 
-void SessionCore::update_rate(SessionTime now) {
+void SessionCore::update_rate(TimePoint now) {
   const double elapsed = duration<double>(now - rate_window_start_).count();
   if (elapsed < 1.0) return;
   status_.counters.navdata_rate_hz = static_cast<double>(rate_window_packets_) / elapsed;
@@ -152,7 +152,7 @@ void SessionCore::update_rate(SessionTime now) {
   rate_window_packets_ = 0;
 }
 
-void SessionCore::track_jitter(SessionTime now) {
+void SessionCore::track_jitter(TimePoint now) {
   ++status_.counters.ticks;
   if (has_last_tick_) {
     const double interval_ms = duration<double, std::milli>(now - last_tick_).count();
@@ -166,7 +166,7 @@ void SessionCore::track_jitter(SessionTime now) {
   has_last_tick_ = true;
 }
 
-void SessionCore::send_trigger(SessionTime now, SessionOutput& out) {
+void SessionCore::send_trigger(TimePoint now, SessionOutput& out) {
   out.send_trigger = true;
   last_trigger_ = now;
   trigger_due_ = false;
@@ -174,7 +174,7 @@ void SessionCore::send_trigger(SessionTime now, SessionOutput& out) {
   ++status_.counters.triggers_sent;
 }
 
-void SessionCore::update_connecting(SessionTime now, SessionOutput& out) {
+void SessionCore::update_connecting(TimePoint now, SessionOutput& out) {
   if (trigger_due_ || now - last_trigger_ >= milliseconds(settings_.trigger_interval_ms))
     send_trigger(now, out);
   if (!connect_error_raised_ && now - connect_start_ > milliseconds(settings_.connect_timeout_ms)) {
@@ -183,13 +183,13 @@ void SessionCore::update_connecting(SessionTime now, SessionOutput& out) {
   }
 }
 
-void SessionCore::finish_op(RequestState result, SessionError error, SessionTime now) {
+void SessionCore::finish_op(RequestState result, SessionError error, TimePoint now) {
   status_.request_state = result;
   if (error != SessionError::kNone) raise(error, now);
   op_ = Op::kNone;
 }
 
-void SessionCore::begin_request(SessionTime now) {
+void SessionCore::begin_request(TimePoint now) {
   const FlightRequest r = pending_;
   const Navdata& n = status_.navdata;
   const bool emergency = has_bit(n, state_bits::kEmergency);
@@ -251,7 +251,7 @@ void SessionCore::begin_request(SessionTime now) {
   }
 }
 
-void SessionCore::track_op(SessionTime now) {
+void SessionCore::track_op(TimePoint now) {
   const Navdata& n = status_.navdata;
   const bool emergency = has_bit(n, state_bits::kEmergency);
   const CtrlState major = major_of(n);
@@ -308,7 +308,7 @@ void SessionCore::track_op(SessionTime now) {
   }
 }
 
-void SessionCore::watch_unrequested_changes(SessionTime now) {
+void SessionCore::watch_unrequested_changes(TimePoint now) {
   if (op_ != Op::kNone || !takeoff_ || !status_.has_navdata) return;
   const Navdata& n = status_.navdata;
   if (has_bit(n, state_bits::kEmergency)) {
@@ -325,8 +325,8 @@ void SessionCore::watch_unrequested_changes(SessionTime now) {
   }
 }
 
-void SessionCore::build_stream(SessionTime now, const SessionCommand& command,
-                               SessionTime command_time, AtBatch& stream) {
+void SessionCore::build_stream(TimePoint now, const SessionCommand& command, TimePoint command_time,
+                               AtBatch& stream) {
   const Navdata& n = status_.navdata;
   const CtrlState major = major_of(n);
   const bool fresh = now - command_time <= milliseconds(settings_.command_timeout_ms);
@@ -354,7 +354,7 @@ void SessionCore::build_stream(SessionTime now, const SessionCommand& command,
   status_.pcmd_hover = pcmd.is_hover();
 }
 
-void SessionCore::update(SessionTime now, const SessionCommand& command, SessionTime command_time,
+void SessionCore::update(TimePoint now, const SessionCommand& command, TimePoint command_time,
                          SessionOutput& out) {
   out.send_trigger = false;
   out.at_count = 0;

@@ -444,7 +444,7 @@ void ClientCore::on_datagram(std::size_t size) {
   publish_counters();
 }
 
-void ClientCore::handle(const vrpn::Decoded& message, SteadyTime now) {
+void ClientCore::handle(const vrpn::Decoded& message, TimePoint now) {
   switch (message.kind) {
     case vrpn::MessageKind::kPosQuat:
       on_pos_quat(message, now);
@@ -466,7 +466,7 @@ void ClientCore::handle(const vrpn::Decoded& message, SteadyTime now) {
   }
 }
 
-void ClientCore::on_pos_quat(const vrpn::Decoded& message, SteadyTime now) {
+void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
   const auto& report = std::get<vrpn::PosQuat>(message.body);
   bool matched = false;
   for (std::size_t i = 0; i < subscriptions_.size(); ++i) {

@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "quadtrack/common/clock.hpp"
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/mocap/client/backoff.hpp"
 #include "quadtrack/mocap/client/tcp_write_queue.hpp"
@@ -43,12 +44,10 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   std::function<void(std::size_t, const TrackedPose&)> pose_callback;
 
  private:
-  using Clock = std::chrono::steady_clock;
-
   struct SubscriptionState {
     Subscription subscription;
     LatestValue<TrackedPose> slot;
-    SteadyTime last_receive{};
+    TimePoint last_receive{};
     double interval_s = 0;  // smoothed time between reports
     bool new_link = true;   // the next interval spans an outage: not a report interval
     std::uint64_t sequence = 0;
@@ -80,8 +79,8 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   void process_stream();
   void receive_udp();
   void on_datagram(std::size_t size);
-  void handle(const vrpn::Decoded& message, SteadyTime now);
-  void on_pos_quat(const vrpn::Decoded& message, SteadyTime now);
+  void handle(const vrpn::Decoded& message, TimePoint now);
+  void on_pos_quat(const vrpn::Decoded& message, TimePoint now);
   void answer_ping(std::string_view sender);
 
   // Output.
@@ -128,9 +127,9 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   std::uint64_t generation_ = 0;
   bool running_ = false;
   bool linked_ = false;  // this attempt completed the cookie exchange
-  SteadyTime link_start_{};
-  SteadyTime last_receive_{};
-  SteadyTime last_ping_{};
+  TimePoint link_start_{};
+  TimePoint last_receive_{};
+  TimePoint last_ping_{};
 };
 
 }  // namespace quadtrack::mocap::detail

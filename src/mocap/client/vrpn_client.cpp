@@ -55,7 +55,7 @@ bool VrpnClient::latest(std::size_t index, TrackedPose& out) const {
   return core_->latest(index, out);
 }
 
-PoseStatus VrpnClient::status(std::size_t index, SteadyTime now) const {
+PoseStatus VrpnClient::status(std::size_t index, TimePoint now) const {
   PoseStatus status;
   TrackedPose pose;
   if (!core_->latest(index, pose)) return status;

@@ -55,7 +55,7 @@ bool apply_id(std::string_view value, std::array<char, 8>& id) {
 
 }  // namespace
 
-FakeDrone::FakeDrone(const FakeDroneSettings& settings, FakeDroneTime now)
+FakeDrone::FakeDrone(const FakeDroneSettings& settings, TimePoint now)
     : settings_(settings), vehicle_(settings.vehicle), last_update_(now) {
   active_ids_.fill(kDefaultId);
   active_ids_[0] = to_id(settings_.initial_session_id);
@@ -72,7 +72,7 @@ bool FakeDrone::accept_sequence(std::uint32_t sequence) {
   return false;
 }
 
-void FakeDrone::on_at_datagram(std::span<const std::uint8_t> datagram, FakeDroneTime now) {
+void FakeDrone::on_at_datagram(std::span<const std::uint8_t> datagram, TimePoint now) {
   ++counters_.at.datagrams;
   ardrone::AtDatagramReader reader(datagram);
   ardrone::AtCommand command;
@@ -82,7 +82,7 @@ void FakeDrone::on_at_datagram(std::span<const std::uint8_t> datagram, FakeDrone
   }
 }
 
-void FakeDrone::handle(const ardrone::AtCommand& command, FakeDroneTime now) {
+void FakeDrone::handle(const ardrone::AtCommand& command, TimePoint now) {
   last_command_ = now;
   const bool ids_before = ids_pending_;
   ids_pending_ = false;
@@ -189,7 +189,7 @@ bool FakeDrone::apply_config(std::string_view key, std::string_view value) {
   return true;
 }
 
-void FakeDrone::on_navdata_trigger(FakeDroneTime now) {
+void FakeDrone::on_navdata_trigger(TimePoint now) {
   ++counters_.triggers;
   if (streaming_) return;
   streaming_ = true;
@@ -269,7 +269,7 @@ ardrone::NavdataDemo FakeDrone::demo_block() const {
   return d;
 }
 
-std::span<const std::uint8_t> FakeDrone::update(FakeDroneTime now) {
+std::span<const std::uint8_t> FakeDrone::update(TimePoint now) {
   // A stalled simulator thread must not make the vehicle jump.
   const double dt = std::clamp(duration<double>(now - last_update_).count(), 0.0, 0.5);
   last_update_ = now;
@@ -278,7 +278,7 @@ std::span<const std::uint8_t> FakeDrone::update(FakeDroneTime now) {
   if (!has_sequence_ || now - last_command_ > milliseconds(settings_.watchdog_ms))
     com_watchdog_ = true;  // cleared only by AT*COMWDG
   if (has_sequence_ || streaming_) {
-    FakeDroneTime last_activity = streaming_ ? stream_start_ : last_command_;
+    TimePoint last_activity = streaming_ ? stream_start_ : last_command_;
     if (has_sequence_) last_activity = std::max(last_activity, last_command_);
     if (now - last_activity > milliseconds(settings_.drop_after_ms)) drop_client();
   }
@@ -293,8 +293,7 @@ std::span<const std::uint8_t> FakeDrone::update(FakeDroneTime now) {
 
   if (!streaming_ || now < next_navdata_) return {};
   const double rate = (bootstrap_ || demo_mode_) ? settings_.demo_rate_hz : settings_.full_rate_hz;
-  const auto period =
-      std::chrono::duration_cast<FakeDroneClock::duration>(duration<double>(1.0 / rate));
+  const auto period = std::chrono::duration_cast<Clock::duration>(duration<double>(1.0 / rate));
   next_navdata_ += period;
   if (next_navdata_ < now) next_navdata_ = now + period;
   ++navdata_sequence_;

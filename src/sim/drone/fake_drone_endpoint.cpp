@@ -11,7 +11,7 @@ using asio::ip::udp;
 FakeDroneEndpoint::FakeDroneEndpoint(asio::io_context& io,
                                      const FakeDroneEndpointSettings& settings)
     : settings_(settings),
-      drone_(settings.drone, FakeDroneClock::now()),
+      drone_(settings.drone, Clock::now()),
       at_socket_(io),
       navdata_socket_(io),
       timer_(io) {
@@ -29,7 +29,7 @@ FakeDroneEndpoint::~FakeDroneEndpoint() { stop(); }
 
 void FakeDroneEndpoint::start() {
   running_ = true;
-  next_tick_ = FakeDroneClock::now();
+  next_tick_ = Clock::now();
   receive_at();
   receive_navdata();
   tick();
@@ -58,15 +58,15 @@ FakeDroneSnapshot FakeDroneEndpoint::snapshot() const {
 }
 
 void FakeDroneEndpoint::receive_at() {
-  at_socket_.async_receive_from(
-      asio::buffer(at_buffer_), at_sender_, [this](const asio::error_code& error, std::size_t n) {
-        if (!running_ || error == asio::error::operation_aborted) return;
-        if (!error) {
-          const std::lock_guard lock(mutex_);
-          drone_.on_at_datagram({at_buffer_.data(), n}, FakeDroneClock::now());
-        }
-        receive_at();
-      });
+  at_socket_.async_receive_from(asio::buffer(at_buffer_), at_sender_,
+                                [this](const asio::error_code& error, std::size_t n) {
+                                  if (!running_ || error == asio::error::operation_aborted) return;
+                                  if (!error) {
+                                    const std::lock_guard lock(mutex_);
+                                    drone_.on_at_datagram({at_buffer_.data(), n}, Clock::now());
+                                  }
+                                  receive_at();
+                                });
 }
 
 void FakeDroneEndpoint::receive_navdata() {
@@ -80,17 +80,17 @@ void FakeDroneEndpoint::receive_navdata() {
                          navdata_sender_.port());
           client_ = navdata_sender_;  // navdata goes where the trigger came from
           const std::lock_guard lock(mutex_);
-          drone_.on_navdata_trigger(FakeDroneClock::now());
+          drone_.on_navdata_trigger(Clock::now());
         }
         receive_navdata();
       });
 }
 
 void FakeDroneEndpoint::schedule() {
-  const auto period = std::chrono::duration_cast<FakeDroneClock::duration>(
+  const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / settings_.update_rate_hz));
   next_tick_ += period;
-  const auto now = FakeDroneClock::now();
+  const auto now = Clock::now();
   if (next_tick_ < now) next_tick_ = now;
   timer_.expires_at(next_tick_);
   timer_.async_wait([this](const asio::error_code& error) {
@@ -102,7 +102,7 @@ void FakeDroneEndpoint::schedule() {
 void FakeDroneEndpoint::tick() {
   {
     const std::lock_guard lock(mutex_);
-    const std::span<const std::uint8_t> packet = drone_.update(FakeDroneClock::now());
+    const std::span<const std::uint8_t> packet = drone_.update(Clock::now());
     if (!packet.empty()) {
       asio::error_code error;  // a full socket buffer drops the packet, as UDP may
       navdata_socket_.send_to(asio::buffer(packet.data(), packet.size()), client_, 0, error);

@@ -11,12 +11,12 @@
 namespace {
 
 using namespace std::chrono_literals;
+using quadtrack::TimePoint;
 using quadtrack::ardrone::AtBatch;
 using quadtrack::ardrone::CtrlMode;
 using quadtrack::ardrone::Pcmd;
 using quadtrack::sim::FakeDrone;
 using quadtrack::sim::FakeDroneSettings;
-using quadtrack::sim::FakeDroneTime;
 using quadtrack::sim::VehicleMode;
 namespace sb = quadtrack::ardrone::state_bits;
 namespace ref_bits = quadtrack::ardrone::ref_bits;
@@ -81,7 +81,7 @@ struct Client {
   }
   const model::State& state() const { return drone.vehicle().truth().state; }
 
-  FakeDroneTime now = FakeDroneTime{} + 100s;
+  quadtrack::TimePoint now = quadtrack::TimePoint{} + 100s;
   FakeDrone drone;
   std::uint32_t seq = 0;
   int packets = 0;

@@ -18,7 +18,7 @@ TEST_CASE("session core allocates nothing per packet or tick, through a whole fl
   SessionSettings settings;
   settings.host = "127.0.0.1";
   SessionCore core(settings);
-  SessionTime now = SessionTime{} + 1000s;
+  quadtrack::TimePoint now = quadtrack::TimePoint{} + 1000s;
   quadtrack::sim::FakeDrone drone(quadtrack::sim::FakeDroneSettings{}, now);
   SessionOutput out;
   SessionCommand command;
@@ -35,7 +35,7 @@ TEST_CASE("session core allocates nothing per packet or tick, through a whole fl
     in_session += quadtrack::test::allocation_count() - before;
   };
   count([&] { core.start(now); });
-  SessionTime next_tick = now;
+  quadtrack::TimePoint next_tick = now;
   bool navdata_up = true;
   bool flew = false;
   // Connect, take off, move, link loss and recovery, emergency, clear.

@@ -9,6 +9,7 @@
 
 #include "quadtrack/ardrone/navdata_state.hpp"
 #include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/common/clock.hpp"
 #include "quadtrack/sim/fake_drone_endpoint.hpp"
 
 namespace {
@@ -79,8 +80,8 @@ struct World {
   // Polls `done` every 10 ms for at most `timeout`, feeding `command` to the
   // session as a control loop does.
   bool wait(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
+    const auto end = quadtrack::Clock::now() + timeout;
+    while (quadtrack::Clock::now() < end) {
       if (session) session->set_command(command);
       if (done()) return true;
       std::this_thread::sleep_for(10ms);

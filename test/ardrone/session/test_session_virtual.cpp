@@ -378,7 +378,7 @@ TEST_CASE("session decays a stale setpoint to hover") {
 
 TEST_CASE("session counts rejected, stale and missing navdata, and re-establishes on renumbering") {
   SessionCore core(session_settings());
-  SessionTime now = SessionTime{} + 1000s;
+  quadtrack::TimePoint now = quadtrack::TimePoint{} + 1000s;
   core.start(now);
   NavdataWriter writer;
   const std::uint32_t state = state_bits::kNavdataDemo;
@@ -423,7 +423,7 @@ TEST_CASE("session reports no navdata after connect_timeout_ms and keeps trigger
   SessionSettings s = session_settings();
   s.connect_timeout_ms = 1000;
   SessionCore core(s);
-  SessionTime now = SessionTime{} + 1000s;
+  quadtrack::TimePoint now = quadtrack::TimePoint{} + 1000s;
   core.start(now);
   SessionOutput out;
   int triggers = 0;

@@ -20,7 +20,7 @@ namespace quadtrack::test {
 using namespace std::chrono_literals;
 
 struct SentDatagram {
-  ardrone::SessionTime time;
+  quadtrack::TimePoint time;
   std::string text;
 };
 
@@ -97,11 +97,11 @@ class VirtualLink {
   const sim::VehicleTruth& truth() const { return drone->vehicle().truth(); }
   bool ready() const { return status().link == ardrone::LinkState::kReady; }
 
-  ardrone::SessionTime now = ardrone::SessionTime{} + 1000s;
+  quadtrack::TimePoint now = quadtrack::TimePoint{} + 1000s;
   std::unique_ptr<sim::FakeDrone> drone;
   std::unique_ptr<ardrone::SessionCore> session;
   ardrone::SessionCommand command;
-  ardrone::SessionTime command_time = now;
+  quadtrack::TimePoint command_time = now;
   bool refresh_command = true;  // the caller's control loop refreshes the setpoint every tick
   bool session_stalled = false;
   bool link_up = true;
@@ -115,8 +115,8 @@ class VirtualLink {
   sim::FakeDroneSettings drone_settings_;
   ardrone::SessionOutput out_;
   std::deque<std::vector<std::uint8_t>> queued_;
-  ardrone::SessionTime next_session_tick_;
-  ardrone::SessionTime next_drone_tick_;
+  quadtrack::TimePoint next_session_tick_;
+  quadtrack::TimePoint next_drone_tick_;
 };
 
 }  // namespace quadtrack::test

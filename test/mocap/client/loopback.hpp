@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "quadtrack/common/clock.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 #include "quadtrack/sim/vrpn_server.hpp"
 #include "quadtrack/sim/vrpn_server_frame.hpp"
@@ -22,9 +23,9 @@ using namespace std::chrono_literals;
 // Runs `io` until `done()` or the deadline; returns done().
 template <typename Done>
 bool run_until(asio::io_context& io, Done done, std::chrono::milliseconds timeout = 5000ms) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const auto deadline = quadtrack::Clock::now() + timeout;
   while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
+    if (quadtrack::Clock::now() > deadline) return false;
     if (io.stopped()) io.restart();
     io.run_for(2ms);
   }
@@ -33,8 +34,8 @@ bool run_until(asio::io_context& io, Done done, std::chrono::milliseconds timeou
 
 // Runs `io` for a while whatever happens (to let traffic that must NOT arrive have its chance).
 inline void run_for(asio::io_context& io, std::chrono::milliseconds duration) {
-  const auto deadline = std::chrono::steady_clock::now() + duration;
-  while (std::chrono::steady_clock::now() < deadline) {
+  const auto deadline = quadtrack::Clock::now() + duration;
+  while (quadtrack::Clock::now() < deadline) {
     if (io.stopped()) io.restart();
     io.run_for(2ms);
   }

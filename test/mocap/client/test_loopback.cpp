@@ -48,7 +48,7 @@ TEST_CASE("call-back mode: reports arrive over UDP") {
   CHECK(pose.sensor == 0);
   CHECK(pose.sequence >= 20);
   CHECK(pose.server_time.sec > 1600000000u);  // the server's wall clock
-  CHECK(pose.receive_time <= std::chrono::steady_clock::now());
+  CHECK(pose.receive_time <= quadtrack::Clock::now());
 
   const auto c = client.counters();
   CHECK(c.requests_sent >= 1);
@@ -346,8 +346,8 @@ TEST_CASE("latest() can be read from another thread while the io thread writes")
   auto guard = asio::make_work_guard(io);
   std::thread network([&] { io.run_for(std::chrono::seconds(5)); });
   std::uint64_t reads = 0, wrong = 0, last_sequence = 0, backwards = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(4);
-  while (last_sequence < 50 && std::chrono::steady_clock::now() < deadline) {
+  const auto deadline = quadtrack::Clock::now() + std::chrono::seconds(4);
+  while (last_sequence < 50 && quadtrack::Clock::now() < deadline) {
     mocap::TrackedPose pose;
     if (!client.latest(0, pose)) continue;
     ++reads;

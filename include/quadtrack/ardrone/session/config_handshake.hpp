@@ -34,8 +34,8 @@ class ConfigHandshake {
   // One tick with the latest navdata state word. Appends CTRL 5,0 to `stream`
   // when an ACK must be cleared; writes CONFIG_IDS + CONFIG into `config` (an
   // empty batch) when a key is due.
-  void update(SessionTime now, std::uint32_t drone_state, SequenceCounter& sequence,
-              AtBatch& stream, AtBatch& config);
+  void update(TimePoint now, std::uint32_t drone_state, SequenceCounter& sequence, AtBatch& stream,
+              AtBatch& config);
 
   bool done() const { return index_ >= count_; }
   // The first key that was not acknowledged in this run (nullptr if none).
@@ -61,7 +61,7 @@ class ConfigHandshake {
   std::size_t count_ = 0;
   std::size_t index_ = 0;
   Phase phase_ = Phase::kStart;
-  SessionTime phase_start_{};
+  TimePoint phase_start_{};
   int attempts_ = 0;
   const char* failed_key_ = nullptr;
   const char* new_failure_ = nullptr;

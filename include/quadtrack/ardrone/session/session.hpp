@@ -52,7 +52,7 @@ class Session {
   struct CommandSlot {
     std::array<double, 4> u{};
     bool hover = true;
-    SessionTime time{};
+    TimePoint time{};
   };
 
   void receive();
@@ -72,7 +72,7 @@ class Session {
   asio::ip::udp::endpoint sender_;
   std::array<std::uint8_t, kMaxNavdataBytes + 1> receive_buffer_{};  // +1: detect oversized
   SessionOutput output_;
-  SessionTime next_tick_{};
+  TimePoint next_tick_{};
   bool running_ = false;
   std::uint16_t local_at_port_ = 0;
   std::uint16_t local_navdata_port_ = 0;

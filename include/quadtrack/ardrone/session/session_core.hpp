@@ -53,14 +53,14 @@ class SessionCore {
   explicit SessionCore(const SessionSettings& settings);
 
   // Begins (or restarts) connecting at `now`.
-  void start(SessionTime now);
+  void start(TimePoint now);
   // One datagram received on the navdata socket from the drone.
-  void on_navdata(std::span<const std::uint8_t> packet, SessionTime now);
+  void on_navdata(std::span<const std::uint8_t> packet, TimePoint now);
   // Latches a flight request; returns its id (status().request_id).
-  std::uint32_t request(FlightRequest request, SessionTime now);
+  std::uint32_t request(FlightRequest request, TimePoint now);
   // One tick: `command` was set at `command_time` (older than
   // command_timeout_ms decays to hover). Fills `out` with what to send now.
-  void update(SessionTime now, const SessionCommand& command, SessionTime command_time,
+  void update(TimePoint now, const SessionCommand& command, TimePoint command_time,
               SessionOutput& out);
   // The socket refused a datagram (counted; the next tick resends full state).
   void on_send_error() { ++status_.counters.send_errors; }
@@ -71,19 +71,19 @@ class SessionCore {
  private:
   enum class Op : std::uint8_t { kNone, kTakeoff, kLand, kEmergency, kClearEmergency };
 
-  bool accept_sequence(const Navdata& navdata, SessionTime now);
-  void adopt(const Navdata& navdata, SessionTime now);
-  void restart_link(SessionTime now, SessionError reason);
-  void raise(SessionError error, SessionTime now, const char* key = nullptr);
-  void begin_request(SessionTime now);
-  void finish_op(RequestState result, SessionError error, SessionTime now);
-  void track_op(SessionTime now);
-  void watch_unrequested_changes(SessionTime now);
-  void update_rate(SessionTime now);
-  void track_jitter(SessionTime now);
-  void update_connecting(SessionTime now, SessionOutput& out);
-  void send_trigger(SessionTime now, SessionOutput& out);
-  void build_stream(SessionTime now, const SessionCommand& command, SessionTime command_time,
+  bool accept_sequence(const Navdata& navdata, TimePoint now);
+  void adopt(const Navdata& navdata, TimePoint now);
+  void restart_link(TimePoint now, SessionError reason);
+  void raise(SessionError error, TimePoint now, const char* key = nullptr);
+  void begin_request(TimePoint now);
+  void finish_op(RequestState result, SessionError error, TimePoint now);
+  void track_op(TimePoint now);
+  void watch_unrequested_changes(TimePoint now);
+  void update_rate(TimePoint now);
+  void track_jitter(TimePoint now);
+  void update_connecting(TimePoint now, SessionOutput& out);
+  void send_trigger(TimePoint now, SessionOutput& out);
+  void build_stream(TimePoint now, const SessionCommand& command, TimePoint command_time,
                     AtBatch& stream);
   bool airborne_now() const;
   bool landed_now() const;
@@ -94,19 +94,19 @@ class SessionCore {
   SequenceCounter sequence_;
 
   // Link.
-  SessionTime connect_start_{};
-  SessionTime last_trigger_{};
+  TimePoint connect_start_{};
+  TimePoint last_trigger_{};
   bool trigger_due_ = false;
   bool connect_error_raised_ = false;
-  SessionTime last_valid_{};
+  TimePoint last_valid_{};
   bool accept_any_sequence_ = true;  // after a (re)trigger or state bit 30
   bool retriggered_ = false;         // a re-trigger was sent since the last valid packet
   std::uint32_t last_sequence_ = 0;
   bool seen_non_bootstrap_ = false;  // this connection has left bootstrap
   int stale_run_ = 0;
-  SessionTime rate_window_start_{};
+  TimePoint rate_window_start_{};
   std::uint64_t rate_window_packets_ = 0;
-  SessionTime last_tick_{};
+  TimePoint last_tick_{};
   bool has_last_tick_ = false;
 
   // Flight.
@@ -117,7 +117,7 @@ class SessionCore {
   Op op_ = Op::kNone;
   bool takeoff_started_ = false;
   int ftrim_ticks_left_ = 0;
-  SessionTime op_start_{};
+  TimePoint op_start_{};
   FlightRequest pending_ = FlightRequest::kNone;  // latched, not yet begun
   bool request_new_ = false;
 };

@@ -9,12 +9,9 @@
 #include <string>
 
 #include "quadtrack/ardrone/navdata.hpp"
+#include "quadtrack/common/clock.hpp"
 
 namespace quadtrack::ardrone {
-
-// The session's clock; tests drive the core with virtual time points.
-using SessionClock = std::chrono::steady_clock;
-using SessionTime = SessionClock::time_point;
 
 enum class LinkState : std::uint8_t {
   kIdle,         // not started
@@ -91,11 +88,11 @@ struct SessionStatus {
   const char* error_key = nullptr;           // the drone config key, for kConfigNotAcknowledged
   std::uint32_t error_state = 0;             // navdata state word when the error was raised
   std::uint16_t error_ctrl_major = 0;        // navdata ctrl_state (major) then
-  SessionTime error_time{};
+  TimePoint error_time{};
 
   bool has_navdata = false;  // `navdata` holds a valid packet of this connection
   Navdata navdata;           // the latest valid packet
-  SessionTime navdata_time{};
+  TimePoint navdata_time{};
 
   std::uint32_t at_sequence = 0;  // the last sequence number sent
   SessionCounters counters;

@@ -22,13 +22,12 @@
 #include <functional>
 #include <memory>
 
+#include "quadtrack/common/clock.hpp"
 #include "quadtrack/mocap/client/client_settings.hpp"
 #include "quadtrack/mocap/vrpn_error.hpp"
 #include "quadtrack/mocap/vrpn_message.hpp"
 
 namespace quadtrack::mocap {
-
-using SteadyTime = std::chrono::steady_clock::time_point;
 
 // One pose of a subscribed tracker sensor, in the world frame W.
 struct TrackedPose {
@@ -38,7 +37,7 @@ struct TrackedPose {
   std::int32_t sensor = 0;
   vrpn::Channel channel = vrpn::Channel::kUdp;  // how it arrived
   vrpn::TimeValue server_time;                  // the header's time: the server's clock
-  SteadyTime receive_time{};                    // monotonic clock when it was read
+  TimePoint receive_time{};                     // monotonic clock when it was read
   double rate_hz = 0;          // measured report rate of this subscription (0 until known)
   std::uint64_t sequence = 0;  // 1, 2, ... per subscription since construction
 };
@@ -122,7 +121,7 @@ class VrpnClient {
 
   // The newest pose of subscription `index`; false if none yet (or no such index).
   bool latest(std::size_t index, TrackedPose& out) const;
-  PoseStatus status(std::size_t index, SteadyTime now = std::chrono::steady_clock::now()) const;
+  PoseStatus status(std::size_t index, TimePoint now = Clock::now()) const;
   // Called on the io thread for every published pose (set before start()).
   void on_pose(std::function<void(std::size_t index, const TrackedPose&)> callback);
 
