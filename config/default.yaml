@@ -32,7 +32,7 @@ control:
     feedforward_velocity: false  # true | false; beyond the paper: velocity targets = dw/dt in the vehicle frame (else 0, as the paper); default false
     feedforward_input: false     # true | false; beyond the paper: u_ref = model-inverse steady input of dw/dt (cost (u - u_ref)' R (u - u_ref), each clamped to [-1, 1]; else u_ref = 0, as the paper); default false
     feedforward_target_motion: false  # true | false; beyond the paper: the position target moves along the horizon at the reference's velocity, target(tau) = x_des + tau dw/dt (else it stands still over the horizon, as the paper); default false
-  rate_hz: 100             # Hz, [1, 1000]; control loop rate (one Controller::step per tick)
+  rate_hz: 100             # Hz, [1, 1000]; control loop rate (one Controller::update per tick)
   estimator:               # the state [x, y, z, psi, vx_V, vy_V] from mocap poses and navdata
     velocity_source: auto  # mocap | navdata | auto (navdata while fresh, else mocap); default auto
     velocity_cutoff_hz: 10.0  # Hz, [0.1, 1000]; low-pass on differenced mocap velocity; default 10

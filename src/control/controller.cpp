@@ -25,14 +25,18 @@ const char* to_string(ControlMode mode) {
   return "?";
 }
 
-const char* to_string(ControllerFault fault) {
-  switch (fault) {
-    case ControllerFault::kNone:
-      return "none";
-    case ControllerFault::kEstimate:
-      return "estimate";
-    case ControllerFault::kSolver:
-      return "solver";
+const char* to_string(ControlResult result) {
+  switch (result) {
+    case ControlResult::kOk:
+      return "ok";
+    case ControlResult::kIdle:
+      return "idle";
+    case ControlResult::kEstimateFault:
+      return "estimate_fault";
+    case ControlResult::kSolverFault:
+      return "solver_fault";
+    case ControlResult::kSolverNotConverged:
+      return "solver_not_converged";
   }
   return "?";
 }
@@ -65,10 +69,12 @@ void Controller::reset() {
   solver_.reset();
   solver_fault_latched_ = false;
   has_last_t_ = false;
+  last_u_.setZero();
 }
 
-ControllerOutputs Controller::step(const ControllerInputs& in, double t) {
-  ControllerOutputs out;
+ControlResult Controller::update(const ControllerInput& in, ControllerOutput& out) {
+  const double t = in.t_s;
+  out = ControllerOutput{};
   out.tick = tick_++;
   out.t = t;
   out.mission_t = t - mission_t0_;
@@ -79,10 +85,15 @@ ControllerOutputs Controller::step(const ControllerInputs& in, double t) {
   has_last_t_ = true;
   last_t_ = t;
 
-  if (in.has_pose) estimator_.add_pose(in.pose);
-  if (in.has_velocity) estimator_.add_velocity(in.velocity);
+  estimation::EstimatorInput estimator_in;
+  estimator_in.t_s = t;
+  estimator_in.has_pose = in.has_pose;
+  estimator_in.pose = in.pose;
+  estimator_in.has_velocity = in.has_velocity;
+  estimator_in.velocity = in.velocity;
+  estimator_in.u = last_u_;  // the command sent after the previous tick
   estimation::Estimate estimate;
-  out.estimate_status = estimator_.estimate(t, estimate);
+  out.estimate_status = estimator_.update(estimator_in, estimate);
   out.pose_age_s = estimate.pose_age_s;
   out.x = estimate.x;
 
@@ -101,10 +112,11 @@ ControllerOutputs Controller::step(const ControllerInputs& in, double t) {
   tpc_.update({out.reference, position, dt, active}, out.tpc);
   if (!in.flying || !estimate_ok) {
     out.mode = in.flying ? ControlMode::kHover : ControlMode::kIdle;
-    out.fault = in.flying ? ControllerFault::kEstimate : ControllerFault::kNone;
+    out.result = in.flying ? ControlResult::kEstimateFault : ControlResult::kIdle;
     out.x_des.head<4>() = out.tpc.x_des;
     solver_.reset();  // restart cold from the state we next trust
-    return out;
+    last_u_.setZero();
+    return out.result;
   }
 
   NmpcInput nmpc_in;
@@ -164,13 +176,15 @@ ControllerOutputs Controller::step(const ControllerInputs& in, double t) {
   }
   if (ok && !solver_fault_latched_) {
     out.u = nmpc_out.u;
+    out.result = ControlResult::kOk;
   } else {
     // Never fly a faulty solution: u = 0 is the drone's own hover.
     out.u.setZero();
     out.mode = ControlMode::kHover;
-    out.fault = ControllerFault::kSolver;
+    out.result = ControlResult::kSolverFault;
   }
-  return out;
+  last_u_ = out.u;
+  return out.result;
 }
 
 }  // namespace quadtrack::control

@@ -5,7 +5,7 @@
 namespace quadtrack::control {
 
 const char* flight_csv_header() {
-  return "t,mission_t,mode,fault,segment,"
+  return "t,mission_t,mode,result,segment,"
          "w_x,w_y,w_z,w_psi,"
          "x_des_x,x_des_y,x_des_z,x_des_psi,x_des_vx,x_des_vy,"
          "x,y,z,psi,vx,vy,"
@@ -14,7 +14,7 @@ const char* flight_csv_header() {
          "tpc_shift_x,tpc_shift_y,tpc_clamped";
 }
 
-std::size_t format_flight_csv_row(const ControllerOutputs& r, char* buffer, std::size_t size) {
+std::size_t format_flight_csv_row(const ControllerOutput& r, char* buffer, std::size_t size) {
   const auto& w = r.reference.w;
   const int n = std::snprintf(
       buffer, size,
@@ -25,7 +25,7 @@ std::size_t format_flight_csv_row(const ControllerOutputs& r, char* buffer, std:
       "%.6f,%.6f,%.6f,%.6f,"
       "%.6f,%.2f,%.4g,%d,%s,%s,%.4f,"
       "%.6f,%.6f,%u",
-      r.t, r.mission_t, to_string(r.mode), to_string(r.fault), r.reference.segment, w(0), w(1),
+      r.t, r.mission_t, to_string(r.mode), to_string(r.result), r.reference.segment, w(0), w(1),
       w(2), w(3), r.x_des(0), r.x_des(1), r.x_des(2), r.x_des(3), r.x_des(4), r.x_des(5), r.x(0),
       r.x(1), r.x(2), r.x(3), r.x(4), r.x(5), r.u(0), r.u(1), r.u(2), r.u(3), r.d_m, r.solve_us,
       r.residual, r.iterations, to_string(r.nmpc_status), estimation::to_string(r.estimate_status),

@@ -12,6 +12,18 @@ const char* to_string(IntegralForm form) {
   return form == IntegralForm::kContinuous ? "continuous" : "per_sample";
 }
 
+const char* to_string(TpcResult result) {
+  switch (result) {
+    case TpcResult::kOk:
+      return "ok";
+    case TpcResult::kClamped:
+      return "clamped";
+    case TpcResult::kInactive:
+      return "inactive";
+  }
+  return "?";
+}
+
 TpcSettings TpcSettings::from_config(const config::Config& c, const std::string& prefix) {
   const TpcSettings d;
   TpcSettings s;
@@ -38,7 +50,7 @@ void TargetPositionControl::reset() {
   have_segment_ = false;
 }
 
-void TargetPositionControl::update(const TpcInput& in, TpcOutput& out) {
+TpcResult TargetPositionControl::update(const TpcInput& in, TpcOutput& out) {
   const Target& w = in.reference.w;
   out.error = w - in.x;
   out.error(3) = estimation::wrap_angle(out.error(3));
@@ -73,6 +85,8 @@ void TargetPositionControl::update(const TpcInput& in, TpcOutput& out) {
   out.x_des = w + out.shift;
   // Yaw target on the branch of the measured yaw, so the NMPC turns the short way.
   out.x_des(3) = in.x(3) + out.error(3) + out.shift(3);
+  if (!settings_.enabled || !in.active) return TpcResult::kInactive;
+  return out.clamped_mask != 0 ? TpcResult::kClamped : TpcResult::kOk;
 }
 
 }  // namespace quadtrack::control

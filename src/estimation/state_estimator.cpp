@@ -23,6 +23,8 @@ const char* to_string(VelocitySource source) {
 
 const char* to_string(MeasurementResult result) {
   switch (result) {
+    case MeasurementResult::kNone:
+      return "none";
     case MeasurementResult::kAccepted:
       return "accepted";
     case MeasurementResult::kAcceptedAfterGap:
@@ -143,6 +145,12 @@ MeasurementResult StateEstimator::add_velocity(const VelocityMeasurement& veloci
   velocity_ = velocity;
   has_velocity_ = true;
   return MeasurementResult::kAccepted;
+}
+
+EstimateStatus StateEstimator::update(const EstimatorInput& in, Estimate& out) {
+  out.pose_result = in.has_pose ? add_pose(in.pose) : MeasurementResult::kNone;
+  out.velocity_result = in.has_velocity ? add_velocity(in.velocity) : MeasurementResult::kNone;
+  return estimate(in.t_s, out);
 }
 
 EstimateStatus StateEstimator::estimate(double t_s, Estimate& out) const {

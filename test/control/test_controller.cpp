@@ -22,13 +22,22 @@ using model::State;
 
 namespace {
 
-ControllerInputs pose_input(const State& x, double t) {
-  ControllerInputs in;
+ControllerInput pose_input(const State& x, double t) {
+  ControllerInput in;
+  in.t_s = t;
   in.has_pose = true;
   in.pose = {t, x(0), x(1), x(2), x(3)};
   in.has_velocity = true;
   in.velocity = {t, x(4), x(5)};
   return in;
+}
+
+// One tick; the returned verdict is the one recorded in the output.
+ControllerOutput tick(Controller& controller, const ControllerInput& in) {
+  ControllerOutput out;
+  const ControlResult result = controller.update(in, out);
+  CHECK(result == out.result);
+  return out;
 }
 
 std::unique_ptr<Reference> square() {
@@ -37,20 +46,20 @@ std::unique_ptr<Reference> square() {
 
 }  // namespace
 
-TEST_CASE("Controller::step allocates nothing after construction") {
+TEST_CASE("Controller::update allocates nothing after construction") {
   ControllerSettings settings;
   Controller controller(settings, square());
   plant::Plant plant(plant::PlantSettings{}, State(0, 0, 1.5, 0, 0, 0));
   const double dt = 0.01;
   int k = 0;
   for (; k < 10; ++k) {  // the cold start and a few updates
-    const auto out = controller.step(pose_input(plant.state(), k * dt), k * dt);
+    const auto out = tick(controller, pose_input(plant.state(), k * dt));
     plant.step(out.u, dt);
   }
   const long before = quadtrack::test::allocation_count();
   int ok = 0;
   for (; k < 3000; ++k) {  // 30 s: every corner of the square, TPC resets included
-    const auto out = controller.step(pose_input(plant.state(), k * dt), k * dt);
+    const auto out = tick(controller, pose_input(plant.state(), k * dt));
     ok += out.nmpc_status == NmpcStatus::kOk;
     plant.step(out.u, dt);
   }
@@ -58,7 +67,7 @@ TEST_CASE("Controller::step allocates nothing after construction") {
   CHECK(ok == 2990);
   // The counter does see allocations (the check above can fail).
   const long counted = quadtrack::test::allocation_count();
-  auto probe = std::make_unique<ControllerOutputs>();
+  auto probe = std::make_unique<ControllerOutput>();
   CHECK(quadtrack::test::allocation_count() == counted + 1);
 }
 
@@ -71,9 +80,9 @@ TEST_CASE("a solver fault gives a hover command and is reported") {
   const State x(0.5, 0, 1.0, 0, 0, 0);
   int faults = 0;
   for (int k = 0; k < 100; ++k) {
-    const auto out = controller.step(pose_input(x, k * 0.01), k * 0.01);
+    const auto out = tick(controller, pose_input(x, k * 0.01));
     CHECK(out.u.isZero());
-    if (out.fault == ControllerFault::kSolver) {
+    if (out.result == ControlResult::kSolverFault) {
       ++faults;
       CHECK(out.mode == ControlMode::kHover);
     }
@@ -88,19 +97,19 @@ TEST_CASE("an absurd state is a solver fault, never a command") {
   Controller controller(settings, square());
   const State x(1e300, 0, 1.0, 0, 1e300, 0);  // finite, so the estimator takes it
   for (int k = 0; k < 5; ++k) {
-    const auto out = controller.step(pose_input(x, k * 0.01), k * 0.01);
+    const auto out = tick(controller, pose_input(x, k * 0.01));
     INFO("tick " << k << ": " << to_string(out.nmpc_status));
     CHECK(out.u.isZero());
     if (k > 0) {  // tick 0 is the cold start at T(0) = 0
       CHECK(out.mode == ControlMode::kHover);
-      CHECK(out.fault == ControllerFault::kSolver);
+      CHECK(out.result == ControlResult::kSolverFault);
     }
   }
   // Sane poses again: the first good continuation step (here at once: tick 4 was
   // a cold start) clears the fault.
   const State sane(0.5, 0, 1.0, 0, 0, 0);
-  const auto out = controller.step(pose_input(sane, 0.05), 0.05);
-  CHECK(out.fault == ControllerFault::kNone);
+  const auto out = tick(controller, pose_input(sane, 0.05));
+  CHECK(out.result == ControlResult::kOk);
   CHECK(out.mode == ControlMode::kMission);
   CHECK(out.u(model::kUf) < 0);  // back toward the square's corner at x = 0
 }
@@ -109,31 +118,32 @@ TEST_CASE("a stale or missing estimate hovers, not flying is idle") {
   ControllerSettings settings;
   settings.estimator.pose_timeout_s = 0.1;
   Controller controller(settings, square());
-  ControllerInputs none;
-  auto out = controller.step(none, 0.0);
+  ControllerInput none;
+  auto out = tick(controller, none);
   CHECK(out.mode == ControlMode::kHover);
-  CHECK(out.fault == ControllerFault::kEstimate);
+  CHECK(out.result == ControlResult::kEstimateFault);
   CHECK(out.estimate_status == estimation::EstimateStatus::kNoPose);
   const State x(0.2, 0, 1.5, 0, 0, 0);
-  out = controller.step(pose_input(x, 0.01), 0.01);  // cold start: horizon T(0) = 0
+  out = tick(controller, pose_input(x, 0.01));  // cold start: horizon T(0) = 0
   CHECK(out.mode == ControlMode::kMission);
-  CHECK(out.fault == ControllerFault::kNone);
+  CHECK(out.result == ControlResult::kOk);
   CHECK(out.nmpc_status == NmpcStatus::kOk);
-  out = controller.step(pose_input(x, 0.02), 0.02);
+  out = tick(controller, pose_input(x, 0.02));
   CHECK(out.nmpc_status == NmpcStatus::kOk);
   CHECK_FALSE(out.u.isZero());
-  out = controller.step(none, 0.3);  // no pose for 0.28 s
+  none.t_s = 0.3;
+  out = tick(controller, none);  // no pose for 0.28 s
   CHECK(out.estimate_status == estimation::EstimateStatus::kPoseStale);
   CHECK(out.mode == ControlMode::kHover);
   CHECK(out.u.isZero());
-  ControllerInputs grounded = pose_input(x, 0.31);
+  ControllerInput grounded = pose_input(x, 0.31);
   grounded.flying = false;
-  out = controller.step(grounded, 0.31);
+  out = tick(controller, grounded);
   CHECK(out.mode == ControlMode::kIdle);
-  CHECK(out.fault == ControllerFault::kNone);
+  CHECK(out.result == ControlResult::kIdle);
   CHECK(out.u.isZero());
   // Back in the air: a cold start, then tracking again.
-  out = controller.step(pose_input(x, 0.32), 0.32);
+  out = tick(controller, pose_input(x, 0.32));
   CHECK(out.mode == ControlMode::kMission);
   CHECK(out.nmpc_status == NmpcStatus::kOk);
 }
@@ -141,12 +151,12 @@ TEST_CASE("a stale or missing estimate hovers, not flying is idle") {
 TEST_CASE("hold tracks the hold target on its own segment") {
   ControllerSettings settings;
   Controller controller(settings, square());
-  ControllerInputs in = pose_input(State(0, 0, 1.5, 0, 0, 0), 0.0);
+  ControllerInput in = pose_input(State(0, 0, 1.5, 0, 0, 0), 0.0);
   in.hold = true;
   in.hold_target = Target(1.0, -1.0, 2.0, 0.0);
-  controller.step(in, 0.0);  // cold start: horizon T(0) = 0
-  in.pose.t_s = in.velocity.t_s = 0.01;
-  const auto out = controller.step(in, 0.01);
+  tick(controller, in);  // cold start: horizon T(0) = 0
+  in.t_s = in.pose.t_s = in.velocity.t_s = 0.01;
+  const auto out = tick(controller, in);
   CHECK(out.mode == ControlMode::kHold);
   CHECK(out.reference.segment == -1);
   CHECK(out.reference.w == in.hold_target);
@@ -165,8 +175,8 @@ TEST_CASE("velocity feed-forward puts dw/dt in the vehicle frame into x_des") {
                                         Target(0, 0, 1.5, 0), Target(0.2, 0.1, 0, 0)));
     // Yawed by +90 degrees: world +x is the vehicle's -y, world +y its +x.
     const State x(0, 0, 1.5, std::numbers::pi / 2, 0, 0);
-    controller.step(pose_input(x, 0.0), 0.0);
-    const auto out = controller.step(pose_input(x, 0.01), 0.01);
+    tick(controller, pose_input(x, 0.0));
+    const auto out = tick(controller, pose_input(x, 0.01));
     CHECK(out.x_des(model::kX) == Approx(0.002));
     if (feedforward) {
       CHECK(out.x_des(model::kVx) == Approx(0.1));
@@ -205,7 +215,7 @@ TEST_CASE("controller settings read the contract keys and nothing is left unread
 TEST_CASE("a flight-log row has one field per header column") {
   ControllerSettings settings;
   Controller controller(settings, square());
-  const auto out = controller.step(pose_input(State(0.1, 0, 1.4, 0, 0, 0), 0.0), 0.0);
+  const auto out = tick(controller, pose_input(State(0.1, 0, 1.4, 0, 0, 0), 0.0));
   char line[kFlightCsvRowMax];
   const std::size_t n = format_flight_csv_row(out, line, sizeof line);
   REQUIRE(n > 0);
@@ -217,6 +227,6 @@ TEST_CASE("a flight-log row has one field per header column") {
                              ",solve_us,", ",residual,", ",mode,"}) {
     CHECK(header.find(column) != std::string::npos);
   }
-  CHECK(row.rfind("0.0000,0.0000,mission,none,0,", 0) == 0);
+  CHECK(row.rfind("0.0000,0.0000,mission,ok,0,", 0) == 0);
   CHECK(format_flight_csv_row(out, line, 20) == 0);  // too small: refused, not truncated
 }

@@ -52,12 +52,13 @@ TEST_CASE("the shift is clamped and the integrator frozen while clamped") {
   s.max_shift_m = 0.3;
   TargetPositionControl tpc(s);
   TpcOutput out;
-  tpc.update(input(0.2, 0.0), out);  // shift 0.2 + 0.002: inside
+  CHECK(tpc.update(input(0.2, 0.0), out) == TpcResult::kOk);  // shift 0.2 + 0.002: inside
   CHECK(out.clamped_mask == 0);
   const double integral_before = out.integral(0);
   for (int k = 0; k < 50; ++k) tpc.update(input(0.5, 0.0), out);  // kp e = 0.5 > 0.3
   CHECK(out.shift(0) == Approx(0.3));
   CHECK(out.clamped_mask == 1);
+  CHECK(tpc.update(input(0.5, 0.0), out) == TpcResult::kClamped);
   CHECK(out.integral(0) == Approx(integral_before));  // no windup
   // Back inside: integrating again from where it stopped.
   tpc.update(input(0.1, 0.0), out);
@@ -79,7 +80,7 @@ TEST_CASE("the integrator resets on a segment change and when not flying") {
   CHECK_FALSE(out.reset);
   TpcInput grounded = input(1.0, 0.9, 1);
   grounded.active = false;
-  tpc.update(grounded, out);
+  CHECK(tpc.update(grounded, out) == TpcResult::kInactive);
   CHECK(out.integral(0) == 0.0);
   CHECK(out.shift(0) == 0.0);
   CHECK(out.x_des(0) == 1.0);
@@ -92,7 +93,7 @@ TEST_CASE("disabled TPC passes w through") {
   s.enabled = false;
   TargetPositionControl tpc(s);
   TpcOutput out;
-  for (int k = 0; k < 10; ++k) tpc.update(input(1.0, 0.5), out);
+  for (int k = 0; k < 10; ++k) CHECK(tpc.update(input(1.0, 0.5), out) == TpcResult::kInactive);
   CHECK(out.x_des(0) == 1.0);
   CHECK(out.shift.isZero());
 }

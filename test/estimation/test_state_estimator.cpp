@@ -18,6 +18,33 @@ using model::kY;
 using model::kZ;
 
 namespace {
+// One update per measurement, through the estimator's only per-tick call.
+MeasurementResult add_pose(StateEstimator& est, const PoseMeasurement& pose) {
+  EstimatorInput in;
+  in.t_s = pose.t_s;
+  in.has_pose = true;
+  in.pose = pose;
+  Estimate e;
+  est.update(in, e);
+  return e.pose_result;
+}
+
+MeasurementResult add_velocity(StateEstimator& est, const VelocityMeasurement& velocity) {
+  EstimatorInput in;
+  in.t_s = velocity.t_s;
+  in.has_velocity = true;
+  in.velocity = velocity;
+  Estimate e;
+  est.update(in, e);
+  return e.velocity_result;
+}
+
+EstimateStatus estimate(StateEstimator& est, double t_s, Estimate& e) {
+  EstimatorInput in;
+  in.t_s = t_s;
+  return est.update(in, e);
+}
+
 EstimatorSettings mocap_only() {
   EstimatorSettings s;
   s.velocity_source = VelocitySource::kMocap;
@@ -37,13 +64,13 @@ TEST_CASE("differencing recovers a constant world velocity in the vehicle frame"
   StateEstimator est(mocap_only());
   const double psi = 0.6, vx_W = 0.3, vy_W = -0.2, dt = 0.01;
   Estimate e;
-  CHECK(est.estimate(0.0, e) == EstimateStatus::kNoPose);
+  CHECK(estimate(est, 0.0, e) == EstimateStatus::kNoPose);
   for (int k = 0; k <= 100; ++k) {
     const double t = k * dt;
-    REQUIRE(est.add_pose({t, 1.0 + vx_W * t, 2.0 + vy_W * t, 1.5, psi}) ==
+    REQUIRE(add_pose(est, {t, 1.0 + vx_W * t, 2.0 + vy_W * t, 1.5, psi}) ==
             MeasurementResult::kAccepted);
   }
-  REQUIRE(est.estimate(1.0, e) == EstimateStatus::kOk);
+  REQUIRE(estimate(est, 1.0, e) == EstimateStatus::kOk);
   CHECK(e.x(kX) == Approx(1.3));
   CHECK(e.x(kY) == Approx(1.8));
   CHECK(e.x(kZ) == Approx(1.5));
@@ -64,9 +91,9 @@ TEST_CASE("the velocity filter attenuates mocap noise") {
   double sum_sq = 0;
   int n = 0;
   for (int k = 0; k < 2000; ++k) {
-    est.add_pose({k * dt, noise(rng), noise(rng), 1.0, 0.0});
+    add_pose(est, {k * dt, noise(rng), noise(rng), 1.0, 0.0});
     Estimate e;
-    if (k > 100 && est.estimate(k * dt, e) == EstimateStatus::kOk) {
+    if (k > 100 && estimate(est, k * dt, e) == EstimateStatus::kOk) {
       sum_sq += e.x(kVx) * e.x(kVx);
       ++n;
     }
@@ -83,11 +110,11 @@ TEST_CASE("yaw is unwrapped across +-pi") {
   const double dt = 0.01;
   double psi = 3.0;
   for (int k = 0; k < 50; ++k) {
-    est.add_pose({k * dt, 0, 0, 1, wrap_angle(psi)});
+    add_pose(est, {k * dt, 0, 0, 1, wrap_angle(psi)});
     psi += 0.02;
   }
   Estimate e;
-  est.estimate(0.5, e);
+  estimate(est, 0.5, e);
   CHECK(e.x(kPsi) == Approx(psi - 0.02));  // continuous, above pi
 }
 
@@ -95,19 +122,19 @@ TEST_CASE("non-finite and out-of-order samples are rejected and counted") {
   StateEstimator est(mocap_only());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  CHECK(est.add_pose({0.0, nan, 0, 0, 0}) == MeasurementResult::kNonFinite);
-  CHECK(est.add_pose({0.0, 0, 0, 0, inf}) == MeasurementResult::kNonFinite);
-  CHECK(est.add_pose({nan, 0, 0, 0, 0}) == MeasurementResult::kNonFinite);
-  CHECK(est.add_pose({0.00, 0, 0, 1, 0}) == MeasurementResult::kAccepted);
-  CHECK(est.add_pose({0.01, 0.01, 0, 1, 0}) == MeasurementResult::kAccepted);
-  CHECK(est.add_pose({0.01, 5, 5, 5, 0}) == MeasurementResult::kNotNewer);
-  CHECK(est.add_pose({0.005, 5, 5, 5, 0}) == MeasurementResult::kNotNewer);
-  CHECK(est.add_velocity({0.0, nan, 0}) == MeasurementResult::kNonFinite);
+  CHECK(add_pose(est, {0.0, nan, 0, 0, 0}) == MeasurementResult::kNonFinite);
+  CHECK(add_pose(est, {0.0, 0, 0, 0, inf}) == MeasurementResult::kNonFinite);
+  CHECK(add_pose(est, {nan, 0, 0, 0, 0}) == MeasurementResult::kNonFinite);
+  CHECK(add_pose(est, {0.00, 0, 0, 1, 0}) == MeasurementResult::kAccepted);
+  CHECK(add_pose(est, {0.01, 0.01, 0, 1, 0}) == MeasurementResult::kAccepted);
+  CHECK(add_pose(est, {0.01, 5, 5, 5, 0}) == MeasurementResult::kNotNewer);
+  CHECK(add_pose(est, {0.005, 5, 5, 5, 0}) == MeasurementResult::kNotNewer);
+  CHECK(add_velocity(est, {0.0, nan, 0}) == MeasurementResult::kNonFinite);
   CHECK(est.counters().rejected_non_finite == 4);
   CHECK(est.counters().rejected_not_newer == 2);
   CHECK(est.counters().poses == 2);
   Estimate e;
-  REQUIRE(est.estimate(0.01, e) == EstimateStatus::kOk);
+  REQUIRE(estimate(est, 0.01, e) == EstimateStatus::kOk);
   CHECK(e.x(kX) == Approx(0.01));  // rejected samples left no trace
   CHECK(e.x(kVx) == Approx(1.0));
 }
@@ -117,22 +144,22 @@ TEST_CASE("close samples are not differenced and long gaps restart differencing"
   s.min_dt_s = 0.005;
   s.max_dt_s = 0.1;
   StateEstimator est(s);
-  est.add_pose({0.00, 0.0, 0, 1, 0});
-  est.add_pose({0.01, 0.01, 0, 1, 0});
+  add_pose(est, {0.00, 0.0, 0, 1, 0});
+  add_pose(est, {0.01, 0.01, 0, 1, 0});
   Estimate e;
-  est.estimate(0.01, e);
+  estimate(est, 0.01, e);
   CHECK(e.x(kVx) == Approx(1.0));
   // 1 ms later, a 1 cm jump: differencing over 1 ms would say 10 m/s.
-  CHECK(est.add_pose({0.011, 0.02, 0, 1, 0}) == MeasurementResult::kAccepted);
-  est.estimate(0.011, e);
+  CHECK(add_pose(est, {0.011, 0.02, 0, 1, 0}) == MeasurementResult::kAccepted);
+  estimate(est, 0.011, e);
   CHECK(e.x(kX) == Approx(0.02));  // position taken
   CHECK(e.x(kVx) == Approx(1.0));  // velocity untouched
   // A 0.5 s gap: accepted, but no velocity until the next difference.
-  CHECK(est.add_pose({0.51, 3.0, 0, 1, 0}) == MeasurementResult::kAcceptedAfterGap);
+  CHECK(add_pose(est, {0.51, 3.0, 0, 1, 0}) == MeasurementResult::kAcceptedAfterGap);
   CHECK(est.counters().gaps == 1);
-  CHECK(est.estimate(0.51, e) == EstimateStatus::kVelocityStale);
-  est.add_pose({0.52, 3.002, 0, 1, 0});
-  CHECK(est.estimate(0.52, e) == EstimateStatus::kOk);
+  CHECK(estimate(est, 0.51, e) == EstimateStatus::kVelocityStale);
+  add_pose(est, {0.52, 3.002, 0, 1, 0});
+  CHECK(estimate(est, 0.52, e) == EstimateStatus::kOk);
   CHECK(e.x(kVx) == Approx(0.2));
 }
 
@@ -140,12 +167,12 @@ TEST_CASE("staleness is reported against the query time") {
   EstimatorSettings s = mocap_only();
   s.pose_timeout_s = 0.1;
   StateEstimator est(s);
-  est.add_pose({1.00, 0, 0, 1, 0});
-  est.add_pose({1.01, 0, 0, 1, 0});
+  add_pose(est, {1.00, 0, 0, 1, 0});
+  add_pose(est, {1.01, 0, 0, 1, 0});
   Estimate e;
-  CHECK(est.estimate(1.05, e) == EstimateStatus::kOk);
+  CHECK(estimate(est, 1.05, e) == EstimateStatus::kOk);
   CHECK(e.pose_age_s == Approx(0.04));
-  CHECK(est.estimate(1.2, e) == EstimateStatus::kPoseStale);
+  CHECK(estimate(est, 1.2, e) == EstimateStatus::kPoseStale);
   CHECK(e.pose_age_s == Approx(0.19));
 }
 
@@ -154,16 +181,16 @@ TEST_CASE("auto source prefers fresh navdata and falls back to mocap") {
   s.velocity_source = VelocitySource::kAuto;
   s.velocity_timeout_s = 0.1;
   StateEstimator est(s);
-  for (int k = 0; k <= 10; ++k) est.add_pose({k * 0.01, 0.5 * k * 0.01, 0, 1, 0});
-  est.add_velocity({0.1, 0.7, -0.1});
+  for (int k = 0; k <= 10; ++k) add_pose(est, {k * 0.01, 0.5 * k * 0.01, 0, 1, 0});
+  add_velocity(est, {0.1, 0.7, -0.1});
   Estimate e;
-  REQUIRE(est.estimate(0.1, e) == EstimateStatus::kOk);
+  REQUIRE(estimate(est, 0.1, e) == EstimateStatus::kOk);
   CHECK(e.velocity_from_navdata);
   CHECK(e.x(kVx) == 0.7);
   CHECK(e.x(kVy) == -0.1);
   // Navdata goes quiet; mocap keeps coming.
-  for (int k = 11; k <= 40; ++k) est.add_pose({k * 0.01, 0.5 * k * 0.01, 0, 1, 0});
-  REQUIRE(est.estimate(0.4, e) == EstimateStatus::kOk);
+  for (int k = 11; k <= 40; ++k) add_pose(est, {k * 0.01, 0.5 * k * 0.01, 0, 1, 0});
+  REQUIRE(estimate(est, 0.4, e) == EstimateStatus::kOk);
   CHECK_FALSE(e.velocity_from_navdata);
   CHECK(e.x(kVx) == Approx(0.5));
 }
@@ -173,13 +200,13 @@ TEST_CASE("navdata-only source reports stale velocity") {
   s.velocity_source = VelocitySource::kNavdata;
   s.velocity_timeout_s = 0.1;
   StateEstimator est(s);
-  est.add_pose({0.0, 0, 0, 1, 0});
+  add_pose(est, {0.0, 0, 0, 1, 0});
   Estimate e;
-  CHECK(est.estimate(0.0, e) == EstimateStatus::kVelocityStale);
-  est.add_velocity({0.0, 0.1, 0.2});
-  CHECK(est.estimate(0.05, e) == EstimateStatus::kOk);
-  est.add_pose({0.2, 0, 0, 1, 0});
-  CHECK(est.estimate(0.2, e) == EstimateStatus::kVelocityStale);
+  CHECK(estimate(est, 0.0, e) == EstimateStatus::kVelocityStale);
+  add_velocity(est, {0.0, 0.1, 0.2});
+  CHECK(estimate(est, 0.05, e) == EstimateStatus::kOk);
+  add_pose(est, {0.2, 0, 0, 1, 0});
+  CHECK(estimate(est, 0.2, e) == EstimateStatus::kVelocityStale);
 }
 
 TEST_CASE("settings come from config and bad values name the key") {

@@ -1,4 +1,4 @@
-// Whole-tick time of Controller::step (estimate -> reference -> TPC -> NMPC ->
+// Whole-tick time of Controller::update (estimate -> reference -> TPC -> NMPC ->
 // command) in the paper's square mission with TPC, closed around the simulated
 // plant at 100 Hz, for N in {20, 50}. The first 0.5 s are warm-up.
 #include <chrono>
@@ -32,18 +32,20 @@ void run_controller(std::ostream& out) {
     const double dt = 1.0 / settings.rate_hz;
     const int ticks = static_cast<int>(mission.duration_s * settings.rate_hz);
     std::vector<double> step_us, solve_us;
+    control::ControllerOutput o;
     step_us.reserve(static_cast<std::size_t>(ticks));
     solve_us.reserve(static_cast<std::size_t>(ticks));
     for (int k = 0; k <= ticks; ++k) {
       const double t = k * dt;
       const plant::Pose pose = vehicle.measure_pose();
-      control::ControllerInputs inputs;
+      control::ControllerInput inputs;
+      inputs.t_s = t;
       inputs.has_pose = true;
       inputs.pose = {t, pose.x, pose.y, pose.z, pose.psi};
       inputs.has_velocity = true;
       inputs.velocity = {t, vehicle.state()(model::kVx), vehicle.state()(model::kVy)};
       const auto begin = std::chrono::steady_clock::now();
-      const control::ControllerOutputs o = controller.step(inputs, t);
+      controller.update(inputs, o);
       const auto end = std::chrono::steady_clock::now();
       if (k >= 50) {
         step_us.push_back(std::chrono::duration<double, std::micro>(end - begin).count());

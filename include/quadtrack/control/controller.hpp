@@ -1,9 +1,10 @@
 // One control tick: estimate -> reference w(t) -> TPC -> NMPC -> command.
 //
-// Controller::step is the whole control law. It does no I/O, reads no clock
-// (time comes in as an argument) and allocates nothing after construction, so
-// the daemon, replay and the simulator all run exactly the same code. Its
-// outputs carry everything one flight-log row needs.
+// Controller::update is the whole control law, shaped like ruckig's
+// `Result update(const Input&, Output&)`: the verdict is the return value. It does no I/O, reads no
+// clock (time comes in as an argument) and allocates nothing after construction, so the daemon,
+// replay and the simulator all run exactly the same code. Its outputs carry everything one
+// flight-log row needs.
 #pragma once
 
 #include <cstdint>
@@ -50,11 +51,26 @@ enum class ControlMode : std::uint8_t {
   kHold,     // tracking a fixed hold target (the supervisor's hold)
   kHover,    // a fault: u = 0, the drone's own hover
 };
-enum class ControllerFault : std::uint8_t { kNone, kEstimate, kSolver };
-const char* to_string(ControlMode mode);
-const char* to_string(ControllerFault fault);
 
-struct ControllerInputs {
+// The verdict of one tick. Every value but kOk comes with u = 0 (the drone's
+// own hover); the faults are what the supervisor hovers (then lands) on.
+enum class ControlResult : std::uint8_t {
+  kOk,                  // u is the NMPC's command (mode kMission or kHold)
+  kIdle,                // not flying (input.flying false): nothing computed, not a fault
+  kEstimateFault,       // no usable state estimate (no pose, pose stale, velocity stale)
+  kSolverFault,         // the solver failed (non-finite, diverged, invalid input), latched
+                        // until a continuation step succeeds again
+  kSolverNotConverged,  // residual above control.nmpc.convergence.residual_limit for
+                        // longer than ...hold_s; clears after ...clear_s below the limit
+};
+const char* to_string(ControlMode mode);
+const char* to_string(ControlResult result);
+constexpr bool is_fault(ControlResult result) {
+  return result != ControlResult::kOk && result != ControlResult::kIdle;
+}
+
+struct ControllerInput {
+  double t_s = 0;         // time of this tick on the controller's clock
   bool has_pose = false;  // a new mocap pose since the last tick
   estimation::PoseMeasurement pose;
   bool has_velocity = false;  // a new navdata velocity since the last tick
@@ -64,12 +80,13 @@ struct ControllerInputs {
   Target hold_target = Target::Zero();
 };
 
-struct ControllerOutputs {
+// Everything one flight-log row needs.
+struct ControllerOutput {
   std::uint64_t tick = 0;
   double t = 0;          // controller time of this tick, s
   double mission_t = 0;  // time since start_mission(), s
   ControlMode mode = ControlMode::kIdle;
-  ControllerFault fault = ControllerFault::kNone;
+  ControlResult result = ControlResult::kIdle;  // the value update() returned
   estimation::EstimateStatus estimate_status = estimation::EstimateStatus::kNoPose;
   double pose_age_s = 0;
   ReferenceSample reference;                  // w, dw/dt, segment
@@ -90,7 +107,8 @@ class Controller {
   // on invalid settings.
   Controller(const ControllerSettings& settings, std::unique_ptr<Reference> mission);
 
-  ControllerOutputs step(const ControllerInputs& inputs, double t);
+  // One tick at input.t_s. Fills every field of output; allocates nothing.
+  ControlResult update(const ControllerInput& input, ControllerOutput& output);
 
   // Mission time 0 is at controller time t0 (default 0).
   void start_mission(double t0) { mission_t0_ = t0; }
@@ -113,6 +131,7 @@ class Controller {
   bool solver_fault_latched_ = false;  // hover until a continuation step succeeds again
   bool has_last_t_ = false;
   double last_t_ = 0;
+  model::Control last_u_ = model::Control::Zero();  // the last command output (sent)
   std::uint64_t tick_ = 0;
 };
 

@@ -8,13 +8,13 @@
 
 namespace quadtrack::control {
 
-// The header row (no newline): t, mission_t, mode, fault, segment, w_*, x_des_*,
+// The header row (no newline): t, mission_t, mode, result, segment, w_*, x_des_*,
 // the 6 states, the 4 controls, d, solve_us, residual, iterations, status columns.
 const char* flight_csv_header();
 
 // Formats one row (no newline) into `buffer`; returns its length, or 0 if it
 // did not fit (kFlightCsvRowMax always fits). Allocates nothing.
 inline constexpr std::size_t kFlightCsvRowMax = 1024;
-std::size_t format_flight_csv_row(const ControllerOutputs& row, char* buffer, std::size_t size);
+std::size_t format_flight_csv_row(const ControllerOutput& row, char* buffer, std::size_t size);
 
 }  // namespace quadtrack::control

@@ -26,6 +26,14 @@ struct TpcGains {
   double ki = 0;  // 1/s (continuous) or 1/tick (per_sample)
 };
 
+// The verdict of one update.
+enum class TpcResult : std::uint8_t {
+  kOk,        // x_des = w + shift, every channel inside its limit
+  kClamped,   // at least one channel at its shift limit (clamped_mask says which)
+  kInactive,  // not flying or TPC disabled: x_des = w, integrator reset or held at 0
+};
+const char* to_string(TpcResult result);
+
 struct TpcSettings {
   bool enabled = true;
   IntegralForm integral = IntegralForm::kContinuous;
@@ -60,7 +68,7 @@ struct TpcOutput {
 class TargetPositionControl {
  public:
   explicit TargetPositionControl(const TpcSettings& settings = {});
-  void update(const TpcInput& input, TpcOutput& output);
+  TpcResult update(const TpcInput& input, TpcOutput& output);
   void reset();
   const TpcSettings& settings() const { return settings_; }
 

@@ -42,6 +42,7 @@ enum class VelocitySource : std::uint8_t {
 };
 
 enum class MeasurementResult : std::uint8_t {
+  kNone,  // no measurement of this kind in this update
   kAccepted,
   kAcceptedAfterGap,  // accepted; the gap was too long, differencing restarted
   kNonFinite,         // rejected: NaN or infinite field
@@ -73,11 +74,23 @@ struct EstimatorSettings {
   static EstimatorSettings from_config(const config::Config& config, const std::string& prefix);
 };
 
+// One update's measurements and the command in effect since the previous one.
+struct EstimatorInput {
+  double t_s = 0;         // estimate wanted at this time (controller's clock)
+  bool has_pose = false;  // a new mocap pose
+  PoseMeasurement pose;
+  bool has_velocity = false;  // a new navdata velocity
+  VelocityMeasurement velocity;
+  model::Control u = model::Control::Zero();  // the command sent after the previous update
+};
+
 struct Estimate {
   State x = State::Zero();
   EstimateStatus status = EstimateStatus::kNoPose;
   double pose_age_s = 0;
   bool velocity_from_navdata = false;
+  MeasurementResult pose_result = MeasurementResult::kNone;      // of input.pose
+  MeasurementResult velocity_result = MeasurementResult::kNone;  // of input.velocity
 };
 
 struct EstimatorCounters {
@@ -92,16 +105,19 @@ class StateEstimator {
  public:
   explicit StateEstimator(const EstimatorSettings& settings = {});
 
-  MeasurementResult add_pose(const PoseMeasurement& pose);
-  MeasurementResult add_velocity(const VelocityMeasurement& velocity);
-  // The state at time t_s (the latest values; ages measured to t_s).
-  EstimateStatus estimate(double t_s, Estimate& out) const;
+  // Takes the input's measurements (each accepted or rejected and counted; the
+  // verdicts are in output) and gives the state at input.t_s. Allocates nothing.
+  EstimateStatus update(const EstimatorInput& input, Estimate& output);
 
   void reset();
   const EstimatorCounters& counters() const { return counters_; }
   const EstimatorSettings& settings() const { return settings_; }
 
  private:
+  MeasurementResult add_pose(const PoseMeasurement& pose);
+  MeasurementResult add_velocity(const VelocityMeasurement& velocity);
+  EstimateStatus estimate(double t_s, Estimate& out) const;
+
   EstimatorSettings settings_;
   EstimatorCounters counters_;
 

@@ -31,7 +31,7 @@ struct FlightSettings {
 
 struct FlightResult {
   FlightSummary summary;
-  std::vector<control::ControllerOutputs> rows;  // one per tick, t = 0 .. duration
+  std::vector<control::ControllerOutput> rows;  // one per tick, t = 0 .. duration
 };
 
 class FlightSimulator {

@@ -18,20 +18,21 @@ struct FlightSummary {
   double max_abs_u = 0;
   double solve_us_p50 = 0, solve_us_p99 = 0, solve_us_max = 0;
   double residual_p50 = 0, residual_p99 = 0, residual_max = 0;
-  std::uint64_t hover_ticks = 0;  // ticks a fault made the controller hover
-  std::uint64_t solver_faults = 0;
+  std::uint64_t hover_ticks = 0;          // ticks a fault made the controller hover
+  std::uint64_t solver_faults = 0;        // ticks with ControlResult::kSolverFault
+  std::uint64_t not_converged_ticks = 0;  // ticks with ControlResult::kSolverNotConverged
   std::uint64_t estimate_faults = 0;
 };
 
 // The q-quantile (0..1, nearest rank) of `values`; 0 if empty. Sorts a copy.
 double quantile(std::vector<double> values, double q);
 
-FlightSummary summarize(const std::vector<control::ControllerOutputs>& rows);
+FlightSummary summarize(const std::vector<control::ControllerOutput>& rows);
 
 // One JSON object on one line (no newline), keys as in FlightSummary.
 std::string to_json(const FlightSummary& summary);
 
 // The flight CSV: header row, then one row per tick.
-void write_flight_csv(std::ostream& out, const std::vector<control::ControllerOutputs>& rows);
+void write_flight_csv(std::ostream& out, const std::vector<control::ControllerOutput>& rows);
 
 }  // namespace quadtrack::sim

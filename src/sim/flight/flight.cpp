@@ -37,7 +37,7 @@ FlightResult FlightSimulator::run(double duration_s) {
   const auto ticks = static_cast<std::size_t>(std::floor(duration_s / dt + 1e-9)) + 1;
   FlightResult result;
   result.rows.reserve(ticks);
-  control::ControllerInputs in;
+  control::ControllerInput in;
   in.flying = true;
   in.has_pose = true;
   in.has_velocity = settings_.navdata_velocity;
@@ -46,7 +46,8 @@ FlightResult FlightSimulator::run(double duration_s) {
     const plant::Pose pose = plant_.measure_pose();
     in.pose = {t, pose.x, pose.y, pose.z, pose.psi};
     in.velocity = {t, plant_.state()(model::kVx), plant_.state()(model::kVy)};
-    result.rows.push_back(controller_.step(in, t));
+    in.t_s = t;
+    controller_.update(in, result.rows.emplace_back());
     plant_.step(result.rows.back().u, dt);
   }
   result.summary = summarize(result.rows);

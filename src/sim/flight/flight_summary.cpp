@@ -15,7 +15,7 @@ double quantile(std::vector<double> values, double q) {
   return values[static_cast<std::size_t>(std::lround(rank))];
 }
 
-FlightSummary summarize(const std::vector<control::ControllerOutputs>& rows) {
+FlightSummary summarize(const std::vector<control::ControllerOutput>& rows) {
   FlightSummary s;
   s.ticks = rows.size();
   if (rows.empty()) return s;
@@ -29,8 +29,9 @@ FlightSummary summarize(const std::vector<control::ControllerOutputs>& rows) {
     s.max_d_m = std::max(s.max_d_m, r.d_m);
     s.max_abs_u = std::max(s.max_abs_u, r.u.cwiseAbs().maxCoeff());
     if (r.mode == control::ControlMode::kHover) ++s.hover_ticks;
-    if (r.fault == control::ControllerFault::kSolver) ++s.solver_faults;
-    if (r.fault == control::ControllerFault::kEstimate) ++s.estimate_faults;
+    if (r.result == control::ControlResult::kSolverFault) ++s.solver_faults;
+    if (r.result == control::ControlResult::kSolverNotConverged) ++s.not_converged_ticks;
+    if (r.result == control::ControlResult::kEstimateFault) ++s.estimate_faults;
     if (r.nmpc_status == control::NmpcStatus::kOk) {
       solve_us.push_back(r.solve_us);
       residual.push_back(r.residual);
@@ -54,17 +55,18 @@ std::string to_json(const FlightSummary& s) {
                 "\"max_d_m\":%.5f,\"max_abs_u\":%.5f,\"solve_us_p50\":%.2f,"
                 "\"solve_us_p99\":%.2f,\"solve_us_max\":%.2f,\"residual_p50\":%.3g,"
                 "\"residual_p99\":%.3g,\"residual_max\":%.3g,\"hover_ticks\":%llu,"
-                "\"solver_faults\":%llu,\"estimate_faults\":%llu}",
+                "\"solver_faults\":%llu,\"not_converged_ticks\":%llu,\"estimate_faults\":%llu}",
                 static_cast<unsigned long long>(s.ticks), s.duration_s, s.final_d_m, s.rms_d_m,
                 s.max_d_m, s.max_abs_u, s.solve_us_p50, s.solve_us_p99, s.solve_us_max,
                 s.residual_p50, s.residual_p99, s.residual_max,
                 static_cast<unsigned long long>(s.hover_ticks),
                 static_cast<unsigned long long>(s.solver_faults),
+                static_cast<unsigned long long>(s.not_converged_ticks),
                 static_cast<unsigned long long>(s.estimate_faults));
   return buffer;
 }
 
-void write_flight_csv(std::ostream& out, const std::vector<control::ControllerOutputs>& rows) {
+void write_flight_csv(std::ostream& out, const std::vector<control::ControllerOutput>& rows) {
   out << control::flight_csv_header() << '\n';
   char line[control::kFlightCsvRowMax];
   for (const auto& r : rows) {
