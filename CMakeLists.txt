@@ -22,6 +22,8 @@ find_package(Catch2 2 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_package(nlohmann_json REQUIRED)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 add_library(asio INTERFACE)
 target_include_directories(asio SYSTEM INTERFACE ${ASIO_INCLUDE_DIR})
@@ -67,6 +69,9 @@ quadtrack_add_library(sim/flight DEPS quadtrack_control quadtrack_plant)
 quadtrack_add_library(sim/drone DEPS quadtrack_ardrone quadtrack_plant asio spdlog::spdlog)
 quadtrack_add_library(sim/mocap DEPS quadtrack_mocap asio spdlog::spdlog)
 quadtrack_add_library(inspect DEPS quadtrack_ardrone quadtrack_mocap PkgConfig::PCAP)
+# quadtrackd's I/O parts: control socket and protocol, status, flight log, pcap, telemetry...
+quadtrack_add_library(daemon/io DEPS quadtrack_control asio spdlog::spdlog nlohmann_json::nlohmann_json
+                      PkgConfig::PCAP PkgConfig::SYSTEMD)
 
 # Programs: each folder in tools/ with C++ sources is one executable.
 function(quadtrack_add_tool name folder)

@@ -1,5 +1,6 @@
 include(Catch)
-add_library(quadtrack_test_main STATIC test_main.cpp support/allocation_counter.cpp)
+add_library(quadtrack_test_main STATIC test_main.cpp support/allocation_counter.cpp support/process.cpp
+  support/sim_serve.cpp)
 target_link_libraries(quadtrack_test_main PUBLIC Catch2::Catch2)
 target_include_directories(quadtrack_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(quadtrack_test_main PUBLIC
@@ -30,6 +31,7 @@ quadtrack_add_tests(ardrone/session quadtrack_ardrone_session quadtrack_sim_dron
 quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
+quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect)
 include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
 
 # The simulator as a user runs it (needs the quadtrack-sim program).

@@ -1,14 +1,9 @@
 // End to end, as a user runs it: the `quadtrack-sim serve` process (fake drone
 // + VRPN server, config/sim.yaml, ephemeral loopback ports) flown by the
 // AR.Drone session, with the pose read back by the VRPN client in both modes.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <asio/io_context.hpp>
 #include <catch2/catch.hpp>
 #include <chrono>
-#include <cstdio>
 #include <functional>
 #include <optional>
 #include <string>
@@ -17,56 +12,12 @@
 #include "quadtrack/ardrone/session/session.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
+#include "support/sim_serve.hpp"
 
 using namespace quadtrack;
 using namespace std::chrono_literals;
 
 namespace {
-
-// The serve process; killed (SIGTERM) and reaped on destruction.
-class ServeProcess {
- public:
-  explicit ServeProcess(double duration_s) {
-    int fds[2];
-    REQUIRE(::pipe(fds) == 0);
-    const std::string duration = std::to_string(duration_s);
-    pid_ = ::fork();
-    REQUIRE(pid_ >= 0);
-    if (pid_ == 0) {
-      ::dup2(fds[1], STDOUT_FILENO);
-      ::close(fds[0]);
-      ::close(fds[1]);
-      ::execl(QUADTRACK_BINARY_DIR "/quadtrack-sim", "quadtrack-sim", "serve", "--config",
-              QUADTRACK_SOURCE_DIR "/config/sim.yaml", "--set", "drone.at_port=0", "--set",
-              "drone.navdata_port=0", "--set", "sim.vrpn.port=0", "--set",
-              "sim.drone.takeoff_s=1.0", "--duration", duration.c_str(),
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    ::close(fds[1]);
-    out_ = ::fdopen(fds[0], "r");
-  }
-  ~ServeProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-    if (out_ != nullptr) std::fclose(out_);
-  }
-  // The first line names the bound ports.
-  bool read_ports(unsigned& at, unsigned& navdata, unsigned& vrpn) {
-    char line[512];
-    if (std::fgets(line, sizeof line, out_) == nullptr) return false;
-    return std::sscanf(line,
-                       "quadtrack-sim serve: drone %*s at_port=%u navdata_port=%u vrpn_port=%u",
-                       &at, &navdata, &vrpn) == 3;
-  }
-
- private:
-  pid_t pid_ = -1;
-  FILE* out_ = nullptr;
-};
 
 // Polls `done` every 20 ms for at most `limit`.
 bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds limit) {
@@ -83,16 +34,10 @@ bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds limit
 TEST_CASE("serve: the session flies the simulator and VRPN reports the motion") {
   const bool tcp_only = GENERATE(false, true);
   INFO("VRPN mode: " << (tcp_only ? "tcp://" : "call-back"));
-  ServeProcess serve(30.0);
-  unsigned at_port = 0, navdata_port = 0, vrpn_port = 0;
-  REQUIRE(serve.read_ports(at_port, navdata_port, vrpn_port));
-
-  const std::string tracker = std::string("drone1@") + (tcp_only ? "tcp://" : "") +
-                              "127.0.0.1:" + std::to_string(vrpn_port);
-  const auto cfg = config::load_layered(
-      QUADTRACK_SOURCE_DIR "/config/sim.yaml",
-      {"drone.at_port=" + std::to_string(at_port),
-       "drone.navdata_port=" + std::to_string(navdata_port), "mocap.tracker=" + tracker});
+  test::SimServe serve(30.0, {"sim.drone.takeoff_s=1.0"});
+  REQUIRE(serve.read_ports());
+  const auto cfg =
+      config::load_layered(QUADTRACK_SOURCE_DIR "/config/sim.yaml", serve.client_sets(tcp_only));
 
   asio::io_context io;
   ardrone::Session session(io, ardrone::SessionSettings::from_config(cfg));

@@ -1,0 +1,66 @@
+// The operator control protocol of quadtrackd: one JSON object per line on the
+// control socket, one JSON reply line per request.
+//
+// Requests:  {"cmd":"status"} {"cmd":"takeoff"} {"cmd":"land"} {"cmd":"hold"}
+//            {"cmd":"mission","name":"square"} {"cmd":"emergency"} {"cmd":"reset"}
+//            ("status" also takes an optional "json":true; unknown fields are refused).
+// Replies:   {"ok":true} | {"ok":true,"status":{...}} | {"ok":false,"error":"..."}
+//
+// parse_request() runs on the service thread for bytes that came from a socket:
+// it never throws, and every malformed line gets a reason (a static string).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace quadtrack::daemon {
+
+struct DaemonStatus;
+
+enum class OperatorCommand : std::uint8_t {
+  kStatus,
+  kTakeoff,
+  kLand,
+  kHold,
+  kMission,
+  kEmergency,
+  kReset
+};
+
+// The wire name ("status", "takeoff", ...).
+const char* to_string(OperatorCommand command) noexcept;
+
+// Trivially copyable, so it can cross to the flight thread through a lock-free slot.
+struct OperatorRequest {
+  OperatorCommand command = OperatorCommand::kStatus;
+  char mission[64] = {};  // kMission only: NUL-terminated name of a configured mission
+  bool json = false;      // kStatus: the client asked for JSON (the reply is JSON either way)
+};
+
+struct ParseResult {
+  bool ok = false;
+  OperatorRequest request;
+  const char* error = nullptr;  // when !ok: a static reason, e.g. "unknown command"
+};
+
+// Longest request line accepted (without the newline). The socket enforces it
+// too, before buffering more; parse_request() refuses longer input itself.
+inline constexpr std::size_t kMaxRequestBytes = 1024;
+
+// Mission names: 1..63 characters of [A-Za-z0-9_.-].
+bool is_valid_mission_name(std::string_view name) noexcept;
+
+// Parses one request line (a trailing "\r" or "\n" is ignored). Never throws.
+ParseResult parse_request(std::string_view line) noexcept;
+
+// The request line (with "\n") a client sends; the inverse of parse_request().
+std::string format_request(const OperatorRequest& request);
+
+// Reply lines, each ending in "\n" (service thread: they allocate).
+std::string reply_ok();
+std::string reply_ok(const DaemonStatus& status);  // {"ok":true,"status":{to_json(status)}}
+std::string reply_error(std::string_view reason);  // reason is escaped (any bytes are safe)
+
+}  // namespace quadtrack::daemon

@@ -1,0 +1,84 @@
+#include "quadtrack/daemon/io/daemon_status.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+namespace quadtrack::daemon {
+namespace {
+
+template <std::size_t N>
+std::string text(const char (&field)[N]) {
+  return std::string(field, ::strnlen(field, N));  // a field without its NUL is still bounded
+}
+
+nlohmann::json number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+template <std::size_t N>
+void copy_bounded(char (&out)[N], const char (&field)[N]) {
+  const std::size_t n = ::strnlen(field, N - 1);
+  std::memcpy(out, field, n);
+  out[n] = '\0';
+}
+
+}  // namespace
+
+std::string to_json(const DaemonStatus& s) {
+  nlohmann::json j;
+  j["state"] = text(s.state);
+  j["mission"] = text(s.mission);
+  j["reason"] = text(s.reason);
+  j["realtime"] = text(s.realtime);
+  j["flight_log"] = text(s.flight_log);
+  j["mocap_link"] = text(s.mocap_link);
+  j["drone_link"] = text(s.drone_link);
+  j["uptime_s"] = number(s.uptime_s);
+  j["d_m"] = number(s.d_m);
+  j["battery_pct"] = number(s.battery_pct);
+  j["pose_age_ms"] = number(s.pose_age_ms);
+  j["navdata_age_ms"] = number(s.navdata_age_ms);
+  j["latency_us_p50"] = number(s.latency_us_p50);
+  j["latency_us_p99"] = number(s.latency_us_p99);
+  j["latency_us_max"] = number(s.latency_us_max);
+  j["jitter_us_p50"] = number(s.jitter_us_p50);
+  j["jitter_us_p99"] = number(s.jitter_us_p99);
+  j["jitter_us_max"] = number(s.jitter_us_max);
+  j["compute_us_p50"] = number(s.compute_us_p50);
+  j["compute_us_p99"] = number(s.compute_us_p99);
+  j["compute_us_max"] = number(s.compute_us_max);
+  j["deadline_misses"] = s.deadline_misses;
+  j["ticks"] = s.ticks;
+  j["poses"] = s.poses;
+  j["commands_sent"] = s.commands_sent;
+  j["flight_log_rows"] = s.flight_log_rows;
+  j["flight_log_dropped"] = s.flight_log_dropped;
+  j["pcap_records"] = s.pcap_records;
+  j["pcap_dropped"] = s.pcap_dropped;
+  // Text fields may hold bytes that are not UTF-8 (a path): replace, never throw.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+std::size_t format_summary(const DaemonStatus& s, char* buffer, std::size_t size) noexcept {
+  if (buffer == nullptr || size == 0) return 0;
+  char state[sizeof s.state];
+  char mission[sizeof s.mission];
+  copy_bounded(state, s.state);
+  copy_bounded(mission, s.mission);
+  const int n = std::snprintf(
+      buffer, size,
+      "%s%s%s d=%.2fm battery=%.0f%% pose_age=%.0fms latency p99=%.0fus jitter p99=%.0fus "
+      "misses=%llu",
+      state[0] != '\0' ? state : "unknown", mission[0] != '\0' ? " " : "", mission, s.d_m,
+      s.battery_pct, s.pose_age_ms, s.latency_us_p99, s.jitter_us_p99,
+      static_cast<unsigned long long>(s.deadline_misses));
+  if (n < 0) {
+    buffer[0] = '\0';
+    return 0;
+  }
+  return static_cast<std::size_t>(n) < size ? static_cast<std::size_t>(n) : size - 1;
+}
+
+}  // namespace quadtrack::daemon
