@@ -11,7 +11,7 @@
 using namespace quadtrack::ardrone;
 
 TEST_CASE("floats are sent as the decimal of their int32 bits") {
-  // The table of notes §2.2.
+  // The table of docs/protocols/ardrone.md §2.2.
   CHECK(float_to_at_int(0.0f) == 0);
   CHECK(float_to_at_int(-0.0f) == -2147483648);
   CHECK(float_to_at_int(0.1f) == 1036831949);

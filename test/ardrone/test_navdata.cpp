@@ -45,7 +45,7 @@ constexpr std::uint32_t kFlyingState = 0x4f800491;  // node-ar-drone against a d
 }  // namespace
 
 TEST_CASE("the forum's real bootstrap packet decodes and is re-encoded byte for byte") {
-  // 88776655 100c804f 01000000 00000000 ffff 0800 a6020000 (notes §5.2)
+  // 88776655 100c804f 01000000 00000000 ffff 0800 a6020000 (docs/protocols/ardrone.md §5.2)
   const Bytes forum = {0x88, 0x77, 0x66, 0x55, 0x10, 0x0c, 0x80, 0x4f, 0x01, 0x00, 0x00, 0x00,
                        0x00, 0x00, 0x00, 0x00, 0xff, 0xff, 0x08, 0x00, 0xa6, 0x02, 0x00, 0x00};
   Navdata n;
@@ -93,7 +93,7 @@ TEST_CASE("a demo packet round-trips with its fields and SI conversions") {
   CHECK(tags == std::vector<std::uint16_t>{0, 16, 0xffff});
   CHECK(n.checksum_ok);
   CHECK(n.checksum_computed == navdata_checksum(std::span(packet).first(packet.size() - 8)));
-  // The demo block's own bytes at their documented offsets (notes §5.5).
+  // The demo block's own bytes at their documented offsets (docs/protocols/ardrone.md §5.5).
   CHECK(packet[16] == 0);          // tag 0
   CHECK(packet[18] == 148);        // size 148
   CHECK(packet[16 + 4 + 2] == 4);  // ctrl_state major (high half, little endian)

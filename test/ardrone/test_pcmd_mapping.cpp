@@ -22,7 +22,7 @@ std::string wire(const model::Control& u) {
 }
 }  // namespace
 
-// Each axis against what node-ar-drone sends for the same motion (notes §3.2):
+// Each axis against what node-ar-drone sends for the same motion (docs/protocols/ardrone.md §3.2):
 // front(0.3) -> pitch -0.3; right(0.3) -> roll +0.3; up(0.3) -> gaz +0.3;
 // clockwise(0.3) -> yaw +0.3.
 TEST_CASE("forward u_f pitches the nose down") {

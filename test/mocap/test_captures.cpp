@@ -19,7 +19,7 @@ struct CaptureCase {
   const char* pcap;
   const char* trajectory;
   const char* client_decoded;  // nullptr: none
-  int pos_tcp, pos_udp;        // Pos_Quat reports per channel (vrpn.md §10)
+  int pos_tcp, pos_udp;        // Pos_Quat reports per channel (docs/protocols/vrpn.md §10)
   int vel_acc_each;            // Velocity and Acceleration reports (each)
   int unsent_rows;             // trailing connected=1 rows that never reached the wire
 };
@@ -50,7 +50,7 @@ TEST_CASE("every tracker report in every capture matches its CSVs bit for bit") 
       CaptureCase{"f_raw_lob.pcap", "f_raw_lob_trajectory.csv", nullptr, 1, 201, 0, 0},
       CaptureCase{"f_raw_lob_noudp.pcap", "f_raw_lob_noudp_trajectory.csv", nullptr, 202, 0, 0, 0},
       // The ICMP for the closed UDP port makes the server's next send fail: that
-      // report is logged as connected but never reaches the wire (vrpn.md §12).
+      // report is logged as connected but never reaches the wire (docs/protocols/vrpn.md §12).
       CaptureCase{"f_raw_lob_closeudp.pcap", "f_raw_lob_closeudp_trajectory.csv", nullptr, 1, 101,
                   0, 1});
   INFO("capture " << c.pcap);

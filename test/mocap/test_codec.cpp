@@ -1,5 +1,5 @@
 // Cookie, framing, system and tracker messages, name tables: round trips
-// through the encoder and decoder, and the reference's bytes from vrpn.md §13.
+// through the encoder and decoder, and the reference's bytes from docs/protocols/vrpn.md §13.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
@@ -32,7 +32,7 @@ std::vector<std::uint8_t> from_hex(std::string_view hex) {
   return out;
 }
 
-// vrpn.md E7: one Pos_Quat datagram, frame 25 of capture a.
+// docs/protocols/vrpn.md E7: one Pos_Quat datagram, frame 25 of capture a.
 const std::vector<std::uint8_t> kE7 = from_hex(
     "00 00 00 58 6b 1e 52 40 00 0e 4c d2 00 00 00 01 00 00 00 04 00 00 00 00 00 00 00 00 00 00 00 "
     "00 3f bc 28 f5 c2 8f 5c 2a 00 00 00 00 00 00 00 00 3f f8 00 00 00 00 00 00 00 00 00 00 00 00 "
@@ -184,18 +184,18 @@ TEST_CASE("every message type survives encode then decode") {
       case MessageKind::kUdpDescription:
         CHECK(std::get<UdpDescription>(m.body).port == 46564);
         CHECK(std::get<UdpDescription>(m.body).host == "127.0.0.1");
-        CHECK(m.header.length == 34);  // as in vrpn.md E4
+        CHECK(m.header.length == 34);  // as in docs/protocols/vrpn.md E4
         break;
       case MessageKind::kSenderDescription: {
         const auto& d = std::get<NameDescription>(m.body);
         CHECK(side.senders().name(d.id) == d.name);
-        if (d.name == "drone1") CHECK(m.header.length == 35);  // vrpn.md §6
+        if (d.name == "drone1") CHECK(m.header.length == 35);  // docs/protocols/vrpn.md §6
         break;
       }
       case MessageKind::kTypeDescription: {
         const auto& d = std::get<NameDescription>(m.body);
         CHECK(side.types().name(d.id) == d.name);
-        if (d.name == kPosQuatType) CHECK(m.header.length == 50);  // vrpn.md E5
+        if (d.name == kPosQuatType) CHECK(m.header.length == 50);  // docs/protocols/vrpn.md E5
         break;
       }
       case MessageKind::kPosQuat:
@@ -267,7 +267,7 @@ TEST_CASE("padding bytes are skipped whatever they contain") {
   side.add_type("vrpn_Tracker Pos_Quat");
   REQUIRE(side.write_descriptions(writer, {}));
   std::vector<std::uint8_t> bytes(writer.data().begin(), writer.data().end());
-  const char* junk = "ection";  // what the reference leaves there (vrpn.md §5)
+  const char* junk = "ection";  // what the reference leaves there (docs/protocols/vrpn.md §5)
   std::memcpy(&bytes[24 + 11], junk, 5);
   std::memcpy(&bytes[40 + 24 + 26], junk, 6);
   LinkDecoder decoder;
@@ -289,7 +289,7 @@ TEST_CASE("several messages in one datagram and the last one without its padding
   int reports = 0;
   while (server.write_pos_quat(writer, Channel::kUdp, {1, 0}, 1, 4, {reports, {}, {0, 0, 0, 1}}))
     ++reports;
-  CHECK(reports == 16);  // vrpn.md §5: up to 16 Pos_Quat fit in 1472 bytes
+  CHECK(reports == 16);  // docs/protocols/vrpn.md §5: up to 16 Pos_Quat fit in 1472 bytes
   // Append an UDP text message with a 3-byte payload and drop its padding.
   std::vector<std::uint8_t> bytes(writer.data().begin(), writer.data().end());
   MessageHeader header{27, {1, 0}, 1, 5, 99};
@@ -388,7 +388,8 @@ TEST_CASE(
 TEST_CASE("connection request is the reference's lob datagram") {
   std::array<std::uint8_t, 64> out{};
   const std::size_t n = encode_connection_request("127.0.0.1", 34921, out);
-  const auto expected = from_hex("31 32 37 2e 30 2e 30 2e 31 20 33 34 39 32 31 00");  // vrpn.md E2
+  // docs/protocols/vrpn.md E2.
+  const auto expected = from_hex("31 32 37 2e 30 2e 30 2e 31 20 33 34 39 32 31 00");
   REQUIRE(n == expected.size());
   CHECK(std::equal(expected.begin(), expected.end(), out.begin()));
   ConnectionRequest request;

@@ -123,7 +123,7 @@ TEST_CASE("inspect plain mode prints one line per message including system messa
   CHECK(text.find("type_description id 4 'vrpn_Tracker Pos_Quat'") != std::string::npos);
   CHECK(text.find("ping 'drone1'") != std::string::npos);
   CHECK(text.find("pong 'drone1'") != std::string::npos);
-  // vrpn.md E7, frame 25.
+  // docs/protocols/vrpn.md E7, frame 25.
   CHECK(text.find("#25 ") != std::string::npos);
   CHECK(text.find("pos_quat 'drone1' sensor 0 pos [0.11000000000000001,0,1.5] quat "
                   "[0,0,0.068695854269097412,0.99763764945306621]") != std::string::npos);

@@ -163,7 +163,8 @@ TEST_CASE("a bad message inside a datagram does not hide the next good one") {
 
 TEST_CASE("seeded random mutations of real traffic never crash or grow the decoder") {
   const auto datagrams = quadtrack::test::datagrams_to(kUdpCapture, 37804);
-  REQUIRE(datagrams.size() == 400);  // vrpn.md E8: pos+vel+acc datagrams of capture d
+  // docs/protocols/vrpn.md E8: pos+vel+acc datagrams of capture d.
+  REQUIRE(datagrams.size() == 400);
   const auto stream_bytes = quadtrack::test::tcp_stream_from(
       QUADTRACK_DATA_DIR "/vrpn/c_tcp_only_vel_acc.pcap", 3883);
   REQUIRE(stream_bytes.size() > 10000);

@@ -64,14 +64,15 @@ TEST_CASE("the stock vrpn_server's spinning tracker decodes as its client printe
   CHECK(result.counters.decoder.rejected.total() == 0);
   CHECK(result.counters.decoder.udp_lost == 0);
   CHECK(result.counters.connection_requests == 1);
-  // The stock server registers one more sender than traj_server (vrpn.md §7).
+  // The stock server registers one more sender than traj_server (docs/protocols/vrpn.md §7).
   CHECK(result.counters.decoder.kind(mocap::vrpn::MessageKind::kSenderDescription) == 6);
 
   std::vector<const Report*> pos;
   int vel = 0, acc = 0;
   for (const auto& r : result.reports) {
     CHECK(r.tracker == "drone1");
-    CHECK(r.channel == mocap::vrpn::Channel::kUdp);  // vrpn.md §10: 0 on TCP, 275 on UDP
+    // docs/protocols/vrpn.md §10: 0 on TCP, 275 on UDP.
+    CHECK(r.channel == mocap::vrpn::Channel::kUdp);
     CHECK(r.sensor == 0);
     if (r.kind == "pos") pos.push_back(&r);
     vel += r.kind == "vel";

@@ -101,7 +101,7 @@ TEST_CASE("the whole capture-c stream decodes through the zero-copy path too") {
       reports += m.kind == MessageKind::kPosQuat && status == ReadStatus::kMessage;
     }
   }
-  CHECK(reports == 400);  // vrpn.md §10: 400 Pos_Quat on TCP in capture c
+  CHECK(reports == 400);  // docs/protocols/vrpn.md §10: 400 Pos_Quat on TCP in capture c
   CHECK(decoder.counters().kind(MessageKind::kVelocity) == 400);
   CHECK(decoder.counters().kind(MessageKind::kAcceleration) == 400);
   CHECK(decoder.counters().kind(MessageKind::kPong) == 1);

@@ -1,4 +1,4 @@
-// AT command vocabulary of the AR.Drone 2.0 (protocol notes §2-§3): command
+// AT command vocabulary of the AR.Drone 2.0 (docs/protocols/ardrone.md §2-§3): command
 // types, the REF / PCMD / CTRL constants, the PCMD argument structs and the
 // float <-> int32 encoding of float arguments. Shared by the encoder and the parser.
 #pragma once
@@ -10,7 +10,7 @@
 
 namespace quadtrack::ardrone {
 
-// The drone rejects a datagram longer than this as a whole (notes §2).
+// The drone rejects a datagram longer than this as a whole (docs/protocols/ardrone.md §2).
 inline constexpr std::size_t kMaxAtDatagramBytes = 1024;
 
 enum class AtCommandType : std::uint8_t {
@@ -29,7 +29,7 @@ enum class AtCommandType : std::uint8_t {
 // "REF", "PCMD", ... ("OTHER" for kOther).
 std::string_view to_string(AtCommandType type);
 
-// AT*REF control bits (notes §3.1). The take-off bit is a level (hold it while
+// AT*REF control bits (docs/protocols/ardrone.md §3.1). The take-off bit is a level (hold it while
 // airborne); the emergency bit toggles emergency on its 0->1 edge.
 namespace ref_bits {
 inline constexpr std::uint32_t kEmergency = 1u << 8;  // "select": toggle emergency
@@ -48,7 +48,7 @@ constexpr std::uint32_t make(bool takeoff, bool emergency) {
 }
 }  // namespace ref_bits
 
-// AT*PCMD flag bits (notes §3.2). flags == 0 means hover (position hold): the
+// AT*PCMD flag bits (docs/protocols/ardrone.md §3.2). flags == 0 means hover (position hold): the
 // four values are ignored by the drone.
 namespace pcmd_flags {
 inline constexpr std::uint32_t kProgressive = 1u << 0;  // use roll/pitch/gaz/yaw
@@ -56,7 +56,7 @@ inline constexpr std::uint32_t kCombinedYaw = 1u << 1;  // roll and yaw coupled
 inline constexpr std::uint32_t kAbsolute = 1u << 2;     // PCMD_MAG: controller-relative
 }  // namespace pcmd_flags
 
-// AT*CTRL modes (notes §3.9).
+// AT*CTRL modes (docs/protocols/ardrone.md §3.9).
 enum class CtrlMode : std::int32_t {
   kNoControl = 0,
   kConfigGet = 4,        // config text on TCP 5559
@@ -65,7 +65,7 @@ enum class CtrlMode : std::int32_t {
 };
 
 // The four PCMD values are fractions in [-1, 1] of the configured limits.
-// Drone conventions (notes §3.2):
+// Drone conventions (docs/protocols/ardrone.md §3.2):
 //   roll  > 0: bank right, move right        (scaled by control:euler_angle_max)
 //   pitch < 0: nose down, move FORWARD       (scaled by control:euler_angle_max)
 //   gaz   > 0: climb                         (scaled by control:control_vz_max)
@@ -92,7 +92,7 @@ struct PcmdMag {
 };
 
 // Float arguments travel as the decimal value of their IEEE-754 bits read as a
-// signed int32 (notes §2.2): 0.3f -> 1050253722, -0.0f -> -2147483648.
+// signed int32 (docs/protocols/ardrone.md §2.2): 0.3f -> 1050253722, -0.0f -> -2147483648.
 constexpr std::int32_t float_to_at_int(float value) { return std::bit_cast<std::int32_t>(value); }
 constexpr float at_int_to_float(std::int32_t bits) { return std::bit_cast<float>(bits); }
 

@@ -51,7 +51,7 @@ class AtBatch {
   bool pcmd(std::uint32_t seq, const Pcmd& pcmd);
   // AT*PCMD_MAG=seq,flags,roll,pitch,gaz,yaw,psi,psi_accuracy. Refuses non-finite values.
   bool pcmd_mag(std::uint32_t seq, const PcmdMag& pcmd);
-  // AT*FTRIM=seq (only on the ground, notes §3.4).
+  // AT*FTRIM=seq (only on the ground, docs/protocols/ardrone.md §3.4).
   bool ftrim(std::uint32_t seq);
   // AT*CALIB=seq,device (0 = magnetometer; only in flight).
   bool calib(std::uint32_t seq, std::int32_t device = 0);

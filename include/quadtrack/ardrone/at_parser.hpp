@@ -1,7 +1,7 @@
 // AT command parser, for the fake drone and quadtrack-inspect.
 //
 // Splits a datagram into commands and decodes each one. Tolerant of what real
-// clients send (notes §2, §8): CR or LF terminators, sequence 0, REF without
+// clients send (docs/protocols/ardrone.md §2, §8): CR or LF terminators, sequence 0, REF without
 // the legacy bits, CONFIG without CONFIG_IDS, a trailing comma after the last
 // argument ("AT*FTRIM=5,"), unknown command names (LED, PMODE, MISC...: kOther).
 // Never throws, never allocates: the command's views point into the datagram,

@@ -1,4 +1,4 @@
-// Navdata decoder (UDP 5554, notes §5): header, option blocks walked by their
+// Navdata decoder (UDP 5554, docs/protocols/ardrone.md §5): header, option blocks walked by their
 // size field (unknown tags skipped), the demo and time blocks, and the
 // checksum block verified. Never throws, never allocates; every rejected
 // packet gets a NavdataError that NavdataCounters can count.
@@ -25,7 +25,7 @@ inline constexpr std::size_t kDemoMinBlockBytes = 44;   // through num_frames: w
 inline constexpr std::size_t kMaxNavdataBytes = 4096;   // ARDroneLib NAVDATA_MAX_SIZE
 inline constexpr std::size_t kMaxRecordedOptions = 64;  // option ids remembered per packet
 
-// Option block tags (notes §5.4).
+// Option block tags (docs/protocols/ardrone.md §5.4).
 namespace option_tag {
 inline constexpr std::uint16_t kDemo = 0;
 inline constexpr std::uint16_t kTime = 1;
@@ -63,7 +63,7 @@ std::string_view option_name(std::uint16_t tag);
 
 // The demo block (tag 0) as sent, plus SI accessors. Angles are milli-degrees,
 // altitude mm, velocities mm/s in the body frame. The signs of theta/phi/vx/vy
-// relative to PCMD are unverified on hardware (notes §5.5); the fake drone
+// relative to PCMD are unverified on hardware (docs/protocols/ardrone.md §5.5); the fake drone
 // uses: theta < 0 nose down (as PCMD pitch), phi > 0 right bank (as PCMD roll),
 // psi > 0 clockwise seen from above, vx > 0 forward, vy > 0 right.
 struct NavdataDemo {
@@ -144,7 +144,7 @@ struct Navdata {
 // and the blocks walked so far - quadtrack-inspect prints that much.
 NavdataError decode_navdata(std::span<const std::uint8_t> packet, Navdata& out);
 
-// The plain unsigned 32-bit sum of the bytes (notes §5.7).
+// The plain unsigned 32-bit sum of the bytes (docs/protocols/ardrone.md §5.7).
 std::uint32_t navdata_checksum(std::span<const std::uint8_t> bytes);
 
 // Counts decoded and rejected packets by reason.

@@ -13,7 +13,7 @@
 namespace quadtrack::ardrone {
 
 // Block size (header included) each tag has in a real full-mode packet
-// (node-ar-drone's fixture, notes §5.4); 0 for tags not in that table.
+// (node-ar-drone's fixture, docs/protocols/ardrone.md §5.4); 0 for tags not in that table.
 std::uint16_t full_mode_block_bytes(std::uint16_t tag);
 // 16 + the 28 data blocks (tags 0..27) + 8 = 2120 bytes, as the fixture.
 inline constexpr std::size_t kFullModePacketBytes = 2120;

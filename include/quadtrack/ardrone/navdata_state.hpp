@@ -1,5 +1,5 @@
-// The navdata 32-bit drone state word (notes §5.6) and the demo block's
-// ctrl_state (notes §5.5), with names for logs and quadtrack-inspect.
+// The navdata 32-bit drone state word (docs/protocols/ardrone.md §5.6) and the demo block's
+// ctrl_state (docs/protocols/ardrone.md §5.5), with names for logs and quadtrack-inspect.
 #pragma once
 
 #include <cstddef>
@@ -44,8 +44,8 @@ inline constexpr std::uint32_t kAdcWatchdog = 1u << 29;   // sensor board link l
 inline constexpr std::uint32_t kComWatchdog = 1u << 30;   // no traffic: send COMWDG
 inline constexpr std::uint32_t kEmergency = 1u << 31;     // motors off; clear with REF bit 8
 
-// Bits that forbid a take-off (notes §7 step 7): motors, battery, angles, ultrasound, cut-out,
-// emergency.
+// Bits that forbid a take-off (docs/protocols/ardrone.md §7 step 7): motors, battery, angles,
+// ultrasound, cut-out, emergency.
 inline constexpr std::uint32_t kPreflightFaults =
     kMotors | kVbatLow | kAnglesOutOfRange | kUltrasound | kCutout | kEmergency;
 
@@ -125,13 +125,13 @@ constexpr std::uint32_t make_ctrl_state(CtrlState major, std::uint16_t minor = 0
 // "default", "init", "landed", "flying", "hovering", "test", "taking_off",
 // "goto_fix", "landing", "looping"; "unknown" for other values.
 std::string_view ctrl_state_name(std::uint16_t major);
-// Minor state name in the table of its major state (notes §5.5), e.g.
+// Minor state name in the table of its major state (docs/protocols/ardrone.md §5.5), e.g.
 // (hovering, 8) -> "lost_com"; "ok" where the major state has no table and
 // the minor is 0; "unknown" otherwise.
 std::string_view ctrl_minor_name(std::uint16_t major, std::uint16_t minor);
 
 // True for the states in which clearing the take-off bit would land the drone:
-// flying, hovering, taking off, goto-fix and looping (notes §7 step 3).
+// flying, hovering, taking off, goto-fix and looping (docs/protocols/ardrone.md §7 step 3).
 constexpr bool is_airborne(std::uint16_t major) {
   const auto s = static_cast<CtrlState>(major);
   return s == CtrlState::kFlying || s == CtrlState::kHovering || s == CtrlState::kTakingOff ||

@@ -1,10 +1,10 @@
 // The one place where the controller's u maps onto the drone's PCMD signs.
 //
-// Controller (DESIGN.md, world/vehicle frames: x forward, y left, z up, yaw
+// Controller (docs/architecture.md, world/vehicle frames: x forward, y left, z up, yaw
 // counter-clockwise about z), each in [-1, 1]:
 //   u_f   > 0: move forward     u_s   > 0: move LEFT
 //   u_z   > 0: climb            u_psi > 0: turn counter-clockwise
-// Drone PCMD (notes §3.2):
+// Drone PCMD (docs/protocols/ardrone.md §3.2):
 //   pitch < 0: nose down, move forward    roll > 0: bank right, move right
 //   gaz   > 0: climb                      yaw  > 0: turn clockwise seen from above
 // Hence pitch = -u_f, roll = -u_s, gaz = u_z, yaw = -u_psi.

@@ -1,4 +1,4 @@
-// Mocap frame -> world frame W of DESIGN.md (x forward, y left, z up, yaw
+// Mocap frame -> world frame W of docs/architecture.md (x forward, y left, z up, yaw
 // counter-clockwise about z). Pure; the mocap client applies it once.
 //
 //   Z-up mocap (Vicon, Motive set to Z-up): axes taken as they are.

@@ -1,4 +1,4 @@
-// The call-back connection request (vrpn.md §2): the client sends the ASCII
+// The call-back connection request (docs/protocols/vrpn.md §2): the client sends the ASCII
 // text "<client-ip> <tcp-listen-port>" and one NUL to the server's UDP port
 // 3883; the server dials that address back over TCP.
 #pragma once

@@ -1,5 +1,5 @@
 // The 24-byte VRPN cookie each side writes first on the TCP stream
-// (vrpn.md §4): "vrpn: ver. 07.38", two spaces, the log-mode digit, 5 NULs.
+// (docs/protocols/vrpn.md §4): "vrpn: ver. 07.38", two spaces, the log-mode digit, 5 NULs.
 #pragma once
 
 #include <array>

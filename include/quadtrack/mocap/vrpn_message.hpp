@@ -1,4 +1,4 @@
-// VRPN message framing (vrpn.md §5): a 24-byte header of six big-endian
+// VRPN message framing (docs/protocols/vrpn.md §5): a 24-byte header of six big-endian
 // words (length, tv_sec, tv_usec, sender, type, seqno), the payload, then
 // padding to a multiple of 8. `length` = 24 + payload and does NOT count the
 // padding, whose content is arbitrary. Messages lie end to end on TCP and in
@@ -19,7 +19,7 @@ inline constexpr std::size_t kMaxMessageLength = 64000;
 // The reference packs one main-loop pass into one datagram up to this size.
 inline constexpr std::size_t kMaxDatagramSize = 1472;
 
-// Negative message types are system messages (vrpn.md §6).
+// Negative message types are system messages (docs/protocols/vrpn.md §6).
 namespace system_type {
 inline constexpr std::int32_t kSenderDescription = -1;
 inline constexpr std::int32_t kTypeDescription = -2;

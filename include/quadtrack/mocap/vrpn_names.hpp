@@ -1,4 +1,4 @@
-// Id <-> name tables (vrpn.md §7). Each side numbers its own senders and
+// Id <-> name tables (docs/protocols/vrpn.md §7). Each side numbers its own senders and
 // types 0, 1, 2... in registration order; a receiver keeps, per link, the
 // peer's sender table and type table, filled from the peer's descriptions,
 // which may arrive at any time. Fixed capacity, allocated at construction:

@@ -1,4 +1,4 @@
-// VRPN system messages (negative type, vrpn.md §6) and the well-known names
+// VRPN system messages (negative type, docs/protocols/vrpn.md §6) and the well-known names
 // of the base messages. Decoded strings are views into the message payload.
 #pragma once
 

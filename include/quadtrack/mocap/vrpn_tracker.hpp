@@ -1,4 +1,4 @@
-// vrpn_Tracker payloads (vrpn.md §8): sensor (int32), a filler int32 (the
+// vrpn_Tracker payloads (docs/protocols/vrpn.md §8): sensor (int32), a filler int32 (the
 // sender repeats the sensor; ignored), then big-endian IEEE-754 doubles.
 // Quaternions are (x, y, z, w), w last.
 #pragma once

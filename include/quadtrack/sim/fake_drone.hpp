@@ -5,9 +5,9 @@
 // time points, so tests can run it on a virtual clock; FakeDroneEndpoint
 // (fake_drone_endpoint.hpp) runs it over UDP.
 //
-// Navdata conventions (the fake drone's choice; unverified on hardware, notes
-// §5.5): theta < 0 nose down, phi > 0 right bank, psi > 0 clockwise, vx > 0
-// forward, vy > 0 right, vz > 0 climbing.
+// Navdata conventions (the fake drone's choice; unverified on hardware,
+// docs/protocols/ardrone.md §5.5): theta < 0 nose down, phi > 0 right bank, psi > 0
+// clockwise, vx > 0 forward, vy > 0 right, vz > 0 climbing.
 #pragma once
 
 #include <array>

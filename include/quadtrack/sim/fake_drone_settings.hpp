@@ -15,7 +15,7 @@ class Config;
 namespace quadtrack::sim {
 
 namespace detail {
-// A multi-config id: exactly 8 hex digits (notes §3.7).
+// A multi-config id: exactly 8 hex digits (docs/protocols/ardrone.md §3.7).
 bool is_config_id(std::string_view text);
 }  // namespace detail
 
@@ -39,7 +39,7 @@ struct FakeVehicleSettings {
                                          const std::string& plant_prefix);
 };
 
-// The drone's link rules (protocol notes §2.1, §3.6-3.8, §5, §6).
+// The drone's link rules (docs/protocols/ardrone.md §2.1, §3.6-3.8, §5, §6).
 struct FakeDroneSettings {
   int watchdog_ms = 50;              // no command this long: state bit 30 (until AT*COMWDG)
   int command_hold_ms = 250;         // a PCMD is held this long, then the drone hovers

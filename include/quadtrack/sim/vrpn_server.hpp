@@ -1,5 +1,5 @@
 // The simulator's VRPN tracker server. It speaks the protocol as the
-// reference library's vrpn_Connection does (vrpn.md), so that the project's
+// reference library's vrpn_Connection does (docs/protocols/vrpn.md), so that the project's
 // client and the reference's own clients (vrpn_print_devices) can read it:
 //   - call-back mode: connection requests on UDP `port`; it dials the client
 //     back, exchanges cookies, sends its UDP_DESCRIPTION and names, and sends

@@ -102,7 +102,7 @@ bool SessionCore::accept_sequence(const Navdata& navdata, SessionTime now) {
   last_sequence_ = navdata.sequence;
   stale_run_ = 0;
   retriggered_ = false;
-  // ARDroneTool resets its expected number on the com watchdog (notes §3.8).
+  // ARDroneTool resets its expected number on the com watchdog (docs/protocols/ardrone.md §3.8).
   accept_any_sequence_ = state_bits::has(navdata.state, state_bits::kComWatchdog);
   return true;
 }
@@ -131,7 +131,8 @@ void SessionCore::on_navdata(std::span<const std::uint8_t> packet, SessionTime n
 }
 
 void SessionCore::adopt(const Navdata& navdata, SessionTime /*now*/) {
-  // Never impose a state on a drone we just (re)connected to (notes §7 step 3).
+  // Never impose a state on a drone we just (re)connected to
+  // (docs/protocols/ardrone.md §7 step 3).
   const bool emergency = state_bits::has(navdata.state, state_bits::kEmergency);
   // ... unless the caller asked it to land: a reconnect must not undo that.
   takeoff_ = airborne_now() && !emergency && !want_landed_;
@@ -170,7 +171,8 @@ void SessionCore::send_trigger(SessionTime now, SessionOutput& out) {
   out.send_trigger = true;
   last_trigger_ = now;
   trigger_due_ = false;
-  accept_any_sequence_ = true;  // notes §5.3: reset the expected number on re-trigger
+  // docs/protocols/ardrone.md §5.3: reset the expected number on re-trigger.
+  accept_any_sequence_ = true;
   ++status_.counters.triggers_sent;
 }
 
@@ -240,7 +242,8 @@ void SessionCore::begin_request(SessionTime now) {
       }
       if (!landed_now())
         return finish_op(RequestState::kFailed, SessionError::kTakeoffRefused, now);
-      // Flat trim on the ground first (notes §3.4, §7 step 7); the take-off bit follows.
+      // Flat trim on the ground first (docs/protocols/ardrone.md §3.4, §7 step 7); the take-off
+      // bit follows.
       want_landed_ = false;
       takeoff_ = false;
       ftrim_ticks_left_ = kFtrimTicks;

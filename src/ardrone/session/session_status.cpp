@@ -99,7 +99,7 @@ std::string describe_error(const SessionStatus& status) {
   text += ctrl_state_name(status.error_ctrl_major);
   text += ", state ";
   text += state;
-  // The bits that explain most refusals (notes §7 step 7).
+  // The bits that explain most refusals (docs/protocols/ardrone.md §7 step 7).
   for (const auto& bit : state_bit_names()) {
     if ((bit.mask & (state_bits::kPreflightFaults | state_bits::kNavdataBootstrap)) != 0 &&
         state_bits::has(status.error_state, bit.mask)) {

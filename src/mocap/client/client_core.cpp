@@ -275,7 +275,7 @@ void ClientCore::on_cookie() {
   const vrpn::TimeValue now = wall_time_now();
   bool ok = true;
   if (settings_.server.mode == ConnectionMode::kCallback) {
-    // Names the UDP port the server must send reports to (vrpn.md §10).
+    // Names the UDP port the server must send reports to (docs/protocols/vrpn.md §10).
     asio::error_code error;
     const std::string host = tcp_.local_endpoint(error).address().to_string();
     ok = queue([&](vrpn::MessageWriter& w) {

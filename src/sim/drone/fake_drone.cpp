@@ -38,7 +38,7 @@ std::array<char, 8> to_id(std::string_view text) {
 }
 
 // A custom:*_id value: "<8 hex>" selects (creates) an id, "-<id>" deletes it,
-// "-all" deletes all (notes §3.7).
+// "-all" deletes all (docs/protocols/ardrone.md §3.7).
 bool apply_id(std::string_view value, std::array<char, 8>& id) {
   if (value == "-all") {
     id = kDefaultId;
@@ -119,7 +119,7 @@ void FakeDrone::handle(const ardrone::AtCommand& command, FakeDroneTime now) {
       const bool multi_config = active_ids_[0] != kDefaultId;
       const bool id_key = key.starts_with("custom:") && key.ends_with("_id");
       // Once a session is active, a CONFIG needs CONFIG_IDS with the current ids
-      // right before it; switching ids needs CONFIG_IDS (notes §3.7).
+      // right before it; switching ids needs CONFIG_IDS (docs/protocols/ardrone.md §3.7).
       const bool allowed = !multi_config || (ids_before && (id_key || pending_ids_ == active_ids_));
       if (!allowed) {
         ++counters_.configs_ignored;
@@ -163,7 +163,7 @@ bool FakeDrone::apply_config(std::string_view key, std::string_view value) {
   FakeDroneLimits limits = vehicle_.limits();
   double number = 0.0;
   bool flag = false;
-  // Values outside the firmware's ranges (notes §4) are clamped.
+  // Values outside the firmware's ranges (docs/protocols/ardrone.md §4) are clamped.
   if (key == "control:euler_angle_max") {
     if (!parse_number(value, number)) return false;
     limits.euler_angle_max = std::clamp(number, 0.0, 0.52);

@@ -332,7 +332,7 @@ void ServerCore::receive_udp_in(const LinkPtr& link) {
 void ServerCore::handle(const LinkPtr& link, const vrpn::Decoded& message) {
   switch (message.kind) {
     case vrpn::MessageKind::kUdpDescription:
-      // A TCP-only link ignores it, as the reference does (vrpn.md §3).
+      // A TCP-only link ignores it, as the reference does (docs/protocols/vrpn.md §3).
       if (!link->tcp_only) open_udp_out(*link, std::get<vrpn::UdpDescription>(message.body));
       break;
     case vrpn::MessageKind::kSenderDescription:

@@ -229,7 +229,8 @@ TEST_CASE("fake drone ignores CONFIG without the right CONFIG_IDS once a session
 
 TEST_CASE("fake drone reads CONFIG values with a '.' only, and clamps them to the firmware range") {
   Client c;
-  c.config("control:euler_angle_max", "5,2");  // a comma locale's text (notes §2.2)
+  // A comma locale's text (docs/protocols/ardrone.md §2.2).
+  c.config("control:euler_angle_max", "5,2");
   CHECK(c.drone.counters().config_bad_values == 1);
   CHECK(c.drone.vehicle().limits().euler_angle_max == Approx(0.2094));
   c.ctrl_ack();

@@ -136,7 +136,7 @@ TEST_CASE("loopback: connect, configure, take off, hover, move on each axis, lan
   CHECK_FALSE(w.snap().bootstrap);
   CHECK(w.snap().counters.configs_applied == 10);
 
-  // x forward, y left, z up, psi counter-clockwise (DESIGN.md).
+  // x forward, y left, z up, psi counter-clockwise (docs/architecture.md).
   CHECK(w.moves(model::kUf, model::kX, +1.0));
   CHECK(w.moves(model::kUs, model::kY, +1.0));
   CHECK(w.moves(model::kUz, model::kZ, +1.0));

@@ -237,7 +237,7 @@ TEST_CASE("the client reads the reference server's TCP stream as the reference c
   client.start();
   REQUIRE(run_until(io, [&] { return poses.size() >= 400; }));
   loopback::run_for(io, std::chrono::milliseconds(20));
-  // The capture holds 400 Pos_Quat on TCP (vrpn.md §10); the reference client
+  // The capture holds 400 Pos_Quat on TCP (docs/protocols/vrpn.md §10); the reference client
   // logged all but the last, which was in flight when it stopped.
   REQUIRE(poses.size() == 400);
   REQUIRE(rows.size() == 399);

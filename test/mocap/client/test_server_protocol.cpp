@@ -1,5 +1,5 @@
 // The simulator's VRPN server checked byte by byte against what the reference
-// library does (vrpn.md): handshake, names and their order, which channel
+// library does (docs/protocols/vrpn.md): handshake, names and their order, which channel
 // carries what, pings, learned names, call-back requests, and the ICMP drop.
 #include <catch2/catch.hpp>
 
@@ -247,7 +247,7 @@ TEST_CASE(
   CHECK(pos_quat.pos == vrpn::Vector3{0.5, 0.25, 1.0});
 
   // Closing the UDP port makes the kernel answer with ICMP port-unreachable:
-  // the server's next send fails and it closes the whole link (vrpn.md §12).
+  // the server's next send fails and it closes the whole link (docs/protocols/vrpn.md §12).
   reports.close();
   REQUIRE(run_until(io, [&] { return peer->closed(); }));
   CHECK(server.counters().drops_udp_error == 1);

@@ -1,4 +1,4 @@
-// The CONFIG handshake of the session (notes §3.6, §3.7): one key at a time,
+// The CONFIG handshake of the session (docs/protocols/ardrone.md §3.6, §3.7): one key at a time,
 // each sent as CONFIG_IDS + CONFIG in a datagram of its own; wait for navdata
 // state bit 6 (ACK), send CTRL 5,0 until bit 6 clears, then the next key.
 // Each step has a time-out; a key that is not acknowledged is resent

@@ -1,5 +1,5 @@
 // The AT sequence counter. The session is its one owner: every command of
-// every datagram takes the next number, in send order (notes §2.1).
+// every datagram takes the next number, in send order (docs/protocols/ardrone.md §2.1).
 #pragma once
 
 #include <cstdint>

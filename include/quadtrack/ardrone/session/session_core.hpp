@@ -2,7 +2,7 @@
 // packets and ticks, each with the time it happens, so tests can run it on a
 // virtual clock. The Session (session.hpp) runs it over Asio.
 //
-// Start-up (notes §7): trigger navdata until a valid packet arrives; adopt the
+// Start-up (docs/protocols/ardrone.md §7): trigger navdata until a valid packet arrives; adopt the
 // drone's state from it (an airborne drone keeps the take-off bit, so
 // connecting never lands it); then stream REF + PCMD (+ COMWDG when bit 30 is
 // set) every tick while the CONFIG handshake runs. Take-off, land and
@@ -44,7 +44,7 @@ class SessionCore {
  public:
   // Consecutive packets below the last sequence after which the drone is taken
   // to have renumbered its navdata (rebooted or dropped us): node-ar-drone
-  // drops such a stream for ever (notes §5.3); we re-establish the session.
+  // drops such a stream for ever (docs/protocols/ardrone.md §5.3); we re-establish the session.
   static constexpr int kRenumberedAfterStalePackets = 5;
   // FTRIM is not acknowledged; clients repeat it (node-ar-drone 10 times). We
   // send it on this many ticks before setting the take-off bit.

@@ -13,7 +13,7 @@ class Config;
 namespace quadtrack::ardrone {
 
 // Flight limits, SI inside; the session converts them to the drone's units
-// (mm/s, mm) when it writes them (protocol notes §4).
+// (mm/s, mm) when it writes them (docs/protocols/ardrone.md §4).
 struct FlightLimits {
   double euler_angle_max = 0.2094;    // rad, control:euler_angle_max: full PCMD roll/pitch
   double control_vz_max = 0.7;        // m/s, control:control_vz_max (sent in mm/s): full PCMD gaz

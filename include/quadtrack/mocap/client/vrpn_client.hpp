@@ -137,7 +137,7 @@ class VrpnClient {
   // socket of the current call-back link and keeps TCP up, as a host firewall
   // that starts rejecting the port would. The kernel answers the server's
   // next datagram with ICMP port-unreachable, the server drops the link
-  // (vrpn.md §12), and the client reconnects with a fresh UDP socket.
+  // (docs/protocols/vrpn.md §12), and the client reconnects with a fresh UDP socket.
   // Returns false (and does nothing) without an open UDP socket.
   bool inject_udp_unreachable();
 
