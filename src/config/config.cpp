@@ -1,11 +1,41 @@
 #include "quadtrack/config/config.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <cstring>
+#include <filesystem>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace quadtrack::config {
+
+std::string detail::one_line(const std::string& text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 namespace {
 
 std::vector<std::string> split_key(const std::string& key) {
@@ -27,6 +57,13 @@ std::string scalar_text(const YAML::Node& node) {
   return out.c_str();
 }
 
+// A value as messages quote it: at most 60 characters.
+std::string quoted(const std::string& text) {
+  constexpr std::size_t kMaxQuoted = 60;
+  if (text.size() <= kMaxQuoted) return "'" + text + "'";
+  return "'" + text.substr(0, kMaxQuoted) + "...'";
+}
+
 std::string format_number(double value) {
   std::ostringstream out;
   out.imbue(std::locale::classic());
@@ -34,11 +71,103 @@ std::string format_number(double value) {
   return out.str();
 }
 
+const char* kind_of(const YAML::Node& node) {
+  if (node.IsMap()) return "a map";
+  if (node.IsSequence()) return "a list";
+  if (node.IsNull()) return "null";
+  return "a scalar";
+}
+
+// Rejects a map key that the dotted key paths cannot name.
+// `in` says where the key was (" (file.yaml)"), or is empty.
+void check_name(const std::string& name, const std::string& where, const std::string& in = "") {
+  if (name.empty()) throw ConfigError(where, "empty key" + in);
+  if (name.size() > kMaxKeyLength) {
+    throw ConfigError(where, "key " + quoted(name) + " is longer than " +
+                                 std::to_string(kMaxKeyLength) + " characters" + in);
+  }
+  if (name.find('.') != std::string::npos) {
+    throw ConfigError(where, "key " + quoted(name) + " contains '.' (nest maps instead)" + in);
+  }
+}
+
+// Checks a parsed document so that every other function here can walk it
+// without limits: no cyclic alias, every key a unique plain name, depth and
+// size (aliases counted expanded) bounded. With `expand`, also returns a copy
+// in which no node is shared, so that `set` on one path cannot change another
+// (copying is slow in yaml-cpp, so it is done only where an alias may be).
+// yaml-cpp maps are linear lists: keys are appended (force_insert) and
+// repeats found with a set.
+class TreeChecker {
+ public:
+  TreeChecker(const std::string& origin, std::size_t& values, bool expand)
+      : origin_(origin), values_(values), expand_(expand) {}
+
+  YAML::Node check(const YAML::Node& node, const std::string& path, int depth) {
+    const std::string& where = path.empty() ? kTop : path;
+    if (++values_ > kMaxValues) {
+      throw ConfigError(
+          where, "more than " + std::to_string(kMaxValues) + " values (aliases expanded)" + in());
+    }
+    if (!expand_ && !node.IsMap() && !node.IsSequence()) return node;
+    if (node.IsScalar()) {
+      YAML::Node out(node.Scalar());
+      out.SetTag(node.Tag());
+      return out;
+    }
+    if (!node.IsMap() && !node.IsSequence()) return YAML::Node(YAML::NodeType::Null);
+    for (const auto& ancestor : ancestors_) {
+      if (ancestor.is(node))
+        throw ConfigError(where, "alias refers to a node that holds it" + in());
+    }
+    if (depth >= kMaxDepth) {
+      throw ConfigError(where,
+                        "nested deeper than " + std::to_string(kMaxDepth) + " levels" + in());
+    }
+    ancestors_.push_back(node);
+    YAML::Node out =
+        expand_ ? YAML::Node(node.IsMap() ? YAML::NodeType::Map : YAML::NodeType::Sequence) : node;
+    if (node.IsMap()) {
+      std::unordered_set<std::string> names;
+      for (const auto& item : node) {
+        if (!item.first.IsScalar()) {
+          throw ConfigError(
+              where, std::string("a key is ") + kind_of(item.first) + ", not a plain name" + in());
+        }
+        const std::string name = item.first.Scalar();
+        check_name(name, where, in());
+        const std::string child = path.empty() ? name : path + "." + name;
+        if (!names.insert(name).second) throw ConfigError(child, "key repeated" + in());
+        const YAML::Node value = check(item.second, child, depth + 1);
+        if (expand_) out.force_insert(name, value);
+      }
+    } else {
+      std::size_t index = 0;
+      for (const auto& item : node) {
+        const YAML::Node value =
+            check(item, where + "[" + std::to_string(index++) + "]", depth + 1);
+        if (expand_) out.push_back(value);
+      }
+    }
+    ancestors_.pop_back();
+    return out;
+  }
+
+ private:
+  static inline const std::string kTop = "config";
+  std::string in() const { return " (" + origin_ + ")"; }
+
+  const std::string& origin_;
+  std::size_t& values_;
+  const bool expand_;
+  std::vector<YAML::Node> ancestors_;
+};
+
 void collect_leaves(const YAML::Node& node, const std::string& path,
                     std::vector<std::string>& out) {
   if (node.IsMap()) {
     for (const auto& item : node) {
-      const std::string name = item.first.as<std::string>();
+      const std::string& name = item.first.Scalar();  // checked plain names
       collect_leaves(item.second, path.empty() ? name : path + "." + name, out);
     }
   } else if (!path.empty()) {
@@ -46,17 +175,65 @@ void collect_leaves(const YAML::Node& node, const std::string& path,
   }
 }
 
-// Copies every key of `overlay` into `base`, recursing into maps.
-void deep_merge(YAML::Node base, const YAML::Node& overlay) {
-  for (const auto& item : overlay) {
-    const std::string name = item.first.as<std::string>();
-    YAML::Node existing = base[name];
-    if (item.second.IsMap() && existing.IsDefined() && existing.IsMap()) {
-      deep_merge(existing, item.second);
+// `overlay` laid over `base` (both checked maps): keys of both, overlay's
+// value winning, maps merged key by key. Indexed so that the cost stays linear.
+YAML::Node merged(const YAML::Node& base, const YAML::Node& overlay) {
+  std::unordered_map<std::string, YAML::Node> over;
+  for (const auto& item : overlay) over.emplace(item.first.Scalar(), item.second);
+  YAML::Node out(YAML::NodeType::Map);
+  std::unordered_set<std::string> taken;
+  for (const auto& item : base) {
+    const std::string& name = item.first.Scalar();
+    const auto it = over.find(name);
+    if (it == over.end()) {
+      out.force_insert(name, item.second);
+    } else if (item.second.IsMap() && it->second.IsMap()) {
+      out.force_insert(name, merged(item.second, it->second));
     } else {
-      base[name] = YAML::Clone(item.second);
+      out.force_insert(name, it->second);
     }
+    taken.insert(name);
   }
+  for (const auto& item : overlay) {
+    if (taken.count(item.first.Scalar()) == 0) out.force_insert(item.first.Scalar(), item.second);
+  }
+  return out;
+}
+
+// At most kMaxFileBytes of a regular file or a pipe; anything else (a
+// directory, a device such as /dev/zero) is refused before reading.
+// `key` names what asked for the file ("config", or "extends" for a base).
+std::string read_bounded(const std::string& path, const std::string& key) {
+  const auto fail = [&](const std::string& why) {
+    return ConfigError(key, "cannot read file '" + path + "': " + why);
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw fail(std::strerror(errno));
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !(S_ISREG(info.st_mode) || S_ISFIFO(info.st_mode))) {
+    const bool directory = S_ISDIR(info.st_mode);
+    ::close(fd);
+    throw fail(directory ? "is a directory" : "not a regular file");
+  }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // a pipe blocks for its writer
+  std::string text;
+  char buffer[16384];
+  while (text.size() <= kMaxFileBytes) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      const int error = errno;
+      ::close(fd);
+      throw fail(std::strerror(error));
+    }
+    if (got == 0) break;
+    text.append(buffer, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
+  if (text.size() > kMaxFileBytes) {
+    throw fail("larger than " + std::to_string(kMaxFileBytes) + " bytes");
+  }
+  return text;
 }
 
 std::string directory_of(const std::string& path) {
@@ -68,53 +245,96 @@ std::string directory_of(const std::string& path) {
 
 Config::Config() : root_(YAML::NodeType::Map), origin_("<defaults>") {}
 
-Config Config::from_file(const std::string& path) { return from_file(path, 0); }
+Config Config::from_file(const std::string& path) {
+  std::vector<Link> chain;
+  std::size_t values = 0;
+  return from_file(path, chain, values);
+}
 
-Config Config::from_file(const std::string& path, int depth) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("config", "cannot read file '" + path + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  Config config = from_string(text.str(), path);
+Config Config::from_file(const std::string& path, std::vector<Link>& chain, std::size_t& values) {
+  std::error_code error;
+  std::string canonical = std::filesystem::weakly_canonical(path, error).string();
+  if (error) canonical = path;
+  for (const auto& seen : chain) {
+    if (seen.canonical == canonical) {
+      std::string cycle;
+      for (const auto& link : chain) cycle += link.path + " -> ";
+      throw ConfigError("extends", "cycle: " + cycle + path);
+    }
+  }
+  if (static_cast<int>(chain.size()) >= kMaxExtendsDepth) {
+    throw ConfigError(
+        "extends", "'" + path + "': more than " + std::to_string(kMaxExtendsDepth) + " files deep");
+  }
+  chain.push_back({path, canonical});
+  Config config = parse(read_bounded(path, chain.size() == 1 ? "config" : "extends"), path, values);
   // `extends: other.yaml` (relative to this file): that file first, this one over it.
   const YAML::Node base_name = config.root_["extends"];
   if (base_name.IsDefined()) {
-    if (!base_name.IsScalar()) throw ConfigError("extends", path + ": expected a file name");
-    if (depth >= 8) throw ConfigError("extends", path + ": too deeply nested");
+    if (!base_name.IsScalar() || base_name.Scalar().empty())
+      throw ConfigError("extends", path + ": expected a file name");
     const std::string base_path = base_name.Scalar().starts_with("/")
                                       ? base_name.Scalar()
                                       : directory_of(path) + "/" + base_name.Scalar();
-    Config base = from_file(base_path, depth + 1);
+    Config base = from_file(base_path, chain, values);
     config.root_.remove("extends");
-    deep_merge(base.root_, config.root_);
-    config.root_ = base.root_;
+    config.root_ = merged(base.root_, config.root_);
   }
+  chain.pop_back();
   return config;
 }
 
 Config Config::from_string(const std::string& yaml_text, const std::string& origin) {
-  Config config;
-  config.origin_ = origin;
+  std::size_t values = 0;
+  return parse(yaml_text, origin, values);
+}
+
+Config Config::parse(const std::string& yaml_text, const std::string& origin, std::size_t& values) {
+  if (yaml_text.size() > kMaxFileBytes) {
+    throw ConfigError("config",
+                      origin + ": larger than " + std::to_string(kMaxFileBytes) + " bytes");
+  }
+  YAML::Node root;
   try {
-    YAML::Node root = YAML::Load(yaml_text);
-    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-    if (!root.IsMap()) throw ConfigError("config", origin + ": top level must be a map");
-    config.root_ = root;
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& error) {
     throw ConfigError("config", origin + ": YAML error at line " +
                                     std::to_string(error.mark.line + 1) + ": " + error.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError("config", origin + ": top level must be a map");
+  Config config;
+  config.origin_ = origin;
+  // No '*' in the text: no alias, so no node is shared and no copy is needed.
+  // Checked first without copying, so that an alias bomb fails fast.
+  config.root_ = TreeChecker(origin, values, false).check(root, "", 0);
+  if (yaml_text.find('*') != std::string::npos) {
+    std::size_t copied = 0;
+    config.root_ = TreeChecker(origin, copied, true).check(root, "", 0);
   }
   return config;
 }
 
 void Config::set(const std::string& dotted_key, const std::string& value) {
   const auto parts = split_key(dotted_key);
-  YAML::Node parsed;
-  try {
-    parsed = YAML::Load(value);
-  } catch (const YAML::Exception& error) {
-    throw ConfigError(dotted_key, "cannot parse override value '" + value + "': " + error.msg);
+  for (const auto& part : parts) check_name(part, dotted_key);
+  if (static_cast<int>(parts.size()) > kMaxDepth) {
+    throw ConfigError(dotted_key, "nested deeper than " + std::to_string(kMaxDepth) + " levels");
   }
+  if (value.size() > kMaxFileBytes) {
+    throw ConfigError(dotted_key,
+                      "override value larger than " + std::to_string(kMaxFileBytes) + " bytes");
+  }
+  YAML::Node loaded;
+  try {
+    loaded = YAML::Load(value);
+  } catch (const YAML::Exception& error) {
+    throw ConfigError(dotted_key,
+                      "cannot parse override value " + quoted(value) + ": " + error.msg);
+  }
+  std::size_t values = 0;
+  const YAML::Node parsed = TreeChecker("--set " + dotted_key, values, true)
+                                .check(loaded, dotted_key, static_cast<int>(parts.size()));
   // yaml-cpp nodes are handles: walk by reassignment on fresh handles.
   std::vector<YAML::Node> chain{root_};
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -177,7 +397,7 @@ double Config::get_double(const std::string& key, double default_value, double m
     try {
       value = node.as<double>();
     } catch (const YAML::Exception&) {
-      throw ConfigError(key, "expected a number, got '" + scalar_text(node) + "'");
+      throw ConfigError(key, "expected a number, got " + quoted(scalar_text(node)));
     }
   }
   if (!std::isfinite(value)) throw ConfigError(key, "must be finite, got " + format_number(value));
@@ -197,7 +417,7 @@ int Config::get_int(const std::string& key, int default_value, int min, int max)
     try {
       value = node.as<long long>();
     } catch (const YAML::Exception&) {
-      throw ConfigError(key, "expected an integer, got '" + scalar_text(node) + "'");
+      throw ConfigError(key, "expected an integer, got " + quoted(scalar_text(node)));
     }
   }
   if (value < min || value > max) {
@@ -214,7 +434,7 @@ bool Config::get_bool(const std::string& key, bool default_value) const {
   try {
     return node.as<bool>();
   } catch (const YAML::Exception&) {
-    throw ConfigError(key, "expected true or false, got '" + scalar_text(node) + "'");
+    throw ConfigError(key, "expected true or false, got " + quoted(scalar_text(node)));
   }
 }
 
@@ -234,7 +454,7 @@ std::string Config::get_enum(const std::string& key, const std::string& default_
     if (name == value) return value;
     names += (names.empty() ? "" : " | ") + std::string(name);
   }
-  throw ConfigError(key, "'" + value + "' is not one of " + names);
+  throw ConfigError(key, quoted(value) + " is not one of " + names);
 }
 
 std::vector<double> Config::get_doubles(const std::string& key,
@@ -245,7 +465,7 @@ std::vector<double> Config::get_doubles(const std::string& key,
   if (!node.IsDefined() || node.IsNull()) return default_value;
   if (!node.IsSequence() || node.size() != default_value.size()) {
     throw ConfigError(key, "expected a list of " + std::to_string(default_value.size()) +
-                               " numbers, got '" + scalar_text(node) + "'");
+                               " numbers, got " + quoted(scalar_text(node)));
   }
   std::vector<double> values;
   for (size_t i = 0; i < node.size(); ++i) {

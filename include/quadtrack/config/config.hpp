@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <initializer_list>
 #include <set>
 #include <stdexcept>
@@ -21,10 +22,26 @@ namespace quadtrack::config {
 // sysexits.h EX_CONFIG: what the daemon returns on a bad config.
 inline constexpr int kConfigExitCode = 78;
 
+// Bounds on what a config may hold, so that any input (a fuzzer's, an
+// alias bomb, /dev/zero) fails in bounded time and memory.
+// (yaml-cpp parses about 0.25 MB/s: 64 KiB is ~0.3 s; config/default.yaml is 15 KiB.)
+inline constexpr std::size_t kMaxFileBytes = 64 * 1024;  // per file and per override value
+inline constexpr int kMaxDepth = 32;                     // nested maps and lists
+inline constexpr std::size_t kMaxValues = 20000;         // nodes, aliases counted expanded
+inline constexpr std::size_t kMaxKeyLength = 128;
+inline constexpr int kMaxExtendsDepth = 8;
+
+namespace detail {
+// One printable line: control characters escaped, so a config error is always
+// exactly one line on stderr whatever the file held.
+std::string one_line(const std::string& text);
+}  // namespace detail
+
+// "key: what is wrong" (what names the value and the limit where there is one).
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(std::string key, const std::string& what)
-      : std::runtime_error(key + ": " + what), key_(std::move(key)) {}
+      : std::runtime_error(detail::one_line(key + ": " + what)), key_(std::move(key)) {}
   const std::string& key() const { return key_; }
 
  private:
@@ -35,7 +52,9 @@ class Config {
  public:
   Config();
   // Reads a YAML file; a top-level `extends: base.yaml` loads that file first
-  // (relative to this one) and lays this one over it.
+  // (relative to this one) and lays this one over it (at most kMaxExtendsDepth
+  // files deep, no cycles). Every key must be a plain name, unique in its map;
+  // aliases are expanded (within kMaxDepth and kMaxValues).
   static Config from_file(const std::string& path);
   static Config from_string(const std::string& yaml_text, const std::string& origin = "<string>");
 
@@ -71,7 +90,13 @@ class Config {
   std::string dump() const;
 
  private:
-  static Config from_file(const std::string& path, int depth);
+  // `chain`: the files being read (for cycles); `values`: counted over all of them.
+  struct Link {
+    std::string path;       // as written (for messages)
+    std::string canonical;  // for finding a cycle
+  };
+  static Config from_file(const std::string& path, std::vector<Link>& chain, std::size_t& values);
+  static Config parse(const std::string& yaml_text, const std::string& origin, std::size_t& values);
   YAML::Node lookup(const std::string& key) const;
   void mark_read(const std::string& key) const;
 
