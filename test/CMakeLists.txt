@@ -37,3 +37,26 @@ quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
 if(TARGET quadtrack-test-sim)
   add_dependencies(quadtrack-test-sim quadtrack-sim)
 endif()
+
+# tools/quadtrack-tune (Python 3 with numpy): one ctest entry per case of test/tune/test_tune.py.
+# Debian's python3 has numpy (tools/install-deps); a python3 earlier on PATH may not.
+find_program(QUADTRACK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT QUADTRACK_PYTHON3)
+  find_program(QUADTRACK_PYTHON3 NAMES python3)
+endif()
+if(QUADTRACK_PYTHON3)
+  execute_process(COMMAND ${QUADTRACK_PYTHON3} -c "import numpy" RESULT_VARIABLE numpy_missing
+                  OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
+  foreach(case synthetic bad-input sim-kinematic sim-paper)
+    add_test(NAME "tune: ${case}"
+             COMMAND ${QUADTRACK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tune/test_tune.py ${case}
+                     --tool ${PROJECT_SOURCE_DIR}/tools/quadtrack-tune
+                     --sim $<TARGET_FILE:quadtrack-sim> --config-dir ${PROJECT_SOURCE_DIR}/config
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/tune/${case})
+    set_tests_properties("tune: ${case}" PROPERTIES TIMEOUT 900)
+  endforeach()
+else()
+  message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
+endif()

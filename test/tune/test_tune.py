@@ -1,0 +1,256 @@
+#!/usr/bin/env python3
+"""ctest cases of tools/quadtrack-tune.
+
+usage: test_tune.py CASE --tool TOOL [--sim QUADTRACK_SIM] --config-dir DIR --work DIR
+CASE: synthetic | sim-kinematic | sim-paper | bad-input
+
+Where the fitted T and delay come from:
+- synthetic: the flight is an exact PT1 + dead time (the tool's own model) on
+  the paper's square, written in the flight-CSV format with 1 mm noise; T and L
+  are the ones the test set.
+- sim-kinematic: quadtrack-sim on a plant whose velocity follows the input
+  within 20 ms (model = plant: velocity_damping -50, velocity_gain 50), so the
+  closed loop w -> x is first order. Its gain is the NMPC's: the discrete
+  finite-horizon LQ gain of the configured OCP (the CGMRES discretisation:
+  forward Euler, N stages, stage cost dt (e'Qe + u'Ru), bounds inactive) gives
+  u = k1 (w - x) - k2 v and a ramp lag v0 (k2 - a/b) / k1 = v0 T_ramp (eq. 14).
+  A plant actuation delay d makes the closed loop exp(-L s)/(1 + T s) with
+  L = d + 20 ms velocity lag + 5 ms (half a 100 Hz tick, the command is held)
+  and T = T_ramp - L (the ramp lag is the sum of the two).
+- sim-paper: the paper's plant and model (eq. 3). Its closed loop is second
+  order, which a PT1 + delay fit splits between T and L; their sum is the ramp
+  time constant of eq. (14), known from the same LQ gain (0.819 m lag at
+  0.2 m/s, T_ramp = 4.09 s; the simulator flies 0.821 m).
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+HEADER = ("t,mission_t,mode,fault,segment,w_x,w_y,w_z,w_psi,x_des_x,x_des_y,x_des_z,x_des_psi,"
+          "x_des_vx,x_des_vy,x,y,z,psi,vx,vy,u_f,u_s,u_z,u_psi,d,solve_us,residual,iterations,"
+          "nmpc_status,estimate_status,pose_age_s,tpc_shift_x,tpc_shift_y,tpc_clamped")
+
+failures = []
+
+
+def check(condition, what):
+    print(("ok   " if condition else "FAIL ") + what)
+    if not condition:
+        failures.append(what)
+
+
+def run_tool(tool, *args):
+    p = subprocess.run([sys.executable, tool, *args], capture_output=True, text=True, timeout=600)
+    return p.returncode, p.stdout, p.stderr
+
+
+def tune(tool, *args):
+    rc, out, err = run_tool(tool, *args)
+    if rc != 0:
+        raise SystemExit(f"quadtrack-tune {' '.join(args)} failed ({rc}): {err}")
+    lines = out.strip().splitlines()
+    check(len(lines) == 1, f"one JSON line on stdout (got {len(lines)})")
+    return json.loads(lines[-1])
+
+
+# --- synthetic flights ---------------------------------------------------------
+
+def square_reference(t, side=1.5, speed=0.2):
+    leg = side / speed
+    corners = np.array([[0, 0], [side, 0], [side, side], [0, side], [0, 0]], dtype=float)
+    seg = np.minimum((t // leg).astype(int), 3)
+    frac = np.clip((t - seg * leg) / leg, 0, 1)
+    p = corners[seg] + (corners[seg + 1] - corners[seg]) * frac[:, None]
+    seg = np.where(t >= 4 * leg, 4, seg)
+    return p, seg
+
+
+def pt1_dead_time(w, t_fine, T, L):
+    """Exact PT1 of the delayed, piecewise-linear w, by fine steps."""
+    wd = np.interp(t_fine - L, t_fine, w, left=w[0])
+    x = np.empty_like(w)
+    x[0] = w[0]
+    h = t_fine[1] - t_fine[0]
+    a = math.exp(-h / T)
+    for k in range(1, len(w)):
+        x[k] = a * x[k - 1] + (1 - a) * 0.5 * (wd[k - 1] + wd[k])
+    return x
+
+
+def write_flight(path, t, seg, w, x, shift=None, rows=None):
+    rng = np.random.default_rng(7)
+    n = len(t) if rows is None else rows
+    with open(path, "w") as f:
+        f.write(HEADER + "\n")
+        for k in range(n):
+            px = x[k, 0] + rng.normal(0, 0.001)
+            py = x[k, 1] + rng.normal(0, 0.001)
+            sx, sy = (0.0, 0.0) if shift is None else shift[k]
+            d = math.hypot(w[k, 0] - px, w[k, 1] - py)
+            f.write(f"{t[k]:.4f},{t[k]:.4f},mission,none,{seg[k]},{w[k,0]:.6f},{w[k,1]:.6f},1.5,0,"
+                    f"{w[k,0]+sx:.6f},{w[k,1]+sy:.6f},1.5,0,0,0,{px:.6f},{py:.6f},1.5,0,0,0,"
+                    f"0,0,0,0,{d:.6f},10,1e-3,5,ok,ok,0,{sx:.6f},{sy:.6f},0\n")
+
+
+def case_synthetic(args):
+    fine = 10  # samples per 10 ms row
+    t_fine = np.arange(0, 35.0 + 1e-9, 0.01 / fine)
+    w_fine, seg_fine = square_reference(t_fine)
+    for T_x, T_y, L in ((2.0, 3.0, 0.0), (1.0, 1.5, 0.08), (4.0, 2.5, 0.15), (0.3, 0.4, 0.05)):
+        x_fine = np.column_stack([pt1_dead_time(w_fine[:, 0], t_fine, T_x, L),
+                                  pt1_dead_time(w_fine[:, 1], t_fine, T_y, L)])
+        path = os.path.join(args.work, f"synthetic-{T_x}-{T_y}-{L}.csv")
+        write_flight(path, t_fine[::fine], seg_fine[::fine], w_fine[::fine], x_fine[::fine])
+        r = tune(args.tool, path)
+        for c, T in (("x", T_x), ("y", T_y)):
+            check(abs(r["T_s"][c] - T) <= 0.10 * T,
+                  f"synthetic T_{c} = {T} s, L = {L} s: fitted {r['T_s'][c]} s (10 %)")
+        check(abs(r["delay_s"] - L) <= 0.020, f"synthetic L = {L} s: fitted {r['delay_s']} s (20 ms)")
+
+
+# --- simulated flights ------------------------------------------------------------
+
+def lq_gain(a, b, q, qv, r, rd, horizon_s, steps):
+    """u = -K [x - x_des, v]: the first-stage gain of the discrete finite-horizon LQ
+    problem the CGMRES solves (forward Euler, stage cost dt (Q, R), no terminal cost;
+    the dummy input of |u| <= 1 adds about r_d / 2 to R at small u)."""
+    h = horizon_s / steps
+    A = np.array([[1, h], [0, 1 + a * h]])
+    B = np.array([[0], [b * h]])
+    Q = h * np.diag([q, qv])
+    R = np.array([[h * (r + rd / 2)]])
+    P = np.zeros((2, 2))
+    for _ in range(steps):
+        K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A)
+        P = Q + A.T @ P @ A - A.T @ P @ B @ K
+    return K[0]
+
+
+def ramp_time_constant(a, b, q, qv, r, horizon_s, steps):
+    k1, k2 = lq_gain(a, b, q, qv, r, 0.01, horizon_s, steps)
+    return (k2 - a / b) / k1
+
+
+def fly(args, name, config, sets):
+    out = os.path.join(args.work, name + ".csv")
+    cmd = [args.sim, "run", "--config", os.path.join(args.config_dir, config), "--out", out]
+    for s in sets:
+        cmd += ["--set", s]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    if p.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed: {p.stderr}")
+    return out
+
+
+KINEMATIC = ["model.velocity_damping=-50", "model.velocity_gain=50",
+             "plant.model.velocity_damping=-50", "plant.model.velocity_gain=50",
+             "control.nmpc.steps=100", "control.nmpc.horizon_alpha=1000",
+             "control.nmpc.gmres_iterations=10", "control.nmpc.q=[1, 4, 8, 3, 1.5, 1.5]"]
+
+
+def case_sim_kinematic(args):
+    T_ramp = {"x": ramp_time_constant(-50, 50, 1, 1.5, 1.5, 1.0, 100),
+              "y": ramp_time_constant(-50, 50, 4, 1.5, 1.5, 1.0, 100)}
+    print(f"LQ ramp time constants: x {T_ramp['x']:.3f} s, y {T_ramp['y']:.3f} s")
+    for d in (0.0, 0.05, 0.12):
+        L = d + 0.020 + 0.005
+        flight = fly(args, f"kinematic-{d}", "square.yaml",
+                     KINEMATIC + [f"plant.actuation_delay_s={d}", "mission.duration_s=40"])
+        r = tune(args.tool, flight)
+        print(json.dumps(r))
+        for c in ("x", "y"):
+            T = T_ramp[c] - L
+            check(abs(r["T_s"][c] - T) <= 0.10 * T,
+                  f"kinematic plant, delay {d} s: T_{c} = {T:.3f} s known, fitted {r['T_s'][c]}")
+        check(abs(r["delay_s"] - L) <= 0.020,
+              f"kinematic plant, delay {d} s: L = {L:.3f} s known, fitted {r['delay_s']}")
+
+
+def case_sim_paper(args):
+    T_ramp = ramp_time_constant(-0.5092, 1.458, 1, 1.5, 1.5, 1.0, 20)
+    flight = fly(args, "paper-ramp", "ramp.yaml", ["control.nmpc.horizon_alpha=1000"])
+    r = tune(args.tool, flight, "--plot", os.path.join(args.work, "paper-ramp.png"))
+    print(json.dumps(r))
+    got = r["T_s"]["x"] + r["delay_s"]
+    check(abs(got - T_ramp) <= 0.10 * T_ramp,
+          f"paper plant ramp: T + L = {got:.3f} s, eq. (14) time constant {T_ramp:.3f} s (LQ)")
+    # The proposal, flown: a TPC flight with the proposed gains is checked against the prediction.
+    tpc = fly(args, "paper-ramp-tpc", "ramp.yaml",
+              ["control.nmpc.horizon_alpha=1000", "control.tpc.enabled=true",
+               f"control.tpc.x.kp={r['kp']['x']}", f"control.tpc.x.ki={r['ki']['x']}"])
+    rc = tune(args.tool, flight, "--check", tpc, "--plot", os.path.join(args.work, "check.png"))
+    print(json.dumps(rc))
+    ck = rc["check"]
+    check(abs(ck["kp_flown"]["x"] - r["kp"]["x"]) <= 0.02 * r["kp"]["x"] + 1e-3,
+          f"--check recovers the flown K_P {r['kp']['x']}: {ck['kp_flown']['x']}")
+    check(ck["measured_rms_d_m"] < 0.5 * r["measured_rms_d_m"],
+          f"the proposed gains at least halve the RMS error: {r['measured_rms_d_m']} -> "
+          f"{ck['measured_rms_d_m']}")
+
+
+# --- bad input ---------------------------------------------------------------------
+
+def case_bad_input(args):
+    def expect_error(what, path, needle, *extra):
+        rc, out, err = run_tool(args.tool, path, *extra)
+        lines = err.strip().splitlines()
+        check(rc != 0 and out == "" and len(lines) == 1 and needle in lines[0],
+              f"{what}: exit {rc}, one line naming the problem: {err.strip()!r}")
+
+    empty = os.path.join(args.work, "empty.csv")
+    open(empty, "w").close()
+    expect_error("empty file", empty, "empty file")
+
+    no_cols = os.path.join(args.work, "no-columns.csv")
+    with open(no_cols, "w") as f:
+        f.write("t,x,y\n0,0,0\n0.01,0,0\n")
+    expect_error("CSV without the flight columns", no_cols, "missing column")
+
+    header_only = os.path.join(args.work, "header-only.csv")
+    with open(header_only, "w") as f:
+        f.write(HEADER + "\n")
+    expect_error("header without rows", header_only, "row")
+
+    t = np.arange(0, 10, 0.01)
+    w, seg = square_reference(t)
+    x = w - 0.1
+    with_tpc = os.path.join(args.work, "with-tpc.csv")
+    write_flight(with_tpc, t, seg, w, x, shift=np.full((len(t), 2), 0.2))
+    expect_error("a flight with TPC", with_tpc, "TPC was active")
+
+    no_tpc = os.path.join(args.work, "no-tpc.csv")
+    write_flight(no_tpc, t, seg, w, x)
+    expect_error("--check with a flight without TPC", no_tpc, "TPC was not active",
+                 "--check", no_tpc)
+
+    hover = os.path.join(args.work, "hover.csv")
+    write_flight(hover, t, np.zeros(len(t), int), np.zeros((len(t), 2)), np.zeros((len(t), 2)))
+    expect_error("a reference that does not move", hover, "does not move")
+
+    expect_error("a missing file", os.path.join(args.work, "nope.csv"), "cannot read")
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("case", choices=("synthetic", "sim-kinematic", "sim-paper", "bad-input"))
+    p.add_argument("--tool", required=True)
+    p.add_argument("--sim")
+    p.add_argument("--config-dir")
+    p.add_argument("--work", required=True)
+    args = p.parse_args()
+    os.makedirs(args.work, exist_ok=True)
+    {"synthetic": case_synthetic, "sim-kinematic": case_sim_kinematic,
+     "sim-paper": case_sim_paper, "bad-input": case_bad_input}[args.case](args)
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
