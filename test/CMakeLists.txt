@@ -50,12 +50,12 @@ if(QUADTRACK_PYTHON3)
 endif()
 if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
   foreach(case synthetic bad-input sim-kinematic sim-paper)
-    add_test(NAME "tune: ${case}"
+    add_test(NAME tune-${case}
              COMMAND ${QUADTRACK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tune/test_tune.py ${case}
                      --tool ${PROJECT_SOURCE_DIR}/tools/quadtrack-tune
                      --sim $<TARGET_FILE:quadtrack-sim> --config-dir ${PROJECT_SOURCE_DIR}/config
                      --work ${CMAKE_CURRENT_BINARY_DIR}/tune/${case})
-    set_tests_properties("tune: ${case}" PROPERTIES TIMEOUT 900)
+    set_tests_properties(tune-${case} PROPERTIES TIMEOUT 900)
   endforeach()
 else()
   message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
