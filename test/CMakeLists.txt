@@ -1,5 +1,6 @@
 include(Catch)
-add_library(quadtrack_test_main STATIC test_main.cpp support/allocation_counter.cpp)
+add_library(quadtrack_test_main STATIC test_main.cpp support/allocation_counter.cpp support/process.cpp
+  support/sim_serve.cpp)
 target_link_libraries(quadtrack_test_main PUBLIC Catch2::Catch2)
 target_include_directories(quadtrack_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(quadtrack_test_main PUBLIC
@@ -30,10 +31,34 @@ quadtrack_add_tests(ardrone/session quadtrack_ardrone_session quadtrack_sim_dron
 quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
+quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect)
 include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
 
 # The simulator as a user runs it (needs the quadtrack-sim program).
 quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
 if(TARGET quadtrack-test-sim)
   add_dependencies(quadtrack-test-sim quadtrack-sim)
+endif()
+
+# tools/quadtrack-tune (Python 3 with numpy): one ctest entry per case of test/tune/test_tune.py.
+# Debian's python3 has numpy (tools/install-deps); a python3 earlier on PATH may not.
+find_program(QUADTRACK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT QUADTRACK_PYTHON3)
+  find_program(QUADTRACK_PYTHON3 NAMES python3)
+endif()
+if(QUADTRACK_PYTHON3)
+  execute_process(COMMAND ${QUADTRACK_PYTHON3} -c "import numpy" RESULT_VARIABLE numpy_missing
+                  OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
+  foreach(case synthetic bad-input sim-kinematic sim-paper)
+    add_test(NAME tune-${case}
+             COMMAND ${QUADTRACK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tune/test_tune.py ${case}
+                     --tool ${PROJECT_SOURCE_DIR}/tools/quadtrack-tune
+                     --sim $<TARGET_FILE:quadtrack-sim> --config-dir ${PROJECT_SOURCE_DIR}/config
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/tune/${case})
+    set_tests_properties(tune-${case} PROPERTIES TIMEOUT 900)
+  endforeach()
+else()
+  message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
 endif()
