@@ -1,6 +1,6 @@
 include(Catch)
 add_library(quadtrack_test_main STATIC test_main.cpp support/allocation_counter.cpp support/process.cpp
-  support/sim_serve.cpp)
+  support/sim_serve.cpp support/skip.cpp support/test_names.cpp)
 target_link_libraries(quadtrack_test_main PUBLIC Catch2::Catch2)
 target_include_directories(quadtrack_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(quadtrack_test_main PUBLIC
@@ -17,8 +17,12 @@ function(quadtrack_add_tests folder)
   string(REPLACE "/" "-" name "${folder}")
   add_executable(quadtrack-test-${name} ${sources})
   target_link_libraries(quadtrack-test-${name} PRIVATE quadtrack_test_main ${ARGN})
+  # An entry that runs no test case, or a test case (leaf section) that checks
+  # nothing, fails: test_main.cpp turns on Catch's -w NoTests -w NoAssertions
+  # for every run (Catch 2.13 refuses options after the test name, where
+  # EXTRA_ARGS would put them). A test that cannot run its check exits 77.
   catch_discover_tests(quadtrack-test-${name} TEST_PREFIX "${name}: "
-    PROPERTIES TIMEOUT 300)
+    PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endfunction()
 
 quadtrack_add_tests(config quadtrack_config)
@@ -29,6 +33,9 @@ quadtrack_add_tests(control quadtrack_control quadtrack_sim_flight)
 quadtrack_add_tests(ardrone quadtrack_ardrone quadtrack_inspect)
 quadtrack_add_tests(ardrone/session quadtrack_ardrone_session quadtrack_sim_drone)
 quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
+if(TARGET quadtrack-test-mocap AND TARGET quadtrack-inspect)
+  add_dependencies(quadtrack-test-mocap quadtrack-inspect)  # test_inspect_json runs the program
+endif()
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
 quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect)

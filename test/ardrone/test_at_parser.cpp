@@ -102,7 +102,7 @@ TEST_CASE("what node-ar-drone 0.3.3 sends is accepted") {
   CHECK(parsed.commands[6].config_value() == "TRUE");
 }
 
-TEST_CASE("terminators, trailing commas and unknown commands are tolerated") {
+TEST_CASE("terminators - trailing commas and unknown commands are tolerated") {
   // Named: the parsed commands view into it.
   const std::string datagram =
       "AT*FTRIM=1,\r"           // ARDroneLib-style trailing comma

@@ -56,7 +56,7 @@ TEST_CASE("counter-clockwise u_psi is negative yaw") {
   CHECK(wire(control(0, 0, 0, -0.3)) == "AT*PCMD=7,1,0,0,0,1050253722\r");
 }
 
-TEST_CASE("the mapping clamps, refuses NaN and inverts") {
+TEST_CASE("the mapping clamps - refuses NaN and inverts") {
   const Pcmd clamped = pcmd_from_control(control(2, -3, 1.5, -7));
   CHECK(clamped == Pcmd{pcmd_flags::kProgressive, 1.0f, -1.0f, 1.0f, 1.0f});
   CHECK(pcmd_from_control(control(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0)) ==

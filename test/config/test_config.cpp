@@ -7,7 +7,7 @@
 using quadtrack::config::Config;
 using quadtrack::config::ConfigError;
 
-TEST_CASE("typed getters read values, defaults and overrides") {
+TEST_CASE("typed getters read values - defaults and overrides") {
   auto cfg = Config::from_string(R"(
 control:
   nmpc: {steps: 30, horizon_s: 1.5}
@@ -27,7 +27,7 @@ control:
   CHECK(cfg.get_doubles("list", {0, 0, 0}, -10, 10) == std::vector<double>{1, 2, 3});
 }
 
-TEST_CASE("errors name the key, the value and the limit") {
+TEST_CASE("errors name the key - the value and the limit") {
   auto cfg = Config::from_string("control: {nmpc: {steps: 0, horizon_s: abc}, mode: fast}");
   CHECK_THROWS_WITH(cfg.get_int("control.nmpc.steps", 20, 1, 500),
                     "control.nmpc.steps: 0 is out of range [1, 500]");

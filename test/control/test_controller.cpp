@@ -92,7 +92,7 @@ TEST_CASE("a solver fault gives a hover command and is reported") {
   CHECK(faults == 99);
 }
 
-TEST_CASE("an absurd state is a solver fault, never a command") {
+TEST_CASE("an absurd state is a solver fault - never a command") {
   ControllerSettings settings;
   Controller controller(settings, square());
   const State x(1e300, 0, 1.0, 0, 1e300, 0);  // finite, so the estimator takes it
@@ -114,7 +114,7 @@ TEST_CASE("an absurd state is a solver fault, never a command") {
   CHECK(out.u(model::kUf) < 0);  // back toward the square's corner at x = 0
 }
 
-TEST_CASE("a stale or missing estimate hovers, not flying is idle") {
+TEST_CASE("a stale or missing estimate hovers - not flying is idle") {
   ControllerSettings settings;
   settings.estimator.pose_timeout_s = 0.1;
   Controller controller(settings, square());

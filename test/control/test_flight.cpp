@@ -20,7 +20,7 @@ TEST_CASE("quantile is nearest-rank on a sorted copy") {
   CHECK(sim::quantile({5, 1, 4, 2, 3}, 0.0) == 1.0);
 }
 
-TEST_CASE("summary, JSON line and CSV of a flight") {
+TEST_CASE("summary - JSON line and CSV of a flight") {
   auto cfg = preset("square-tpc.yaml");
   cfg.set("mission.duration_s", "2");
   auto simulator = sim::FlightSimulator::from_config(cfg);
@@ -72,7 +72,7 @@ TEST_CASE("noisy mocap is reproducible with its seed and still tracks") {
   CHECK(c.summary.rms_d_m != a.summary.rms_d_m);
 }
 
-TEST_CASE("a mismatched plant (input lag, delay) is still flown without faults") {
+TEST_CASE("a mismatched plant (input lag and delay) is still flown without faults") {
   auto cfg = preset("square-tpc.yaml");
   cfg.set("plant.input_lag_s", "0.1");
   cfg.set("plant.actuation_delay_s", "0.05");

@@ -89,7 +89,7 @@ TEST_CASE("ramp without TPC: d converges to a constant (Fig. 2)") {
   CHECK(r.summary.max_abs_u <= 1.0 + 1e-3);
 }
 
-TEST_CASE("ramp lag approaches the continuous-time OCP's as 1/N (0.740 m, 0.425 m)") {
+TEST_CASE("ramp lag approaches the continuous-time OCP's as 1/N (0.740 m and 0.425 m)") {
   // Continuous-time values: the finite-horizon Riccati solution of OCP (4)-(8)
   // on the x channel (d_inf = (r a v0 / b^2 + P22 v0) / P21 at the horizon's start).
   const struct { double horizon_s, continuous; } cases[] = {{1.0, 0.740}, {2.0, 0.425}};
@@ -109,7 +109,7 @@ TEST_CASE("ramp lag approaches the continuous-time OCP's as 1/N (0.740 m, 0.425 
   }
 }
 
-TEST_CASE("ramp with the paper's TPC follows the PT1 analysis, eq. (22) (Fig. 7)") {
+TEST_CASE("ramp with the paper's TPC follows the PT1 analysis of eq. (22) (Fig. 7)") {
   const auto plain = fly("ramp.yaml");
   const double T = fit_pt1(plain);
   const double pt1_rms = rms_x_difference(plain, [T](double t) { return pt1_ramp(t, T); });
@@ -202,7 +202,7 @@ TEST_CASE("velocity and input feed-forward halve the lag but do not reach 2 cm (
   }
 }
 
-TEST_CASE("full feed-forward (target motion, velocity, input): d(30 s) < 2 cm without TPC") {
+TEST_CASE("full feed-forward (target motion and velocity and input): d(30 s) < 2 cm without TPC") {
   // With target(tau) = w + tau dw/dt, v_V = dw/dt and u_ref the steady input,
   // the ramp is followed exactly at zero cost (forward Euler is exact for a
   // constant velocity), so only the transient and the bounds' barrier remain.

@@ -1,5 +1,6 @@
 # Interop with a third-party client: node-ar-drone 0.3.3 flies `quadtrack-sim serve`
-# on 127.0.0.1 (ephemeral ports). Skipped (exit 77) when node or node_modules is missing.
+# on 127.0.0.1 (ephemeral ports). Skipped (exit 77) when node or node_modules is
+# missing; under CI=true that is a failure instead.
 if(TARGET quadtrack-sim)
   add_test(NAME interop.node-ar-drone
            COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/run-interop.sh $<TARGET_FILE:quadtrack-sim>

@@ -5,8 +5,11 @@
 // Starts `quadtrack-sim serve` on 127.0.0.1 with ephemeral ports, points
 // node-ar-drone at it (never at its default 192.168.1.1: every UDP send in this
 // process is checked to go to 127.0.0.1), then: navdata (demo) arrives, take
-// off until "hovering", move forward, land until "landed". Exit 0 on success,
-// 1 on failure; everything is bounded by a 45 s deadline.
+// off until "hovering", move forward, land until "landed". Then the simulator
+// is stopped and its counters are read: every navdata packet must have parsed
+// in node-ar-drone (its checksum check included) and the fake drone must have
+// rejected no AT command and refused none as out of sequence. Exit 0 on
+// success, 1 on failure; everything is bounded by a 45 s deadline.
 'use strict';
 
 const dgram = require('dgram');
@@ -43,7 +46,7 @@ function finish(code, message) {
     clearTimeout(client._udpNavdatasStream._timer);
     client._udpNavdatasStream.removeAllListeners();
   }
-  if (sim) sim.kill('SIGTERM');
+  if (sim && sim.exitCode === null) sim.kill('SIGTERM');
   setTimeout(() => process.exit(code), 500);
 }
 setTimeout(() => finish(1, 'deadline (45 s) passed'), 45000).unref();
@@ -61,8 +64,17 @@ function step(name, timeoutMs, start) {
 async function main() {
   sim = spawn(simBinary, ['serve', '--config', configFile,
     '--set', 'drone.host=127.0.0.1', '--set', 'drone.at_port=0', '--set', 'drone.navdata_port=0',
-    '--set', 'sim.drone.takeoff_s=1.0', '--duration', '40'], { stdio: ['ignore', 'pipe', 'inherit'] });
-  sim.on('exit', (code) => { if (client) finish(1, `quadtrack-sim exited early (${code})`); });
+    '--set', 'sim.vrpn.port=0', '--set', 'sim.drone.takeoff_s=1.0', '--duration', '40'],
+    { stdio: ['ignore', 'pipe', 'pipe'] });
+  let stopping = false;
+  let simOutput = '';
+  sim.stdout.on('data', (chunk) => { simOutput += chunk.toString(); });
+  sim.stderr.on('data', (chunk) => {  // its log, the counters at exit included
+    simOutput += chunk.toString();
+    process.stderr.write(chunk);
+  });
+  const simExited = new Promise((resolve) => sim.on('exit', resolve));
+  sim.on('exit', (code) => { if (client && !stopping) finish(1, `quadtrack-sim exited early (${code})`); });
 
   const ports = await step('quadtrack-sim serve start-up', 5000, (done) => {
     let text = '';
@@ -84,7 +96,13 @@ async function main() {
   let last = null;
   let packets = 0;
   client.on('navdata', (navdata) => { last = navdata; ++packets; });
-  client.on('error', (error) => console.log(`navdata error: ${error.message}`));
+  // node-ar-drone reports a packet it cannot parse (a bad checksum included) as
+  // an 'error' and drops it: each one fails the test.
+  const navdataErrors = [];
+  client.on('error', (error) => {
+    navdataErrors.push(error.message);
+    console.log(`navdata error: ${error.message}`);
+  });
 
   const demo = await step('demo navdata (navdata_demo handshake)', 5000, (done) => {
     client.on('navdata', (n) => { if (n.demo) done(n.demo); });
@@ -105,7 +123,26 @@ async function main() {
 
   await step('land -> landed', 10000, (done) => client.land(done));
   console.log(`landed after ${packets} navdata packets, battery ${last.demo.batteryPercentage} %`);
-  finish(0, 'node-ar-drone took off, moved, read navdata and landed the fake drone');
+  if (navdataErrors.length > 0) {
+    throw new Error(`${navdataErrors.length} navdata packets failed to parse in node-ar-drone ` +
+                    `(first: ${navdataErrors[0]})`);
+  }
+
+  // The fake drone's own view: its counters, printed when it stops.
+  stopping = true;
+  sim.kill('SIGTERM');
+  const exitCode = await step('quadtrack-sim serve exit', 5000, (done) => simExited.then(done));
+  if (exitCode !== 0) throw new Error(`quadtrack-sim serve exited with ${exitCode}`);
+  const m = /fake drone: (\d+) AT datagrams, (\d+) commands, (\d+) rejected, (\d+) out of sequence/
+    .exec(simOutput);
+  if (!m) throw new Error('quadtrack-sim serve printed no fake drone counters');
+  const [datagrams, commands, rejected, outOfSequence] = m.slice(1).map(Number);
+  if (!(datagrams > 0 && commands > 0)) throw new Error(`the fake drone heard ${commands} commands`);
+  if (rejected !== 0) throw new Error(`the fake drone rejected ${rejected} AT commands`);
+  if (outOfSequence !== 0) throw new Error(`the fake drone refused ${outOfSequence} commands as out of sequence`);
+  if (navdataErrors.length > 0) throw new Error(`${navdataErrors.length} navdata errors`);
+  finish(0, `node-ar-drone took off, moved, read ${packets} navdata packets without an error and ` +
+            `landed the fake drone (${commands} AT commands, 0 rejected, 0 out of sequence)`);
 }
 
 main().catch((error) => finish(1, error.message));

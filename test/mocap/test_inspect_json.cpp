@@ -137,10 +137,8 @@ TEST_CASE("inspect plain mode prints one line per message including system messa
 
 TEST_CASE("the quadtrack-inspect binary prints the same JSON") {
   const std::string binary = QUADTRACK_BINARY_DIR "/quadtrack-inspect";
-  if (!std::filesystem::exists(binary)) {
-    WARN("quadtrack-inspect not built; in-process check only");
-    return;
-  }
+  // Built before this test executable (test/CMakeLists.txt): missing is a failure.
+  REQUIRE(std::filesystem::exists(binary));
   const std::string command = binary + " --json " + kCaptureDir + "d_udp_vel_acc.pcap 2>/dev/null";
   FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe != nullptr);

@@ -95,7 +95,7 @@ Pcmd progressive(float roll, float pitch, float gaz, float yaw) {
 
 }  // namespace
 
-TEST_CASE("fake drone accepts a first command of any number, then only greater numbers or 1") {
+TEST_CASE("fake drone accepts a first command of any number - then only greater numbers or 1") {
   Client c;
   c.seq = 99;
   c.ref(ref_bits::kLand);  // 100: the first command of a session
@@ -115,7 +115,7 @@ TEST_CASE("fake drone accepts a first command of any number, then only greater n
   CHECK(c.drone.counters().at.commands == 6);
 }
 
-TEST_CASE("fake drone sets the com watchdog after 50 ms without commands, cleared only by COMWDG") {
+TEST_CASE("fake drone sets the com watchdog after 50 ms without commands - cleared only by COMWDG") {
   Client c;
   c.drone.on_navdata_trigger(c.now);
   c.fly(300ms, ref_bits::kLand, Pcmd::hover());
@@ -150,7 +150,7 @@ TEST_CASE("fake drone drops a silent client after 2 s: navdata stops and the cou
   CHECK(c.drone.counters().sequence_rejected == 0);
 }
 
-TEST_CASE("fake drone leaves bootstrap after the navdata_demo CONFIG, ACK and CTRL 5,0") {
+TEST_CASE("fake drone leaves bootstrap after the navdata_demo CONFIG then ACK then CTRL 5 0") {
   Client c;
   c.drone.on_navdata_trigger(c.now);
   c.run(200ms);
@@ -227,7 +227,7 @@ TEST_CASE("fake drone ignores CONFIG without the right CONFIG_IDS once a session
   CHECK(c.drone.session_id() == "5174a001");
 }
 
-TEST_CASE("fake drone reads CONFIG values with a '.' only, and clamps them to the firmware range") {
+TEST_CASE("fake drone reads CONFIG values with a '.' only - and clamps them to the firmware range") {
   Client c;
   // A comma locale's text (docs/protocols/ardrone.md §2.2).
   c.config("control:euler_angle_max", "5,2");
@@ -241,7 +241,7 @@ TEST_CASE("fake drone reads CONFIG values with a '.' only, and clamps them to th
   CHECK(c.drone.vehicle().limits().control_vz_max == Approx(2.0));
 }
 
-TEST_CASE("fake drone toggles emergency on the rising edge of REF bit 8, not on its level") {
+TEST_CASE("fake drone toggles emergency on the rising edge of REF bit 8 - not on its level") {
   Client c;
   c.take_off();
   c.fly(300ms, ref_bits::kEmergencyPulse, Pcmd::hover());  // bit 8 held for 10 commands
@@ -257,7 +257,7 @@ TEST_CASE("fake drone toggles emergency on the rising edge of REF bit 8, not on 
   CHECK_FALSE(sb::has(c.drone.state_word(), sb::kEmergency));
 }
 
-TEST_CASE("fake drone takes off to its take-off altitude, then hovers; clearing bit 9 lands it") {
+TEST_CASE("fake drone takes off to its take-off altitude - then hovers - and clearing bit 9 lands it") {
   Client c;
   c.fly(1000ms, ref_bits::kFly, Pcmd::hover());
   CHECK(c.drone.vehicle().mode() == VehicleMode::kTakingOff);
@@ -273,7 +273,7 @@ TEST_CASE("fake drone takes off to its take-off altitude, then hovers; clearing 
   CHECK_FALSE(sb::has(c.drone.state_word(), sb::kFlying));
 }
 
-TEST_CASE("fake drone moves the way PCMD says, on each axis") {
+TEST_CASE("fake drone moves the way PCMD says - on each axis") {
   Client c;
   c.connect();
   c.take_off();
@@ -330,7 +330,7 @@ TEST_CASE("fake drone stops at control:altitude_max and at the ground") {
   CHECK(c.state()(model::kZ) == 0.0);
 }
 
-TEST_CASE("fake drone drains its battery in flight, refuses take-off and lands when it is low") {
+TEST_CASE("fake drone drains its battery in flight - refuses take-off and lands when it is low") {
   FakeDroneSettings settings;
   settings.vehicle.battery_pct = 23.5;
   settings.vehicle.battery_drain_pct_per_min = 60.0;  // 1 %/s

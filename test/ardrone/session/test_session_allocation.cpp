@@ -14,7 +14,7 @@
 using namespace std::chrono_literals;
 using namespace quadtrack::ardrone;
 
-TEST_CASE("session core allocates nothing per packet or tick, through a whole flight") {
+TEST_CASE("session core allocates nothing per packet or tick - through a whole flight") {
   SessionSettings settings;
   settings.host = "127.0.0.1";
   SessionCore core(settings);

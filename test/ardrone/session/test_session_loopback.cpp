@@ -129,7 +129,7 @@ struct World {
 
 }  // namespace
 
-TEST_CASE("loopback: connect, configure, take off, hover, move on each axis, land") {
+TEST_CASE("loopback: connect - configure - take off - hover - move on each axis - land") {
   World w;
   CHECK(w.session->local_at_port() != 0);
   CHECK(w.session->local_navdata_port() != 0);
@@ -181,7 +181,7 @@ TEST_CASE("loopback: a new session connecting to a flying drone keeps it flying"
   CHECK(w.session->status().ref_takeoff);
 }
 
-TEST_CASE("loopback: a stalled command stream: the drone hovers, drops the client, recovers") {
+TEST_CASE("loopback: a stalled command stream: the drone hovers - drops the client - recovers") {
   World w;
   w.take_off();
   w.command.u(model::kUf) = 0.5;

@@ -61,7 +61,7 @@ model::State move(VirtualLink& link, const model::Control& u, std::chrono::milli
 
 }  // namespace
 
-TEST_CASE("session reads navdata first, then configures the drone one CONFIG at a time") {
+TEST_CASE("session reads navdata first - then configures the drone one CONFIG at a time") {
   SessionSettings s = session_settings();
   s.limits.euler_angle_max = 0.3;
   s.limits.control_vz_max = 1.0;
@@ -122,7 +122,7 @@ TEST_CASE("session reads navdata first, then configures the drone one CONFIG at 
   CHECK(link.status().error == SessionError::kNone);
 }
 
-TEST_CASE("session takes off, hovers, moves on each axis the way u says, and lands") {
+TEST_CASE("session takes off - hovers - moves on each axis the way u says - and lands") {
   VirtualLink link(session_settings(), FakeDroneSettings{});
   take_off(link);
   CHECK(link.truth().state(model::kZ) == Approx(1.0));
@@ -192,7 +192,7 @@ TEST_CASE("session connecting to a drone that is flying keeps it flying") {
   CHECK(link.status().ref_takeoff);
 }
 
-TEST_CASE("a stalled session: the drone hovers, drops it after 2 s, and the session recovers") {
+TEST_CASE("a stalled session: the drone hovers - drops it after 2 s - and the session recovers") {
   VirtualLink link(session_settings(), FakeDroneSettings{});
   take_off(link);
   link.set_command(axis(model::kUf, 0.5));
@@ -225,7 +225,7 @@ TEST_CASE("a stalled session: the drone hovers, drops it after 2 s, and the sess
   CHECK(forward(model::kX) > 0.2);  // commands are accepted again
 }
 
-TEST_CASE("session link loss: hover and re-trigger, then re-establish without landing") {
+TEST_CASE("session link loss: hover and re-trigger - then re-establish without landing") {
   VirtualLink link(session_settings(), FakeDroneSettings{});
   take_off(link);
   link.set_command(axis(model::kUf, 0.3));
@@ -335,7 +335,7 @@ TEST_CASE("session notices the drone landing by itself and does not take off aga
   CHECK(link.truth().mode == VehicleMode::kLanded);
 }
 
-TEST_CASE("session reports a CONFIG that is never acknowledged by its key, and refuses take-off") {
+TEST_CASE("session reports a CONFIG that is never acknowledged by its key - and refuses take-off") {
   VirtualLink link(session_settings(), FakeDroneSettings{});
   link.at_filter = [](std::string_view text) {
     return !contains(std::string(text), "altitude_max");
@@ -376,7 +376,7 @@ TEST_CASE("session decays a stale setpoint to hover") {
   CHECK(link.sent.back().text.find(",0,0,0,0,0\r") != std::string::npos);
 }
 
-TEST_CASE("session counts rejected, stale and missing navdata, and re-establishes on renumbering") {
+TEST_CASE("session counts rejected - stale and missing navdata - and re-establishes on renumbering") {
   SessionCore core(session_settings());
   quadtrack::TimePoint now = quadtrack::TimePoint{} + 1000s;
   core.start(now);
@@ -454,7 +454,7 @@ TEST_CASE("session asks for full navdata when navdata_demo is false") {
   CHECK(st.counters.navdata_stale == 0);
 }
 
-TEST_CASE("session times out a take-off the drone never starts, and clears the take-off bit") {
+TEST_CASE("session times out a take-off the drone never starts - and clears the take-off bit") {
   VirtualLink link(session_settings(), FakeDroneSettings{});
   connect(link);
   // The drone never hears a take-off (its REF datagrams are lost).

@@ -36,7 +36,7 @@ std::pair<std::string, std::string> error_for(const std::string& assignment, boo
 
 }  // namespace
 
-TEST_CASE("default.yaml documents every drone key, with the real drone's address and ports") {
+TEST_CASE("default.yaml documents every drone key - with the real drone's address and ports") {
   const Config config = Config::from_file(kConfigDir + "default.yaml");
   const SessionSettings s = SessionSettings::from_config(config);
   CHECK_NOTHROW(config.reject_unknown({"drone"}));  // no key in the file that nobody reads
@@ -68,7 +68,7 @@ TEST_CASE("sim.yaml points the daemon and the fake drone at the same loopback en
   CHECK(d.navdata_port == s.navdata_port);
 }
 
-TEST_CASE("drone config errors name the key, the value and the limit") {
+TEST_CASE("drone config errors name the key - the value and the limit") {
   auto [key, what] = error_for("drone.at_port=0", false);
   CHECK(key == "drone.at_port");
   CHECK(what.find("[1, 65535]") != std::string::npos);
@@ -105,7 +105,7 @@ TEST_CASE("drone config errors name the key, the value and the limit") {
   CHECK(key == "plant.rate_hz");
 }
 
-TEST_CASE("session writes the limits in the drone's units, as C-locale text") {
+TEST_CASE("session writes the limits in the drone's units - as C-locale text") {
   SessionSettings s;
   s.limits.euler_angle_max = 0.25;
   s.limits.control_vz_max = 1.2;  // m/s -> mm/s

@@ -18,7 +18,7 @@ TEST_CASE("NMPC defaults are the paper's weights and the issue's horizon") {
   CHECK(s.model.velocity_gain == 1.458);
 }
 
-TEST_CASE("NMPC settings come from config, with the top-level model") {
+TEST_CASE("NMPC settings come from config - with the top-level model") {
   auto cfg = config::Config::from_string(R"(
 control:
   nmpc:

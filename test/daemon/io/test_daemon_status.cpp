@@ -52,7 +52,7 @@ TEST_CASE("daemon_status: to_json carries the fields of status --json") {
   CHECK(j["ticks"] == 6000);
 }
 
-TEST_CASE("daemon_status: unterminated text, bad bytes and NaN still give valid JSON") {
+TEST_CASE("daemon_status: unterminated text - bad bytes and NaN still give valid JSON") {
   DaemonStatus s;
   std::memset(s.state, 'x', sizeof s.state);  // no NUL at all
   std::memset(s.flight_log, '\xff', sizeof s.flight_log - 1);
@@ -79,7 +79,7 @@ TEST_CASE("daemon_status: set_text truncates and terminates") {
   CHECK(std::string(field).empty());
 }
 
-TEST_CASE("daemon_status: the summary line names state, mission and figures") {
+TEST_CASE("daemon_status: the summary line names state - mission and figures") {
   DaemonStatus s;
   set_text(s.state, "flying");
   set_text(s.mission, "square");

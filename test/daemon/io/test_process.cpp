@@ -33,7 +33,7 @@ TEST_CASE("process: a removed variable is not inherited") {
   ::unsetenv("QT_PROCESS_TEST_VAR");
 }
 
-TEST_CASE("process: timeouts, signals and kill on destruction") {
+TEST_CASE("process: timeouts - signals and kill on destruction") {
   Process p("/bin/sh", {"-c", "echo ready; exec sleep 30"});
   CHECK(p.read_line(10s) == std::optional<std::string>("ready"));
   CHECK_FALSE(p.read_line(50ms).has_value());  // nothing more yet

@@ -256,7 +256,7 @@ TEST_CASE("a Y-up server publishes world up on the mocap y axis") {
   CHECK(report.pos[2] == Approx(-2.0));  // mocap z = -world y
 }
 
-TEST_CASE("the shipped configs' mocap and sim.vrpn sections parse, with no unknown key") {
+TEST_CASE("the shipped configs' mocap and sim.vrpn sections parse - with no unknown key") {
   for (const char* name : {"default.yaml", "sim.yaml"}) {
     INFO(name);
     const auto cfg =
@@ -270,16 +270,5 @@ TEST_CASE("the shipped configs' mocap and sim.vrpn sections parse, with no unkno
     CHECK(client.server.port == server.port);
     CHECK(client.server.name == server.trackers.at(0).name);
     CHECK(server.address == "127.0.0.1");
-  }
-}
-
-TEST_CASE("no test name here holds a semicolon that would split it in ctest") {
-  // catch_discover_tests reads the names as a CMake list: a ';' cuts one test
-  // into two bogus entries that match nothing (',' and '[' are escaped).
-  const auto& tests = Catch::getRegistryHub().getTestCaseRegistry().getAllTests();
-  REQUIRE(tests.size() > 30);
-  for (const auto& test : tests) {
-    INFO(test.name);
-    CHECK(test.name.find(';') == std::string::npos);
   }
 }

@@ -6,6 +6,7 @@
 #include "loopback.hpp"
 #include "quadtrack/mocap/vrpn_connection_request.hpp"
 #include "raw_peer.hpp"
+#include "support/skip.hpp"
 
 using namespace quadtrack;
 namespace vrpn = quadtrack::mocap::vrpn;
@@ -43,7 +44,7 @@ bool can_bind(asio::io_context& io, const asio::ip::address_v4& address) {
 
 }  // namespace
 
-TEST_CASE("the client sends its cookie and names, pings, and answers the server's pings") {
+TEST_CASE("the client sends its cookie and names - pings - and answers the server's pings") {
   loopback::quiet_logs();
   asio::io_context io;
   FakeServer fake(io);
@@ -126,7 +127,7 @@ TEST_CASE("an absurd length on TCP drops the link and the client reconnects") {
   REQUIRE(run_until(io, [&] { return fake.peers.front()->closed(); }));
 }
 
-TEST_CASE("cookies: another minor version is accepted, another major version is not") {
+TEST_CASE("cookies: another minor version is accepted - another major version is not") {
   loopback::quiet_logs();
   asio::io_context io;
   FakeServer fake(io);
@@ -146,7 +147,7 @@ TEST_CASE("cookies: another minor version is accepted, another major version is 
   CHECK(c.links == 1);
 }
 
-TEST_CASE("handshake and link silence time out, and the client tries again") {
+TEST_CASE("handshake and link silence time out - and the client tries again") {
   loopback::quiet_logs();
   asio::io_context io;
   FakeServer fake(io);
@@ -171,10 +172,8 @@ TEST_CASE("handshake and link silence time out, and the client tries again") {
 TEST_CASE("datagrams from another address than the server's are rejected") {
   loopback::quiet_logs();
   asio::io_context io;
-  if (!can_bind(io, kOtherLoop)) {
-    WARN("cannot bind 127.0.0.2 here: the foreign-source check is not exercised");
-    return;
-  }
+  if (!can_bind(io, kOtherLoop))
+    quadtrack::test::skip_test("cannot bind 127.0.0.2 here: the foreign-source check needs it");
   sim::VrpnServer server(io, loopback::server_settings());
   server.set_pose_source(loopback::fixed_source(loopback::world_pose(1, 2, 3, 0)));
   server.start();
@@ -230,13 +229,11 @@ TEST_CASE("a malformed datagram from the server's address is counted and the lin
   CHECK(client.counters().links == 1);
 }
 
-TEST_CASE("call-back: a connection from another address is refused, the server's accepted") {
+TEST_CASE("call-back: a connection from another address is refused - the server's accepted") {
   loopback::quiet_logs();
   asio::io_context io;
-  if (!can_bind(io, kOtherLoop)) {
-    WARN("cannot bind 127.0.0.2 here: the foreign-source check is not exercised");
-    return;
-  }
+  if (!can_bind(io, kOtherLoop))
+    quadtrack::test::skip_test("cannot bind 127.0.0.2 here: the foreign-source check needs it");
   // A fake call-back server: its UDP port takes the requests.
   asio::ip::udp::socket requests(io, {kLoop, 0});
   std::array<std::uint8_t, 64> request{};

@@ -237,7 +237,7 @@ TEST_CASE("a 3-sensor tracker: each sensor is selected on its own") {
   CHECK(single.counters().reports_ignored >= 10);
 }
 
-TEST_CASE("two trackers on one server, read by one client") {
+TEST_CASE("two trackers on one server - read by one client") {
   loopback::quiet_logs();
   const bool tcp_only = GENERATE(false, true);
   asio::io_context io;
@@ -263,7 +263,7 @@ TEST_CASE("two trackers on one server, read by one client") {
   check_pose(drone, 1, 2, 3, 0.25);
 }
 
-TEST_CASE("frame conversion end to end: a Y-up server, a world z-up pose") {
+TEST_CASE("frame conversion end to end: a Y-up server - a world z-up pose") {
   loopback::quiet_logs();
   asio::io_context io;
   mocap::FrameSettings frame;
@@ -363,7 +363,7 @@ TEST_CASE("latest() can be read from another thread while the io thread writes")
   CHECK(backwards == 0);
 }
 
-TEST_CASE("server noise, dropouts and untracked sensors") {
+TEST_CASE("server noise - dropouts and untracked sensors") {
   loopback::quiet_logs();
   asio::io_context io;
   auto settings = loopback::server_settings();

@@ -49,7 +49,7 @@ std::size_t count_pos_quat(const raw::TcpPeer& peer) {
 
 }  // namespace
 
-TEST_CASE("tcp-only: cookie, then senders and types in the reference's order, then reports") {
+TEST_CASE("tcp-only: cookie - then senders and types in the reference's order - then reports") {
   loopback::quiet_logs();
   asio::io_context io;
   sim::VrpnServer server(io, loopback::server_settings());
@@ -92,7 +92,7 @@ TEST_CASE("tcp-only: cookie, then senders and types in the reference's order, th
   CHECK(report.header.type == 4);
 }
 
-TEST_CASE("a ping for a served tracker is answered with a pong, others are not") {
+TEST_CASE("a ping for a served tracker is answered with a pong - others are not") {
   loopback::quiet_logs();
   asio::io_context io;
   sim::VrpnServer server(io, loopback::server_settings());
@@ -182,7 +182,7 @@ TEST_CASE("a cookie of another major version makes the server close the link") {
 }
 
 TEST_CASE(
-    "call-back: the server dials back, announces UDP, reports over UDP until an ICMP rejection "
+    "call-back: the server dials back - announces UDP - reports over UDP until an ICMP rejection "
     "drops the link") {
   loopback::quiet_logs();
   asio::io_context io;
