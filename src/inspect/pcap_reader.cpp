@@ -70,7 +70,6 @@ bool PcapReader::next(CapturedPacket& packet) {
         break;
     }
     if (!ipv4 || length < offset + 20) {
-      ++skipped_;
       continue;
     }
     const std::uint8_t* ip = data + offset;
@@ -80,7 +79,6 @@ bool PcapReader::next(CapturedPacket& packet) {
     const std::size_t available = length - offset;
     if (ip_header < 20 || ip_total < ip_header || ip_total > available ||
         (be16(ip + 6) & 0x3fff) != 0 /* fragments are not reassembled */) {
-      ++skipped_;
       continue;
     }
     const std::uint8_t* l4 = ip + ip_header;
@@ -105,7 +103,6 @@ bool PcapReader::next(CapturedPacket& packet) {
     if (protocol == 6 && l4_length >= 20) {
       const std::size_t tcp_header = static_cast<std::size_t>(l4[12] >> 4) * 4;
       if (tcp_header < 20 || tcp_header > l4_length) {
-        ++skipped_;
         continue;
       }
       packet.transport = Transport::kTcp;
@@ -116,7 +113,6 @@ bool PcapReader::next(CapturedPacket& packet) {
       packet.payload = {l4 + tcp_header, l4_length - tcp_header};
       return true;
     }
-    ++skipped_;
   }
   return false;
 }

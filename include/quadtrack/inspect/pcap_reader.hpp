@@ -47,9 +47,8 @@ class PcapReader {
   PcapReader(const PcapReader&) = delete;
   PcapReader& operator=(const PcapReader&) = delete;
 
-  // The next UDP or TCP packet over IPv4; other frames are skipped (and counted).
+  // The next UDP or TCP packet over IPv4; other frames are skipped.
   bool next(CapturedPacket& packet);
-  std::uint64_t skipped_frames() const { return skipped_; }
 
  private:
   PcapReader() = default;
@@ -57,7 +56,6 @@ class PcapReader {
   std::unique_ptr<Handle> handle_;
   int link_type_ = 0;
   std::uint64_t frame_ = 0;
-  std::uint64_t skipped_ = 0;
 };
 
 }  // namespace quadtrack::inspect

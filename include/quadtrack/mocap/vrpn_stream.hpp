@@ -46,7 +46,6 @@ class StreamReader {
 
   Error error() const { return error_; }  // reason of the last kRejected / kFatal
   bool failed() const { return failed_; }
-  bool cookie_received() const { return cookie_received_; }
   const CookieInfo& cookie() const { return cookie_; }
   std::size_t buffered() const { return end_ - begin_; }
   std::uint64_t bytes_received() const { return bytes_received_; }

@@ -66,7 +66,6 @@ class FakeDrone {
 
   bool accept_sequence(std::uint32_t sequence);
   void handle(const ardrone::AtCommand& command, FakeDroneTime now);
-  void handle_config(const ardrone::AtCommand& command);
   bool apply_config(std::string_view key, std::string_view value);
   void drop_client();
   ardrone::NavdataDemo demo_block() const;

@@ -48,7 +48,6 @@ class TcpWriteQueue {
   }
   void end_write() { writing_ = false; }
 
-  bool writing() const { return writing_; }
   std::size_t pending() const { return pending_size_; }
   std::size_t capacity() const { return pending_.size(); }
 

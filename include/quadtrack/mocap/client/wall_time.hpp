@@ -17,6 +17,4 @@ inline vrpn::TimeValue to_time_value(std::chrono::system_clock::time_point time)
 
 inline vrpn::TimeValue wall_time_now() { return to_time_value(std::chrono::system_clock::now()); }
 
-inline double to_seconds(const vrpn::TimeValue& time) { return time.sec + 1e-6 * time.usec; }
-
 }  // namespace quadtrack::mocap
