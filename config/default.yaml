@@ -32,6 +32,7 @@ control:
     feedforward_velocity: false  # true | false; beyond the paper: velocity targets = dw/dt in the vehicle frame (else 0, as the paper); default false
     feedforward_input: false     # true | false; beyond the paper: u_ref = model-inverse steady input of dw/dt (cost (u - u_ref)' R (u - u_ref), each clamped to [-1, 1]; else u_ref = 0, as the paper); default false
     feedforward_target_motion: false  # true | false; beyond the paper: the position target moves along the horizon at the reference's velocity, target(tau) = x_des + tau dw/dt (else it stands still over the horizon, as the paper); default false
+    preview: false         # true | false; beyond the paper: mission preview: where the mission is known in advance (ramp, square, waypoints, csv), the target at tau along the horizon is the mission's reference at t + tau, with the feed-forwards above at that point (overrides feedforward_target_motion there; hold keeps the single target); default false
   rate_hz: 100             # Hz, [1, 1000]; control loop rate (one Controller::update per tick)
   estimator:               # the state [x, y, z, psi, vx_V, vy_V] from mocap poses and navdata
     velocity_source: auto  # mocap | navdata | auto (navdata while fresh, else mocap); default auto

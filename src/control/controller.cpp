@@ -50,6 +50,7 @@ ControllerSettings ControllerSettings::from_config(const config::Config& c,
   s.feedforward_input = c.get_bool(prefix + ".nmpc.feedforward_input", s.feedforward_input);
   s.feedforward_target_motion =
       c.get_bool(prefix + ".nmpc.feedforward_target_motion", s.feedforward_target_motion);
+  s.preview = c.get_bool(prefix + ".nmpc.preview", s.preview);
   s.estimator = estimation::EstimatorSettings::from_config(c, prefix + ".estimator");
   s.tpc = TpcSettings::from_config(c, prefix + ".tpc");
   s.nmpc = NmpcSettings::from_config(c, prefix + ".nmpc");
@@ -61,7 +62,8 @@ Controller::Controller(const ControllerSettings& settings, std::unique_ptr<Refer
       mission_(std::move(mission)),
       estimator_(settings.estimator),
       tpc_(settings.tpc),
-      solver_(settings.nmpc) {}
+      solver_(settings.nmpc),
+      preview_(settings.nmpc.steps) {}
 
 void Controller::reset() {
   estimator_.reset();
@@ -122,36 +124,29 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   NmpcInput nmpc_in;
   nmpc_in.x = out.x;
   nmpc_in.x_des.head<4>() = out.tpc.x_des;
-  if (settings_.feedforward_velocity || settings_.feedforward_input) {
-    // The reference's world velocity in the vehicle frame, v_V = R(-psi) dw/dt.
-    const double c = std::cos(out.x(kPsi));
-    const double s = std::sin(out.x(kPsi));
-    const double vx_W = out.reference.w_dot(0);
-    const double vy_W = out.reference.w_dot(1);
-    const double vx_V = c * vx_W + s * vy_W;
-    const double vy_V = -s * vx_W + c * vy_W;
-    if (settings_.feedforward_velocity) {
-      nmpc_in.x_des(kVx) = vx_V;
-      nmpc_in.x_des(kVy) = vy_V;
-    }
-    if (settings_.feedforward_input) {
-      // Eq. (3) at steady state: 0 = damping v + gain u, zdot = climb u_z, psidot = yaw u_psi.
-      const model::ModelParameters& m = settings_.nmpc.model;
-      const auto bounded = [](double u) { return std::clamp(u, -1.0, 1.0); };
-      nmpc_in.u_ref(model::kUf) = bounded(-m.velocity_damping * vx_V / m.velocity_gain);
-      nmpc_in.u_ref(model::kUs) = bounded(-m.velocity_damping * vy_V / m.velocity_gain);
-      nmpc_in.u_ref(model::kUz) = bounded(out.reference.w_dot(2) / m.climb_gain);
-      nmpc_in.u_ref(model::kUpsi) = bounded(out.reference.w_dot(3) / m.yaw_rate_gain);
-    }
-  }
+  const Feedforward feedforward{settings_.feedforward_velocity, settings_.feedforward_input};
+  apply_feedforward(feedforward, out.reference.w_dot, out.x(kPsi), settings_.nmpc.model,
+                    nmpc_in.x_des, nmpc_in.u_ref);
   if (settings_.feedforward_target_motion) {
     nmpc_in.x_des_rate.head<4>() = out.reference.w_dot;  // x, y, z, psi move; v_V targets hold
+  }
+  const bool cold_start = !solver_.initialized();
+  previewed_ = settings_.preview && !in.hold && mission_->known_in_advance();
+  if (previewed_) {
+    PreviewInput preview_in;
+    preview_in.mission_t = out.mission_t;
+    preview_in.horizon_s = solver_.horizon_at(cold_start ? 0.0 : t - solver_t0_);
+    preview_in.shift = out.tpc.shift;
+    preview_in.x_des = out.tpc.x_des;
+    preview_in.psi_rad = out.x(kPsi);
+    preview_in.feedforward = feedforward;
+    preview_in.model = settings_.nmpc.model;
+    nmpc_in.stage_targets = &preview_.sample(*mission_, preview_in);
   }
   out.x_des = nmpc_in.x_des;
   nmpc_in.dt = dt;
 
   NmpcOutput nmpc_out;
-  const bool cold_start = !solver_.initialized();
   if (cold_start) {
     solver_t0_ = t;
     nmpc_in.t = 0;

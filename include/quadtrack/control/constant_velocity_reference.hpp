@@ -20,6 +20,7 @@ class ConstantVelocityReference final : public Reference {
     return s;
   }
   const char* name() const override { return velocity_.isZero() ? "hover" : "ramp"; }
+  bool known_in_advance() const override { return true; }
 
  private:
   Target start_;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
+#include "quadtrack/control/preview.hpp"
 #include "quadtrack/control/reference.hpp"
 #include "quadtrack/control/tpc.hpp"
 #include "quadtrack/estimation/state_estimator.hpp"
@@ -35,6 +36,11 @@ struct ControllerSettings {
   // the reference's velocity (target(tau) = x_des + tau dw/dt) instead of
   // standing still; with both feed-forwards a ramp is feasible at zero cost.
   bool feedforward_target_motion = false;
+  // Beyond the paper: mission preview (control/preview.hpp). Where the mission is
+  // known in advance, the NMPC's target at tau along the horizon is the mission's
+  // reference at t + tau (with the feed-forwards above at that point); overrides
+  // feedforward_target_motion there. Hold keeps the single target.
+  bool preview = false;
   estimation::EstimatorSettings estimator;
   TpcSettings tpc;
   NmpcSettings nmpc;
@@ -119,6 +125,9 @@ class Controller {
   const Reference& mission() const { return *mission_; }
   const estimation::StateEstimator& estimator() const { return estimator_; }
   const NmpcSolver& solver() const { return solver_; }
+  // The preview the last tick handed the NMPC (valid if it used one), for logs and tests.
+  const MissionPreview& preview() const { return preview_; }
+  bool previewed_last_tick() const { return previewed_; }
 
  private:
   ControllerSettings settings_;
@@ -126,6 +135,7 @@ class Controller {
   estimation::StateEstimator estimator_;
   TargetPositionControl tpc_;
   NmpcSolver solver_;
+  MissionPreview preview_;  // its buffer is sized here (steps + 1 points)
   double mission_t0_ = 0;
   double solver_t0_ = 0;
   bool solver_fault_latched_ = false;  // hover until a continuation step succeeds again
@@ -133,6 +143,7 @@ class Controller {
   double last_t_ = 0;
   model::Control last_u_ = model::Control::Zero();  // the last command output (sent)
   std::uint64_t tick_ = 0;
+  bool previewed_ = false;
 };
 
 }  // namespace quadtrack::control

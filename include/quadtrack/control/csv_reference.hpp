@@ -25,6 +25,7 @@ class CsvReference final : public Reference {
 
   ReferenceSample sample(double t) const override;
   const char* name() const override { return "csv"; }
+  bool known_in_advance() const override { return true; }
   double duration_s() const { return rows_.back().t; }
 
  private:

@@ -24,6 +24,7 @@ class PathReference final : public Reference {
 
   ReferenceSample sample(double t) const override;
   const char* name() const override { return "path"; }
+  bool known_in_advance() const override { return true; }
 
   int legs_per_lap() const { return static_cast<int>(legs_.size()); }
   double lap_duration_s() const { return lap_duration_s_; }

@@ -24,6 +24,10 @@ class Reference {
   // Must not allocate: it is called every control tick.
   virtual ReferenceSample sample(double t) const = 0;
   virtual const char* name() const = 0;
+  // True if sample(t) is fixed in advance for every t (a planned mission), so the
+  // NMPC may look ahead along it (control.nmpc.preview); false for a target
+  // that is only known as it comes (e.g. a live target).
+  virtual bool known_in_advance() const { return false; }
 };
 
 }  // namespace quadtrack::control

@@ -43,7 +43,8 @@ CgmresSettings make_cgmres_settings(const NmpcSettings& s) {
 
 bool finite_input(const NmpcInput& in) {
   return in.x.allFinite() && in.x_des.allFinite() && in.x_des_rate.allFinite() &&
-         in.u_ref.allFinite() && std::isfinite(in.t) && std::isfinite(in.dt);
+         in.u_ref.allFinite() && std::isfinite(in.t) && std::isfinite(in.dt) &&
+         (in.stage_targets == nullptr || in.stage_targets->all_finite());
 }
 
 double microseconds_since(std::chrono::steady_clock::time_point start) {
@@ -114,6 +115,7 @@ NmpcStatus NmpcSolver::initialize(const NmpcInput& input, NmpcOutput& output) {
     e.ocp().x_des = input.x_des;
     e.ocp().x_des_rate = input.x_des_rate;
     e.ocp().u_ref = input.u_ref;
+    e.ocp().stage_targets = input.stage_targets;
     e.horizon_s = e.horizon(input.t);
     const auto result = e.initialize(input.x, input.t);
     e.initialized = true;
@@ -135,6 +137,7 @@ NmpcStatus NmpcSolver::update(const NmpcInput& input, NmpcOutput& output) {
     e.ocp().x_des = input.x_des;
     e.ocp().x_des_rate = input.x_des_rate;
     e.ocp().u_ref = input.u_ref;
+    e.ocp().stage_targets = input.stage_targets;
     e.horizon_s = e.horizon(input.t);
     const auto result = e.update(input.x, input.t, input.dt);
     finish(e, result, settings_.divergence_threshold, output);
@@ -147,6 +150,7 @@ bool NmpcSolver::initialized() const { return engine_->initialized; }
 void NmpcSolver::reset() { engine_->initialized = false; }
 const NmpcSettings& NmpcSolver::settings() const { return settings_; }
 double NmpcSolver::horizon() const { return engine_->horizon_s; }
+double NmpcSolver::horizon_at(double t) const { return engine_->horizon(t); }
 model::Control NmpcSolver::input(int stage) const {
   return Eigen::Map<const model::Control>(engine_->solution() + stage * detail::NmpcEngine::nw);
 }

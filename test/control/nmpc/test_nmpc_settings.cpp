@@ -67,7 +67,7 @@ TEST_CASE("the control.nmpc section of default.yaml matches the built-in default
   // Every key of the section is the solver's, except the controller's own.
   for (const auto& key : cfg.unread_keys("control.nmpc")) {
     CHECK((key == "control.nmpc.feedforward_velocity" || key == "control.nmpc.feedforward_input" ||
-           key == "control.nmpc.feedforward_target_motion"));
+           key == "control.nmpc.feedforward_target_motion" || key == "control.nmpc.preview"));
   }
 }
 

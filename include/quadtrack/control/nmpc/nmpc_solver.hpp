@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "quadtrack/control/nmpc/stage_targets.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
 namespace quadtrack::config {
@@ -85,6 +86,10 @@ struct NmpcInput {
   // Input the cost R pulls towards, (u - u_ref)' R (u - u_ref); 0 is the paper's
   // u' R u. Beyond the paper: the steady input of the target (input feed-forward).
   model::Control u_ref = model::Control::Zero();
+  // Beyond the paper (mission preview): a target and u_ref per point of the
+  // horizon; when set, x_des, x_des_rate and u_ref above are not used. Not owned;
+  // it must live until the call returns.
+  const StageTargets* stage_targets = nullptr;
   double t = 0;      // s since initialize() (sets the horizon T(t))
   double dt = 0.01;  // s since the last update; the step is clamped to [0, min(max_dt_s, 1/zeta)]
 };
@@ -121,6 +126,8 @@ class NmpcSolver {
 
   // The horizon T(t) in use at the last call, s.
   double horizon() const;
+  // The horizon T(t) = T_f (1 - exp(-alpha t)) at solver time t (as NmpcInput::t), s.
+  double horizon_at(double t) const;
   // Input of stage i (0 <= i < steps) of the current solution, for logs and tests.
   model::Control input(int stage) const;
 

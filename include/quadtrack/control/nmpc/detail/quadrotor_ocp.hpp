@@ -20,6 +20,7 @@
 #include <stdexcept>
 
 #include "quadtrack/control/nmpc/detail/sparse_matrix.hpp"
+#include "quadtrack/control/nmpc/stage_targets.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
 namespace quadtrack::control::detail {
@@ -81,12 +82,21 @@ class QuadrotorOcp {
   X x_des = X::Zero();       // the target at the start of the horizon
   X x_des_rate = X::Zero();  // its motion along the horizon: target(tau) = x_des + tau x_des_rate
   U u_ref = U::Zero();  // the input the cost pulls towards (0 in the paper); H_uu does not see it
+  // Beyond the paper (mission preview): when set, the target and u_ref at each
+  // tau come from here and the three above are not used.
+  const StageTargets* stage_targets = nullptr;
+
+  X target(double tau) const {
+    return stage_targets ? stage_targets->x_des_at(tau) : X(x_des + tau * x_des_rate);
+  }
+  U input_ref(double tau) const { return stage_targets ? stage_targets->u_ref_at(tau) : u_ref; }
 
   void eval_f(Stage& s) const { s.f = model_.dynamics(s.x, s.u); }
 
   void linearize(Stage& s) const {
     s.fx.gather(model_.state_jacobian(s.x));
-    for (int k = 0; k < nx; ++k) s.hx(k) = q2_[k] * (s.x(k) - x_des(k) - s.tau * x_des_rate(k));
+    const X target_here = target(s.tau);
+    for (int k = 0; k < nx; ++k) s.hx(k) = q2_[k] * (s.x(k) - target_here(k));
     s.fx.add_transpose_product(s.lmd.data(), s.hx.data());
     // Eq. (3) rotates the vehicle velocity into the world frame,
     // [xdot; ydot] = R(psi) [vx; vy]; the model gives f and f_x but not the
@@ -107,7 +117,8 @@ class QuadrotorOcp {
 
   U hu(const Stage& s) const {
     U out;
-    for (int k = 0; k < nu; ++k) out(k) = r2_[k] * (s.u(k) - u_ref(k));
+    const U ref = input_ref(s.tau);
+    for (int k = 0; k < nu; ++k) out(k) = r2_[k] * (s.u(k) - ref(k));
     fu_.add_transpose_product(s.lmd.data(), out.data());
     return out;
   }
@@ -141,7 +152,8 @@ class QuadrotorOcp {
 
   X phix(const X& x, double tau) const {
     X out;
-    for (int k = 0; k < nx; ++k) out(k) = qf2_[k] * (x(k) - x_des(k) - tau * x_des_rate(k));
+    const X target_here = target(tau);
+    for (int k = 0; k < nx; ++k) out(k) = qf2_[k] * (x(k) - target_here(k));
     return out;
   }
   void dphix(const double* dx, double* out) const {
