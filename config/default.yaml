@@ -34,12 +34,22 @@ control:
     feedforward_target_motion: false  # true | false; beyond the paper: the position target moves along the horizon at the reference's velocity, target(tau) = x_des + tau dw/dt (else it stands still over the horizon, as the paper); default false
   rate_hz: 100             # Hz, [1, 1000]; control loop rate (one Controller::update per tick)
   estimator:               # the state [x, y, z, psi, vx_V, vy_V] from mocap poses and navdata
+    type: kalman           # kalman (EKF on eq. 3, the commands sent as input) | differencing (filtered differences of mocap positions); default kalman
     velocity_source: auto  # mocap | navdata | auto (navdata while fresh, else mocap); default auto
-    velocity_cutoff_hz: 10.0  # Hz, [0.1, 1000]; low-pass on differenced mocap velocity; default 10
+    velocity_cutoff_hz: 10.0  # Hz, [0.1, 1000]; differencing only: low-pass on differenced mocap velocity; default 10
     min_dt_s: 0.002        # s, [0, 1]; closer poses are not differenced (jitter); default 0.002
     max_dt_s: 0.2          # s, [0.001, 10], > min_dt_s; a longer gap restarts differencing; default 0.2
     pose_timeout_s: 0.25   # s, [0.001, 10]; an older pose makes the estimate stale (hover); default 0.25
     velocity_timeout_s: 0.25  # s, [0.001, 10]; older navdata velocity is not used; default 0.25
+    latency_compensation_s: 0.0  # s, [0, 1] (and at most 126 ticks); predict the estimate this far ahead with the model and the commands already sent (set to the actuation delay); default 0
+    kalman:                # type kalman: noise levels (standard deviations and white-noise densities)
+      position_noise_m: 0.002     # m, [1e-6, 1]; mocap position noise; default 0.002
+      yaw_noise_rad: 0.005        # rad, [1e-6, 1]; mocap yaw noise; default 0.005
+      velocity_noise_mps: 0.05    # m/s, [1e-6, 10]; navdata velocity noise; default 0.05
+      position_process_noise: 0.002  # m/s/sqrt(Hz), [0, 100]; unmodelled velocity on x, y, z; default 0.002
+      yaw_process_noise: 0.05     # rad/s/sqrt(Hz), [0, 100]; unmodelled yaw rate; default 0.05
+      velocity_process_noise: 0.01   # m/s^2/sqrt(Hz), [0, 100]; unmodelled force on vx_V, vy_V (raise it if eq. 3 fits the drone poorly); default 0.01
+      initial_velocity_std_mps: 1.0  # m/s, [0.001, 100]; velocity uncertainty at the first pose; default 1
   tpc:                     # target position control, eq. (15): x_des = w + K_P e + K_I I(e)
     enabled: true          # true | false; default true (the presets ramp/square turn it off)
     integral: continuous   # continuous (I = integral of e dt, K_I in 1/s) | per_sample (I = sum of e per tick); default continuous

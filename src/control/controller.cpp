@@ -53,6 +53,16 @@ ControllerSettings ControllerSettings::from_config(const config::Config& c,
   s.estimator = estimation::EstimatorSettings::from_config(c, prefix + ".estimator");
   s.tpc = TpcSettings::from_config(c, prefix + ".tpc");
   s.nmpc = NmpcSettings::from_config(c, prefix + ".nmpc");
+  s.estimator.model = s.nmpc.model;  // one prediction model for the estimator and the NMPC
+  // The command ring must reach back over the compensated latency plus a tick.
+  const double ring_s = static_cast<double>(estimation::CommandHistory::kCapacity - 2) / s.rate_hz;
+  if (s.estimator.latency_compensation_s > ring_s) {
+    throw config::ConfigError(prefix + ".estimator.latency_compensation_s",
+                              "must be at most " + std::to_string(ring_s) +
+                                  " s at this rate_hz (the command history holds " +
+                                  std::to_string(estimation::CommandHistory::kCapacity) +
+                                  " ticks)");
+  }
   return s;
 }
 

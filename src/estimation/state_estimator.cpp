@@ -9,6 +9,10 @@
 
 namespace quadtrack::estimation {
 
+const char* to_string(EstimatorType type) {
+  return type == EstimatorType::kKalman ? "kalman" : "differencing";
+}
+
 const char* to_string(VelocitySource source) {
   switch (source) {
     case VelocitySource::kMocap:
@@ -47,6 +51,8 @@ const char* to_string(EstimateStatus status) {
       return "pose_stale";
     case EstimateStatus::kVelocityStale:
       return "velocity_stale";
+    case EstimateStatus::kNotFinite:
+      return "not_finite";
   }
   return "?";
 }
@@ -55,6 +61,10 @@ EstimatorSettings EstimatorSettings::from_config(const config::Config& config,
                                                  const std::string& prefix) {
   const EstimatorSettings d;
   EstimatorSettings s;
+  s.type = config.get_enum(prefix + ".type", to_string(d.type), {"kalman", "differencing"}) ==
+                   std::string("kalman")
+               ? EstimatorType::kKalman
+               : EstimatorType::kDifferencing;
   const std::string source = config.get_enum(
       prefix + ".velocity_source", to_string(d.velocity_source), {"mocap", "navdata", "auto"});
   s.velocity_source = source == "mocap"     ? VelocitySource::kMocap
@@ -70,10 +80,27 @@ EstimatorSettings EstimatorSettings::from_config(const config::Config& config,
   s.pose_timeout_s = config.get_double(prefix + ".pose_timeout_s", d.pose_timeout_s, 1e-3, 10);
   s.velocity_timeout_s =
       config.get_double(prefix + ".velocity_timeout_s", d.velocity_timeout_s, 1e-3, 10);
+  s.latency_compensation_s =
+      config.get_double(prefix + ".latency_compensation_s", d.latency_compensation_s, 0, 1);
+  const std::string k = prefix + ".kalman.";
+  const KalmanSettings& dk = d.kalman;
+  KalmanSettings& sk = s.kalman;
+  sk.position_noise_m = config.get_double(k + "position_noise_m", dk.position_noise_m, 1e-6, 1);
+  sk.yaw_noise_rad = config.get_double(k + "yaw_noise_rad", dk.yaw_noise_rad, 1e-6, 1);
+  sk.velocity_noise_mps =
+      config.get_double(k + "velocity_noise_mps", dk.velocity_noise_mps, 1e-6, 10);
+  sk.position_process_noise =
+      config.get_double(k + "position_process_noise", dk.position_process_noise, 0, 100);
+  sk.yaw_process_noise = config.get_double(k + "yaw_process_noise", dk.yaw_process_noise, 0, 100);
+  sk.velocity_process_noise =
+      config.get_double(k + "velocity_process_noise", dk.velocity_process_noise, 0, 100);
+  sk.initial_velocity_std_mps =
+      config.get_double(k + "initial_velocity_std_mps", dk.initial_velocity_std_mps, 1e-3, 100);
   return s;
 }
 
-StateEstimator::StateEstimator(const EstimatorSettings& settings) : settings_(settings) {}
+StateEstimator::StateEstimator(const EstimatorSettings& settings)
+    : settings_(settings), model_(settings.model), kalman_(settings.kalman, settings.model) {}
 
 void StateEstimator::reset() {
   const EstimatorSettings settings = settings_;
@@ -94,6 +121,18 @@ MeasurementResult StateEstimator::add_pose(const PoseMeasurement& pose) {
   MeasurementResult result = MeasurementResult::kAccepted;
   PoseMeasurement unwrapped = pose;
   if (has_pose_) unwrapped.psi = pose_.psi + wrap_angle(pose.psi - pose_.psi);
+
+  if (settings_.type == EstimatorType::kKalman) {
+    const bool after_gap = has_pose_ && pose.t_s - pose_.t_s > settings_.max_dt_s;
+    if (after_gap) {
+      ++counters_.gaps;
+      result = MeasurementResult::kAcceptedAfterGap;
+    }
+    add_pose_kalman(unwrapped, after_gap);
+    pose_ = unwrapped;
+    has_pose_ = true;
+    return result;
+  }
 
   const double dt = has_anchor_ ? pose.t_s - anchor_t_ : 0.0;
   if (has_anchor_ && dt > settings_.max_dt_s) {
@@ -144,10 +183,42 @@ MeasurementResult StateEstimator::add_velocity(const VelocityMeasurement& veloci
   ++counters_.velocities;
   velocity_ = velocity;
   has_velocity_ = true;
+  if (settings_.type == EstimatorType::kKalman) add_velocity_kalman(velocity);
   return MeasurementResult::kAccepted;
 }
 
+void StateEstimator::add_pose_kalman(const PoseMeasurement& pose, bool after_gap) {
+  if (!kalman_.initialized() || after_gap || !kalman_.finite()) {
+    State x0 = State::Zero();
+    x0 << pose.x, pose.y, pose.z, pose.psi, 0.0, 0.0;
+    kalman_.initialize(pose.t_s, x0, settings_.kalman.initial_velocity_std_mps);
+    kalman_poses_ = 1;
+    return;
+  }
+  kalman_.predict_to(pose.t_s, commands_, settings_.latency_compensation_s);
+  kalman_.correct_pose(pose.x, pose.y, pose.z, pose.psi);
+  ++kalman_poses_;
+  if (!kalman_.finite()) {
+    // An absurd input overflowed the filter: start again from this (finite) pose.
+    State x0 = State::Zero();
+    x0 << pose.x, pose.y, pose.z, pose.psi, 0.0, 0.0;
+    kalman_.initialize(pose.t_s, x0, settings_.kalman.initial_velocity_std_mps);
+    kalman_poses_ = 1;
+  }
+}
+
+void StateEstimator::add_velocity_kalman(const VelocityMeasurement& velocity) {
+  if (settings_.velocity_source == VelocitySource::kMocap || !kalman_.initialized()) return;
+  // A velocity older than the filter's time is fused at that time (at most a tick apart).
+  kalman_.predict_to(velocity.t_s, commands_, settings_.latency_compensation_s);
+  kalman_.correct_velocity(velocity.vx_V, velocity.vy_V);
+}
+
 EstimateStatus StateEstimator::update(const EstimatorInput& in, Estimate& out) {
+  // The command of the previous update acted from that update's time on.
+  if (has_update_t_ && in.u.allFinite()) commands_.push(update_t_, in.u);
+  if (!has_update_t_ || in.t_s > update_t_) update_t_ = in.t_s;
+  has_update_t_ = true;
   out.pose_result = in.has_pose ? add_pose(in.pose) : MeasurementResult::kNone;
   out.velocity_result = in.has_velocity ? add_velocity(in.velocity) : MeasurementResult::kNone;
   return estimate(in.t_s, out);
@@ -162,13 +233,35 @@ EstimateStatus StateEstimator::estimate(double t_s, Estimate& out) const {
     out.status = EstimateStatus::kNoPose;
     return out.status;
   }
+  out.pose_age_s = t_s - pose_.t_s;
+  const bool navdata_fresh = has_velocity_ && t_s - velocity_.t_s <= settings_.velocity_timeout_s;
+  const double latency = settings_.latency_compensation_s;
+
+  if (settings_.type == EstimatorType::kKalman) {
+    // The filter's state, predicted to t_s and on over the latency compensated.
+    out.x = kalman_.state();
+    predict(model_, commands_, latency, kalman_.time(), t_s + latency, out.x);
+    const bool navdata_used = settings_.velocity_source != VelocitySource::kMocap && navdata_fresh;
+    out.velocity_from_navdata = navdata_used;
+    const bool velocity_ok = settings_.velocity_source == VelocitySource::kNavdata
+                                 ? navdata_fresh
+                                 : kalman_poses_ >= 2 || navdata_used;
+    if (!kalman_.finite() || !out.x.allFinite()) {
+      out.status = EstimateStatus::kNotFinite;  // the filter restarts at the next pose
+    } else if (out.pose_age_s > settings_.pose_timeout_s) {
+      out.status = EstimateStatus::kPoseStale;
+    } else if (!velocity_ok) {
+      out.status = EstimateStatus::kVelocityStale;
+    } else {
+      out.status = EstimateStatus::kOk;
+    }
+    return out.status;
+  }
+
   out.x(kX) = pose_.x;
   out.x(kY) = pose_.y;
   out.x(kZ) = pose_.z;
   out.x(kPsi) = pose_.psi;
-  out.pose_age_s = t_s - pose_.t_s;
-
-  const bool navdata_fresh = has_velocity_ && t_s - velocity_.t_s <= settings_.velocity_timeout_s;
   const bool use_navdata = settings_.velocity_source == VelocitySource::kNavdata ||
                            (settings_.velocity_source == VelocitySource::kAuto && navdata_fresh);
   bool velocity_ok = false;
@@ -185,6 +278,7 @@ EstimateStatus StateEstimator::estimate(double t_s, Estimate& out) const {
     out.x(kVy) = -s * vx_W_ + c * vy_W_;
     velocity_ok = has_mocap_velocity_;
   }
+  if (latency > 0) predict(model_, commands_, latency, t_s, t_s + latency, out.x);
 
   if (out.pose_age_s > settings_.pose_timeout_s) {
     out.status = EstimateStatus::kPoseStale;

@@ -92,23 +92,35 @@ TEST_CASE("a solver fault gives a hover command and is reported") {
   CHECK(faults == 99);
 }
 
-TEST_CASE("an absurd state is a solver fault, never a command") {
+TEST_CASE("an absurd state is a fault, never a command") {
   ControllerSettings settings;
+  settings.estimator.type =
+      GENERATE(estimation::EstimatorType::kDifferencing, estimation::EstimatorType::kKalman);
+  const bool kalman = settings.estimator.type == estimation::EstimatorType::kKalman;
+  INFO(estimation::to_string(settings.estimator.type));
   Controller controller(settings, square());
   const State x(1e300, 0, 1.0, 0, 1e300, 0);  // finite, so the estimator takes it
   for (int k = 0; k < 5; ++k) {
     const auto out = tick(controller, pose_input(x, k * 0.01));
-    INFO("tick " << k << ": " << to_string(out.nmpc_status));
+    INFO("tick " << k << ": " << to_string(out.nmpc_status) << " " << to_string(out.result));
     CHECK(out.u.isZero());
-    if (k > 0) {  // tick 0 is the cold start at T(0) = 0
+    if (k == 0) continue;  // tick 0 is the cold start at T(0) = 0: trivially converged
+    if (kalman) {
+      // The filter overflows (kNotFinite: an estimate fault) or hands the solver
+      // a state it cannot solve from (a solver fault).
+      CHECK(is_fault(out.result));
+    } else {
       CHECK(out.mode == ControlMode::kHover);
       CHECK(out.result == ControlResult::kSolverFault);
     }
   }
-  // Sane poses again: the first good continuation step (here at once: tick 4 was
-  // a cold start) clears the fault.
+  // Sane poses again: the first good continuation step clears the fault (a
+  // tick later when the last absurd tick was not itself a cold start).
   const State sane(0.5, 0, 1.0, 0, 0, 0);
-  const auto out = tick(controller, pose_input(sane, 0.05));
+  ControllerOutput out;
+  for (int k = 5; k < 8 && out.result != ControlResult::kOk; ++k) {
+    out = tick(controller, pose_input(sane, k * 0.01));
+  }
   CHECK(out.result == ControlResult::kOk);
   CHECK(out.mode == ControlMode::kMission);
   CHECK(out.u(model::kUf) < 0);  // back toward the square's corner at x = 0

@@ -45,8 +45,9 @@ EstimateStatus estimate(StateEstimator& est, double t_s, Estimate& e) {
   return est.update(in, e);
 }
 
-EstimatorSettings mocap_only() {
+EstimatorSettings mocap_only(EstimatorType type = EstimatorType::kDifferencing) {
   EstimatorSettings s;
+  s.type = type;
   s.velocity_source = VelocitySource::kMocap;
   return s;
 }
@@ -99,14 +100,20 @@ TEST_CASE("the velocity filter attenuates mocap noise") {
     }
   }
   const double rms = std::sqrt(sum_sq / n);
-  // Raw differencing: sqrt(2) * 1 mm / 10 ms = 0.141 m/s. A 5 Hz first-order
-  // filter on white noise at 100 Hz passes about a quarter of it.
-  CHECK(rms < 0.06);
-  CHECK(rms > 0.01);  // it is still a filter, not a zero
+  // Raw differencing r_k = (n_k - n_(k-1)) / dt has variance 2 s^2/dt^2 and
+  // lag-1 covariance -s^2/dt^2; the filter y = (1 - a) sum a^j r_(k-j), with
+  // a = exp(-dt/tau), then has variance 2 (1 - a)^2 / (1 + a) s^2/dt^2:
+  // 0.029 m/s here. Margin 15% for the sampling error of ~1900 correlated samples.
+  const double a = std::exp(-dt * 2 * std::numbers::pi * s.velocity_cutoff_hz);
+  const double expected = std::sqrt(2 * (1 - a) * (1 - a) / (1 + a)) * 0.001 / dt;
+  CHECK(expected == Approx(0.029).epsilon(0.01));
+  CHECK(rms == Approx(expected).epsilon(0.15));
 }
 
 TEST_CASE("yaw is unwrapped across +-pi") {
-  StateEstimator est(mocap_only());
+  const EstimatorType type = GENERATE(EstimatorType::kKalman, EstimatorType::kDifferencing);
+  INFO(to_string(type));
+  StateEstimator est(mocap_only(type));
   const double dt = 0.01;
   double psi = 3.0;
   for (int k = 0; k < 50; ++k) {
@@ -115,11 +122,15 @@ TEST_CASE("yaw is unwrapped across +-pi") {
   }
   Estimate e;
   estimate(est, 0.5, e);
-  CHECK(e.x(kPsi) == Approx(psi - 0.02));  // continuous, above pi
+  // Continuous, above pi (a wrap would be 2 pi off). The filter's model has no
+  // yaw rate for u_psi = 0, so it lags the 2 rad/s turn a little: 0.05 rad band.
+  CHECK(e.x(kPsi) == Approx(psi - 0.02).margin(type == EstimatorType::kKalman ? 0.05 : 1e-9));
 }
 
 TEST_CASE("non-finite and out-of-order samples are rejected and counted") {
-  StateEstimator est(mocap_only());
+  const EstimatorType type = GENERATE(EstimatorType::kKalman, EstimatorType::kDifferencing);
+  INFO(to_string(type));
+  StateEstimator est(mocap_only(type));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   CHECK(add_pose(est, {0.0, nan, 0, 0, 0}) == MeasurementResult::kNonFinite);
@@ -135,8 +146,17 @@ TEST_CASE("non-finite and out-of-order samples are rejected and counted") {
   CHECK(est.counters().poses == 2);
   Estimate e;
   REQUIRE(estimate(est, 0.01, e) == EstimateStatus::kOk);
-  CHECK(e.x(kX) == Approx(0.01));  // rejected samples left no trace
-  CHECK(e.x(kVx) == Approx(1.0));
+  // Rejected samples left no trace: the same as an estimator given only the good ones.
+  StateEstimator clean(mocap_only(type));
+  add_pose(clean, {0.00, 0, 0, 1, 0});
+  add_pose(clean, {0.01, 0.01, 0, 1, 0});
+  Estimate c;
+  estimate(clean, 0.01, c);
+  CHECK(e.x == c.x);
+  if (type == EstimatorType::kDifferencing) {
+    CHECK(e.x(kX) == Approx(0.01));
+    CHECK(e.x(kVx) == Approx(1.0));
+  }
 }
 
 TEST_CASE("close samples are not differenced and long gaps restart differencing") {
@@ -164,7 +184,9 @@ TEST_CASE("close samples are not differenced and long gaps restart differencing"
 }
 
 TEST_CASE("staleness is reported against the query time") {
-  EstimatorSettings s = mocap_only();
+  const EstimatorType type = GENERATE(EstimatorType::kKalman, EstimatorType::kDifferencing);
+  INFO(to_string(type));
+  EstimatorSettings s = mocap_only(type);
   s.pose_timeout_s = 0.1;
   StateEstimator est(s);
   add_pose(est, {1.00, 0, 0, 1, 0});
@@ -178,6 +200,7 @@ TEST_CASE("staleness is reported against the query time") {
 
 TEST_CASE("auto source prefers fresh navdata and falls back to mocap") {
   EstimatorSettings s;
+  s.type = EstimatorType::kDifferencing;
   s.velocity_source = VelocitySource::kAuto;
   s.velocity_timeout_s = 0.1;
   StateEstimator est(s);
@@ -197,6 +220,8 @@ TEST_CASE("auto source prefers fresh navdata and falls back to mocap") {
 
 TEST_CASE("navdata-only source reports stale velocity") {
   EstimatorSettings s;
+  s.type = GENERATE(EstimatorType::kKalman, EstimatorType::kDifferencing);
+  INFO(to_string(s.type));
   s.velocity_source = VelocitySource::kNavdata;
   s.velocity_timeout_s = 0.1;
   StateEstimator est(s);
@@ -223,4 +248,116 @@ TEST_CASE("settings come from config and bad values name the key") {
   cfg.set("control.estimator.max_dt_s", "0.2");
   CHECK_THROWS_WITH(EstimatorSettings::from_config(cfg, "control.estimator"),
                     Catch::Contains("control.estimator.max_dt_s"));
+}
+
+namespace {
+// A flight of eq. (3) itself (1 ms Euler steps) under smooth commands, its poses
+// with 2 mm of mocap noise at 100 Hz. Returns the RMS velocity error of `type`.
+double velocity_error_rms(EstimatorType type) {
+  EstimatorSettings s = mocap_only(type);
+  StateEstimator est(s);
+  const model::QuadrotorModel plant(s.model);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  State x = State::Zero();
+  x(kZ) = 1.5;
+  model::Control u = model::Control::Zero();  // sent after the previous update
+  double sum_sq = 0;
+  int n = 0;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k * 0.01;
+    if (k > 0) {
+      for (int i = 0; i < 10; ++i) x += plant.dynamics(x, u) * 0.001;
+    }
+    EstimatorInput in;
+    in.t_s = t;
+    in.has_pose = true;
+    in.pose = {t, x(kX) + noise(rng), x(kY) + noise(rng), x(kZ) + noise(rng), x(kPsi)};
+    in.u = u;
+    Estimate e;
+    const EstimateStatus status = est.update(in, e);
+    if (t >= 2.0) {
+      REQUIRE(status == EstimateStatus::kOk);
+      sum_sq += (e.x.tail<2>() - x.tail<2>()).squaredNorm();
+      ++n;
+    }
+    u << 0.3 * std::sin(t), 0.2 * std::cos(0.7 * t), 0.0, 0.3 * std::sin(0.3 * t);
+  }
+  return std::sqrt(sum_sq / n);
+}
+}  // namespace
+
+TEST_CASE("the Kalman filter estimates velocity from noisy poses and the commands") {
+  const double kalman = velocity_error_rms(EstimatorType::kKalman);
+  const double differencing = velocity_error_rms(EstimatorType::kDifferencing);
+  INFO("RMS velocity error: kalman " << kalman << " m/s, differencing " << differencing);
+  // Measured 0.0024 and 0.15 m/s: a bound at 2x the Kalman figure, and the
+  // filter at least 10x better than differencing on the same poses.
+  CHECK(kalman < 0.005);
+  CHECK(kalman * 10 < differencing);
+}
+
+TEST_CASE("latency compensation predicts over the delay with the commands sent") {
+  EstimatorSettings s = mocap_only(EstimatorType::kDifferencing);
+  s.latency_compensation_s = 0.1;
+  StateEstimator est(s);
+  model::Control u = model::Control::Zero();
+  u(model::kUf) = 0.5;
+  Estimate e;
+  for (int k = 0; k <= 30; ++k) {  // standing still, u_f = 0.5 sent every tick
+    EstimatorInput in;
+    in.t_s = k * 0.01;
+    in.has_pose = true;
+    in.pose = {in.t_s, 0, 0, 1, 0};
+    in.u = u;
+    est.update(in, e);
+  }
+  // Measured v = 0; over the next 0.1 s the commands already sent act:
+  // v(L) = g u (1 - exp(d L)) / (-d) with damping d < 0.
+  const double d = s.model.velocity_damping;
+  const double g = s.model.velocity_gain;
+  const double expected = g * 0.5 * (1 - std::exp(d * 0.1)) / -d;
+  CHECK(expected == Approx(0.0711).epsilon(0.01));
+  CHECK(e.x(kVx) == Approx(expected).epsilon(0.01));  // 1%: the 5 ms Euler steps
+  CHECK(e.x(kX) > 0.0);                               // moved forward meanwhile
+  s.latency_compensation_s = 0;
+  StateEstimator uncompensated(s);
+  EstimatorInput in;
+  in.has_pose = true;
+  in.pose = {0, 0, 0, 1, 0};
+  uncompensated.update(in, e);
+  in.t_s = in.pose.t_s = 0.01;
+  in.u = u;
+  uncompensated.update(in, e);
+  CHECK(e.x(kVx) == 0.0);
+}
+
+TEST_CASE("the Kalman filter fuses navdata velocity and restarts after a gap") {
+  EstimatorSettings s;
+  s.type = EstimatorType::kKalman;
+  s.max_dt_s = 0.1;
+  StateEstimator est(s);
+  Estimate e;
+  EstimatorInput in;
+  in.has_pose = in.has_velocity = true;
+  // The steady command of 0.4 m/s (eq. 3: 0 = d v + g u), as if it had been sent all along.
+  in.u(model::kUf) = -s.model.velocity_damping * 0.4 / s.model.velocity_gain;
+  for (int k = 0; k <= 20; ++k) {  // navdata says 0.4 m/s, poses agree (moving at 0.4)
+    in.t_s = in.pose.t_s = in.velocity.t_s = k * 0.01;
+    in.pose.x = 0.4 * in.t_s;
+    in.pose.z = 1.0;
+    in.velocity.vx_V = 0.4;
+    REQUIRE(est.update(in, e) == EstimateStatus::kOk);
+  }
+  CHECK(e.velocity_from_navdata);
+  CHECK(e.x(kVx) == Approx(0.4).margin(0.005));
+  // A 0.5 s gap, poses only: restarted, velocity unknown until a second pose.
+  in.has_velocity = false;
+  in.t_s = in.pose.t_s = 0.7;
+  in.pose.x = 5.0;
+  CHECK(est.update(in, e) == EstimateStatus::kVelocityStale);
+  CHECK(e.pose_result == MeasurementResult::kAcceptedAfterGap);
+  CHECK(e.x(kX) == 5.0);
+  in.t_s = in.pose.t_s = 0.71;
+  CHECK(est.update(in, e) == EstimateStatus::kOk);
 }

@@ -1,17 +1,25 @@
 // The controller's state x = [x, y, z, psi, vx_V, vy_V] from measurements:
 // world poses (motion capture: position, yaw, timestamp) and, when available,
-// the drone's own vehicle-frame velocities (navdata).
+// the drone's own vehicle-frame velocities (navdata), with the commands sent.
 //
-// Velocity from mocap is a difference of successive positions, low-pass
-// filtered in the world frame and rotated into the vehicle frame with the
-// latest yaw. Yaw is unwrapped so the state stays continuous across +-pi.
-// Non-finite or out-of-order samples are rejected and counted; the estimate
-// says how old its inputs are so the caller can fail safe.
+// Two estimators, by config (`control.estimator.type`):
+// - kalman: an extended Kalman filter on eq. (3) (kalman_filter.hpp) with the
+//   commands sent as its input; velocity comes from the model and all poses.
+// - differencing: velocity is a difference of successive positions, low-pass
+//   filtered in the world frame and rotated into the vehicle frame with the
+//   latest yaw.
+// Either may predict its estimate forward by latency_compensation_s with the
+// model and the commands already sent (they act on the vehicle that much later).
+// Yaw is unwrapped so the state stays continuous across +-pi. Non-finite or
+// out-of-order samples are rejected and counted; the estimate says how old its
+// inputs are so the caller can fail safe.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
+#include "quadtrack/estimation/command_history.hpp"
+#include "quadtrack/estimation/kalman_filter.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
 namespace quadtrack::config {
@@ -35,6 +43,11 @@ struct VelocityMeasurement {
   double vx_V = 0, vy_V = 0;  // m/s
 };
 
+enum class EstimatorType : std::uint8_t {
+  kKalman,        // extended Kalman filter on eq. (3) with the commands sent as input
+  kDifferencing,  // filtered differencing of mocap positions
+};
+
 enum class VelocitySource : std::uint8_t {
   kMocap,    // filtered differencing of mocap positions only
   kNavdata,  // the drone's velocities only
@@ -54,13 +67,16 @@ enum class EstimateStatus : std::uint8_t {
   kNoPose,         // no pose received yet
   kPoseStale,      // last pose older than pose_timeout_s
   kVelocityStale,  // no usable velocity from the configured source
+  kNotFinite,  // the Kalman filter became non-finite (absurd input); it restarts at the next pose
 };
 
+const char* to_string(EstimatorType type);
 const char* to_string(VelocitySource source);
 const char* to_string(MeasurementResult result);
 const char* to_string(EstimateStatus status);
 
 struct EstimatorSettings {
+  EstimatorType type = EstimatorType::kKalman;
   VelocitySource velocity_source = VelocitySource::kAuto;
   double velocity_cutoff_hz = 10.0;  // first-order low-pass on differenced velocity
   // Poses closer than min_dt_s are taken for position but not differenced
@@ -69,8 +85,13 @@ struct EstimatorSettings {
   double max_dt_s = 0.2;
   double pose_timeout_s = 0.25;      // older pose: estimate is stale
   double velocity_timeout_s = 0.25;  // older navdata velocity: not used
+  // The estimate is predicted this far ahead of its time (0: none), s.
+  double latency_compensation_s = 0.0;
+  KalmanSettings kalman;
+  model::ModelParameters model;  // the prediction model (the controller sets the top-level model.*)
 
-  // Reads `<prefix>.velocity_source`, `<prefix>.velocity_cutoff_hz`, ...
+  // Reads `<prefix>.type`, `<prefix>.velocity_source`, `<prefix>.velocity_cutoff_hz`, ...,
+  // `<prefix>.kalman.*`; not the model (ControllerSettings::from_config copies it in).
   static EstimatorSettings from_config(const config::Config& config, const std::string& prefix);
 };
 
@@ -118,8 +139,18 @@ class StateEstimator {
   MeasurementResult add_velocity(const VelocityMeasurement& velocity);
   EstimateStatus estimate(double t_s, Estimate& out) const;
 
+  void add_pose_kalman(const PoseMeasurement& pose, bool after_gap);
+  void add_velocity_kalman(const VelocityMeasurement& velocity);
+
   EstimatorSettings settings_;
   EstimatorCounters counters_;
+  model::QuadrotorModel model_;
+  CommandHistory commands_;
+  bool has_update_t_ = false;
+  double update_t_ = 0;  // time of the previous update (when its command was sent)
+
+  KalmanFilter kalman_;
+  int kalman_poses_ = 0;  // poses fused since the filter started (2: velocity observed)
 
   bool has_pose_ = false;
   PoseMeasurement pose_;  // latest, psi unwrapped
