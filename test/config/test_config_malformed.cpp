@@ -231,3 +231,17 @@ TEST_CASE("the shipped configs load within the limits") {
     CHECK_NOTHROW(Config::from_file(QUADTRACK_SOURCE_DIR "/config/" + std::string(name)));
   }
 }
+
+TEST_CASE("numbers are checked against both limits and must be finite") {
+  const auto cfg = Config::from_string("low: -0.5\nhigh: 2.5\nnan: .nan\ninf: -.inf\nok: 1\n");
+  CHECK_THROWS_WITH(cfg.get_double("low", 0, 0, 2), "low: -0.5 is out of range [0, 2]");
+  CHECK_THROWS_WITH(cfg.get_double("high", 0, 0, 2), "high: 2.5 is out of range [0, 2]");
+  CHECK_THROWS_WITH(cfg.get_double("nan", 0, -1e9, 1e9), "nan: must be finite, got nan");
+  CHECK_THROWS_WITH(cfg.get_double("inf", 0, -1e9, 1e9), "inf: must be finite, got -inf");
+  CHECK(cfg.get_double("ok", 0, 1, 1) == 1);  // the limits themselves are allowed
+  CHECK_THROWS_WITH(cfg.get_int("high", 0, 0, 2), "high: expected an integer, got '2.5'");
+  CHECK_THROWS_WITH(Config::from_string("n: -3").get_int("n", 0, -2, 2),
+                    "n: -3 is out of range [-2, 2]");
+  CHECK_THROWS_WITH(Config::from_string("n: 3").get_int("n", 0, -2, 2),
+                    "n: 3 is out of range [-2, 2]");
+}

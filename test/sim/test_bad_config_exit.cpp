@@ -2,18 +2,18 @@
 // 78 (EX_CONFIG) and exactly one line on stderr naming the key: the loader's
 // regression inputs (test/data/config/bad/), wrong types, every
 // control.nmpc.* key out of range, and files that cannot be read.
-#include <signal.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "support/process.hpp"
 
 namespace {
 
@@ -25,46 +25,14 @@ struct Outcome {
   std::string err;
 };
 
-// Runs quadtrack-sim with `args`, stdout to /dev/null, stderr captured; kills
-// it after 60 s (a bound so that a hang fails instead of blocking ctest).
+// Runs quadtrack-sim with `args`, stderr captured; killed after 60 s (a bound
+// so that a hang fails instead of blocking ctest).
 Outcome run_sim(const std::vector<std::string>& args) {
-  int fds[2];
-  REQUIRE(::pipe(fds) == 0);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::dup2(fds[1], STDERR_FILENO);
-    ::close(fds[0]);
-    ::close(fds[1]);
-    if (std::FILE* null = std::fopen("/dev/null", "w")) ::dup2(::fileno(null), STDOUT_FILENO);
-    std::vector<char*> argv;
-    static char name[] = "quadtrack-sim";
-    argv.push_back(name);
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(QUADTRACK_BINARY_DIR "/quadtrack-sim", argv.data());
-    ::_exit(127);
-  }
-  ::close(fds[1]);
+  const auto result = quadtrack::test::run_process(QUADTRACK_BINARY_DIR "/quadtrack-sim", args,
+                                                   std::chrono::seconds(60));
   Outcome outcome;
-  std::thread reader([&] {
-    char buffer[4096];
-    ssize_t got = 0;
-    while ((got = ::read(fds[0], buffer, sizeof buffer)) > 0) outcome.err.append(buffer, got);
-  });
-  int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  reader.join();
-  ::close(fds[0]);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  outcome.exit_code = result.status.exited && !result.timed_out ? result.status.code : -1;
+  outcome.err = result.err;
   return outcome;
 }
 
