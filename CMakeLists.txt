@@ -86,6 +86,7 @@ endfunction()
 quadtrack_add_tool(quadtrack-sim sim quadtrack_sim_flight quadtrack_sim_drone quadtrack_sim_mocap
                    spdlog::spdlog)
 quadtrack_add_tool(quadtrack-inspect inspect quadtrack_inspect)
+quadtrack_add_tool(quadtrackctl quadtrackctl quadtrack_daemon_io)
 quadtrack_add_tool(quadtrack-bench bench quadtrack_control quadtrack_plant quadtrack_mocap quadtrack_ardrone)
 # Registration objects in bench files must not be dropped by the linker: they are
 # in the executable itself, not in a library, so nothing more is needed.

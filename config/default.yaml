@@ -183,3 +183,10 @@ sim:
     noise_seed: 1          # [0, 2^30]; seed of the noise and dropout generator
     callback_same_source: true  # call back only the address a request came from
     max_links: 256         # [1, 256]; as the reference library
+
+# --- daemon: quadtrackd's operator control socket ---------------------------
+daemon:
+  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
+  control:
+    max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
+    idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected

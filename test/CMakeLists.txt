@@ -32,6 +32,9 @@ quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
 quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect)
+if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect as processes
+  add_dependencies(quadtrack-test-daemon-io quadtrackctl quadtrack-inspect)
+endif()
 include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
 
 # The simulator as a user runs it (needs the quadtrack-sim program).

@@ -1,0 +1,354 @@
+#include "quadtrack/daemon/io/control_socket.hpp"
+
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <array>
+#include <asio/local/stream_protocol.hpp>
+#include <asio/steady_timer.hpp>
+#include <asio/write.hpp>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <set>
+#include <string_view>
+
+#include "quadtrack/config/config.hpp"
+
+namespace quadtrack::daemon {
+
+using asio::local::stream_protocol;
+
+ControlSocketSettings ControlSocketSettings::from_config(const config::Config& config) {
+  ControlSocketSettings s;
+  s.path = config.get_string("daemon.socket", s.path);
+  constexpr std::size_t kMaxPath = sizeof(sockaddr_un::sun_path) - 1;
+  if (s.path.empty()) throw config::ConfigError("daemon.socket", "must name a path");
+  if (s.path.size() > kMaxPath) {
+    throw config::ConfigError("daemon.socket", "'" + s.path + "' is " +
+                                                   std::to_string(s.path.size()) +
+                                                   " bytes, a Unix socket path allows at most " +
+                                                   std::to_string(kMaxPath));
+  }
+  s.max_clients = config.get_int("daemon.control.max_clients", s.max_clients, 1, 1024);
+  s.idle_timeout_s =
+      config.get_double("daemon.control.idle_timeout_s", s.idle_timeout_s, 0.01, 3600.0);
+  return s;
+}
+
+namespace detail {
+
+class ControlClient;
+
+class ControlServer : public std::enable_shared_from_this<ControlServer> {
+ public:
+  ControlServer(asio::io_context& io, ControlSocketSettings settings, ControlHandler handler)
+      : io_(io),
+        settings_(std::move(settings)),
+        handler_(std::move(handler)),
+        acceptor_(io),
+        retry_timer_(io) {}
+
+  void start();
+  void stop();
+  void remove(ControlClient* client);
+  std::string handle(std::string_view line);
+
+  asio::io_context& io_;
+  const ControlSocketSettings settings_;
+  ControlHandler handler_;
+  stream_protocol::acceptor acceptor_;
+  asio::steady_timer retry_timer_;
+  std::set<std::shared_ptr<ControlClient>> clients_;
+  std::atomic<std::size_t> client_count_{0};
+  bool running_ = false;
+  bool bound_ = false;
+
+  std::atomic<std::uint64_t> accepted_{0}, refused_{0}, requests_{0}, bad_requests_{0},
+      oversized_{0}, idle_closed_{0}, handler_errors_{0};
+
+ private:
+  void accept_next();
+  void refuse(stream_protocol::socket socket);
+};
+
+// One connection: read a line, answer it, read the next. One request in
+// flight per client, so a client that does not read its replies stalls only
+// itself (until the idle timeout closes it).
+class ControlClient : public std::enable_shared_from_this<ControlClient> {
+ public:
+  ControlClient(std::shared_ptr<ControlServer> server, stream_protocol::socket socket)
+      : server_(std::move(server)), socket_(std::move(socket)), timer_(server_->io_) {}
+
+  void start() {
+    touch();
+    watch_idle();
+    next();
+  }
+
+  void close() {
+    if (closed_) return;
+    closed_ = true;
+    asio::error_code ignored;
+    socket_.shutdown(stream_protocol::socket::shutdown_both, ignored);
+    socket_.close(ignored);
+    timer_.cancel();
+    server_->remove(this);  // may drop the server's reference: callers hold their own
+  }
+
+ private:
+  // A line of kMaxRequestBytes plus "\r\n" fits; anything longer is refused.
+  static constexpr std::size_t kBufferBytes = kMaxRequestBytes + 2;
+
+  void touch() {
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(server_->settings_.idle_timeout_s));
+  }
+
+  void watch_idle() {
+    timer_.expires_at(deadline_);
+    timer_.async_wait([self = shared_from_this()](asio::error_code error) {
+      if (error || self->closed_) return;
+      if (std::chrono::steady_clock::now() >= self->deadline_) {
+        ++self->server_->idle_closed_;
+        self->close();
+        return;
+      }
+      self->watch_idle();  // there was activity: wait for the new deadline
+    });
+  }
+
+  // Answers the next complete line in the buffer, or reads more.
+  void next() {
+    if (closed_) return;
+    const std::string_view buffered(buffer_.data(), used_);
+    const auto newline = buffered.find('\n');
+    if (newline == std::string_view::npos) {
+      if (used_ == buffer_.size()) {
+        answer_and_close_oversized();
+        return;
+      }
+      read();
+      return;
+    }
+    std::string_view line = buffered.substr(0, newline);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.size() > kMaxRequestBytes) {
+      answer_and_close_oversized();
+      return;
+    }
+    reply_ = server_->handle(line);
+    consume(newline + 1);
+    write(false);
+  }
+
+  void consume(std::size_t n) {
+    std::memmove(buffer_.data(), buffer_.data() + n, used_ - n);
+    used_ -= n;
+  }
+
+  void answer_and_close_oversized() {
+    ++server_->oversized_;
+    reply_ =
+        reply_error("request line too long (limit " + std::to_string(kMaxRequestBytes) + " bytes)");
+    used_ = 0;
+    write(true);
+  }
+
+  void read() {
+    socket_.async_read_some(asio::buffer(buffer_.data() + used_, buffer_.size() - used_),
+                            [self = shared_from_this()](asio::error_code error, std::size_t n) {
+                              if (self->closed_) return;
+                              if (error) {  // end of file or reset: the client is gone
+                                self->close();
+                                return;
+                              }
+                              self->used_ += n;
+                              self->touch();
+                              self->next();
+                            });
+  }
+
+  void write(bool close_after) {
+    asio::async_write(
+        socket_, asio::buffer(reply_),
+        [self = shared_from_this(), close_after](asio::error_code error, std::size_t) {
+          if (self->closed_) return;
+          if (error || close_after) {
+            self->close();
+            return;
+          }
+          self->touch();
+          self->next();
+        });
+  }
+
+  std::shared_ptr<ControlServer> server_;
+  stream_protocol::socket socket_;
+  asio::steady_timer timer_;
+  std::chrono::steady_clock::time_point deadline_{};
+  std::array<char, kBufferBytes> buffer_{};
+  std::size_t used_ = 0;
+  std::string reply_;
+  bool closed_ = false;
+};
+
+namespace {
+
+// True if something accepts connections on `path` (another daemon is running).
+bool someone_listens(const std::string& path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return false;
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
+  const int rc = ::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address);
+  const int error = errno;
+  ::close(fd);
+  // EAGAIN: a listener whose backlog is full is still a listener.
+  return rc == 0 || error == EAGAIN;
+}
+
+}  // namespace
+
+void ControlServer::start() {
+  if (running_) return;
+  const std::string& path = settings_.path;
+  if (path.empty() || path.size() >= sizeof(sockaddr_un::sun_path))
+    throw ControlSocketError("control socket '" + path + "': path empty or too long");
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) == 0) {
+    if (!S_ISSOCK(info.st_mode))
+      throw ControlSocketError("control socket '" + path + "' exists and is not a socket");
+    if (someone_listens(path))
+      throw ControlSocketError("control socket '" + path +
+                               "' is in use: is another quadtrackd running?");
+    ::unlink(path.c_str());  // stale: left by a daemon that did not exit cleanly
+  }
+  asio::error_code error;
+  acceptor_.open(stream_protocol(), error);
+  if (!error) acceptor_.bind(stream_protocol::endpoint(path), error);
+  if (error)
+    throw ControlSocketError("control socket '" + path + "': cannot bind: " + error.message());
+  bound_ = true;
+  // Before listen(): no client can connect while the mode is still the umask's.
+  if (::chmod(path.c_str(), 0660) != 0) {
+    const std::string why = std::strerror(errno);
+    stop();
+    throw ControlSocketError("control socket '" + path + "': cannot set mode 0660: " + why);
+  }
+  acceptor_.listen(settings_.max_clients * 2 + 4, error);
+  if (error) {
+    stop();
+    throw ControlSocketError("control socket '" + path + "': cannot listen: " + error.message());
+  }
+  running_ = true;
+  accept_next();
+}
+
+void ControlServer::stop() {
+  running_ = false;
+  asio::error_code ignored;
+  acceptor_.close(ignored);
+  retry_timer_.cancel();
+  const auto clients = clients_;  // close() removes each from clients_
+  for (const auto& client : clients) client->close();
+  if (bound_) ::unlink(settings_.path.c_str());
+  bound_ = false;
+}
+
+void ControlServer::remove(ControlClient* client) {
+  for (auto it = clients_.begin(); it != clients_.end(); ++it) {
+    if (it->get() == client) {
+      clients_.erase(it);
+      break;
+    }
+  }
+  client_count_.store(clients_.size(), std::memory_order_relaxed);
+}
+
+void ControlServer::accept_next() {
+  acceptor_.async_accept(
+      [self = shared_from_this()](asio::error_code error, stream_protocol::socket socket) {
+        if (!self->running_) return;
+        if (error) {
+          if (error == asio::error::operation_aborted) return;
+          // E.g. out of file descriptors: try again shortly instead of spinning.
+          self->retry_timer_.expires_after(std::chrono::milliseconds(100));
+          self->retry_timer_.async_wait([self](asio::error_code e) {
+            if (!e && self->running_) self->accept_next();
+          });
+          return;
+        }
+        if (self->clients_.size() >= static_cast<std::size_t>(self->settings_.max_clients)) {
+          self->refuse(std::move(socket));
+        } else {
+          ++self->accepted_;
+          auto client = std::make_shared<ControlClient>(self, std::move(socket));
+          self->clients_.insert(client);
+          self->client_count_.store(self->clients_.size(), std::memory_order_relaxed);
+          client->start();
+        }
+        self->accept_next();
+      });
+}
+
+void ControlServer::refuse(stream_protocol::socket socket) {
+  ++refused_;
+  static constexpr std::string_view kReply = "{\"ok\":false,\"error\":\"too many clients\"}\n";
+  asio::error_code ignored;
+  socket.non_blocking(true, ignored);  // best effort: never wait on a client we refuse
+  socket.write_some(asio::buffer(kReply.data(), kReply.size()), ignored);
+  socket.shutdown(stream_protocol::socket::shutdown_both, ignored);
+  socket.close(ignored);
+}
+
+std::string ControlServer::handle(std::string_view line) {
+  const ParseResult parsed = parse_request(line);
+  if (!parsed.ok) {
+    ++bad_requests_;
+    return reply_error(parsed.error);
+  }
+  ++requests_;
+  try {
+    std::string reply = handler_ ? handler_(parsed.request) : reply_error("no handler");
+    if (reply.empty() || reply.back() != '\n') reply += '\n';
+    return reply;
+  } catch (...) {
+    ++handler_errors_;
+    return reply_error("internal error");
+  }
+}
+
+}  // namespace detail
+
+ControlSocket::ControlSocket(asio::io_context& io, ControlSocketSettings settings,
+                             ControlHandler handler)
+    : server_(
+          std::make_shared<detail::ControlServer>(io, std::move(settings), std::move(handler))) {}
+
+ControlSocket::~ControlSocket() { server_->stop(); }
+
+void ControlSocket::start() { server_->start(); }
+void ControlSocket::stop() { server_->stop(); }
+const std::string& ControlSocket::path() const { return server_->settings_.path; }
+std::size_t ControlSocket::clients() const {
+  return server_->client_count_.load(std::memory_order_relaxed);
+}
+
+ControlSocketCounters ControlSocket::counters() const {
+  ControlSocketCounters c;
+  c.accepted = server_->accepted_.load();
+  c.refused = server_->refused_.load();
+  c.requests = server_->requests_.load();
+  c.bad_requests = server_->bad_requests_.load();
+  c.oversized = server_->oversized_.load();
+  c.idle_closed = server_->idle_closed_.load();
+  c.handler_errors = server_->handler_errors_.load();
+  return c;
+}
+
+}  // namespace quadtrack::daemon

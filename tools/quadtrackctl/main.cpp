@@ -1,0 +1,277 @@
+// quadtrackctl: the operator's command line for quadtrackd's control socket.
+//
+//   quadtrackctl [--socket PATH] status [--json] | takeoff | land | hold |
+//                mission NAME | emergency | reset
+//
+// The socket is --socket, else $QUADTRACK_SOCKET, else /run/quadtrack/ctl.sock.
+// Exit: 0 done; 1 the daemon answered with an error; 64 usage; 69 the daemon
+// is not running (or does not answer); 77 no permission on the socket.
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "quadtrack/daemon/io/control_protocol.hpp"
+
+namespace {
+
+using quadtrack::daemon::OperatorCommand;
+using quadtrack::daemon::OperatorRequest;
+
+constexpr int kExitRefused = 1;
+constexpr int kExitUsage = 64;         // EX_USAGE
+constexpr int kExitUnavailable = 69;   // EX_UNAVAILABLE
+constexpr int kExitNoPermission = 77;  // EX_NOPERM
+constexpr int kReplyTimeoutMs = 5000;
+constexpr std::size_t kMaxReplyBytes = 1 << 20;
+constexpr const char* kDefaultSocket = "/run/quadtrack/ctl.sock";
+
+constexpr const char* kUsage =
+    "usage: quadtrackctl [--socket PATH] status [--json] | takeoff | land | hold |\n"
+    "                    mission NAME | emergency | reset\n"
+    "  the socket defaults to $QUADTRACK_SOCKET, then /run/quadtrack/ctl.sock\n";
+
+struct Args {
+  std::string socket;
+  OperatorRequest request;
+};
+
+bool parse_args(int argc, char** argv, Args& args) {
+  const char* env = std::getenv("QUADTRACK_SOCKET");
+  args.socket = env != nullptr && *env != '\0' ? env : kDefaultSocket;
+  std::vector<std::string_view> words;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--socket") {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "quadtrackctl: --socket needs a path\n");
+        return false;
+      }
+      args.socket = argv[++i];
+    } else if (a == "-h" || a == "--help") {
+      return false;
+    } else {
+      words.push_back(a);
+    }
+  }
+  if (words.empty()) {
+    std::fprintf(stderr, "quadtrackctl: no command\n");
+    return false;
+  }
+  const std::string_view command = words[0];
+  struct Simple {
+    std::string_view name;
+    OperatorCommand command;
+  };
+  constexpr Simple kSimple[] = {{"takeoff", OperatorCommand::kTakeoff},
+                                {"land", OperatorCommand::kLand},
+                                {"hold", OperatorCommand::kHold},
+                                {"emergency", OperatorCommand::kEmergency},
+                                {"reset", OperatorCommand::kReset}};
+  for (const auto& s : kSimple) {
+    if (command == s.name) {
+      if (words.size() != 1) {
+        std::fprintf(stderr, "quadtrackctl: %s takes no argument\n", s.name.data());
+        return false;
+      }
+      args.request.command = s.command;
+      return true;
+    }
+  }
+  if (command == "status") {
+    args.request.command = OperatorCommand::kStatus;
+    for (std::size_t i = 1; i < words.size(); ++i) {
+      if (words[i] != "--json") {
+        std::fprintf(stderr, "quadtrackctl: status: unknown option '%.*s'\n",
+                     static_cast<int>(words[i].size()), words[i].data());
+        return false;
+      }
+      args.request.json = true;
+    }
+    return true;
+  }
+  if (command == "mission") {
+    if (words.size() != 2) {
+      std::fprintf(stderr, "quadtrackctl: mission needs one NAME\n");
+      return false;
+    }
+    if (!quadtrack::daemon::is_valid_mission_name(words[1])) {
+      std::fprintf(stderr,
+                   "quadtrackctl: mission name '%.*s' must be 1 to 63 characters of A-Z a-z "
+                   "0-9 _ . -\n",
+                   static_cast<int>(words[1].size()), words[1].data());
+      return false;
+    }
+    args.request.command = OperatorCommand::kMission;
+    std::memcpy(args.request.mission, words[1].data(), words[1].size());
+    args.request.mission[words[1].size()] = '\0';
+    return true;
+  }
+  std::fprintf(stderr, "quadtrackctl: unknown command '%.*s'\n", static_cast<int>(command.size()),
+               command.data());
+  return false;
+}
+
+// Sends one request line and reads one reply line. Returns an exit code
+// (0 with `reply` filled) and prints the reason on failure.
+int exchange(const std::string& path, const std::string& request, std::string& reply) {
+  sockaddr_un address{};
+  if (path.size() >= sizeof address.sun_path) {
+    std::fprintf(stderr, "quadtrackctl: socket path '%s' is too long\n", path.c_str());
+    return kExitUsage;
+  }
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    std::fprintf(stderr, "quadtrackctl: socket: %s\n", std::strerror(errno));
+    return kExitUnavailable;
+  }
+  address.sun_family = AF_UNIX;
+  std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    const int error = errno;
+    ::close(fd);
+    if (error == EACCES || error == EPERM) {
+      std::fprintf(stderr, "quadtrackctl: no permission to use %s (%s): are you in its group?\n",
+                   path.c_str(), std::strerror(error));
+      return kExitNoPermission;
+    }
+    std::fprintf(stderr, "quadtrackctl: quadtrackd is not running (cannot connect to %s: %s)\n",
+                 path.c_str(), std::strerror(error));
+    return kExitUnavailable;
+  }
+  std::size_t sent = 0;
+  while (sent < request.size()) {
+    const ssize_t n = ::send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      std::fprintf(stderr, "quadtrackctl: cannot send to %s: %s\n", path.c_str(),
+                   std::strerror(errno));
+      ::close(fd);
+      return kExitUnavailable;
+    }
+    sent += static_cast<std::size_t>(n);
+  }
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(kReplyTimeoutMs);
+  char buffer[4096];
+  for (;;) {
+    const auto newline = reply.find('\n');
+    if (newline != std::string::npos) {
+      reply.resize(newline);
+      ::close(fd);
+      return 0;
+    }
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
+    pollfd p{fd, POLLIN, 0};
+    const int ready = left > 0 ? ::poll(&p, 1, static_cast<int>(left)) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
+      std::fprintf(stderr, "quadtrackctl: quadtrackd did not answer within %d ms on %s\n",
+                   kReplyTimeoutMs, path.c_str());
+      ::close(fd);
+      return kExitUnavailable;
+    }
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0 || reply.size() > kMaxReplyBytes) {
+      std::fprintf(stderr, "quadtrackctl: quadtrackd closed the connection without a reply\n");
+      ::close(fd);
+      return kExitUnavailable;
+    }
+    reply.append(buffer, static_cast<std::size_t>(n));
+  }
+}
+
+std::string text(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+double number(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : std::nan("");
+}
+
+void print_human(const nlohmann::json& s) {
+  const std::string mission = text(s, "mission");
+  const std::string reason = text(s, "reason");
+  std::printf("state:           %s%s%s\n", text(s, "state").c_str(),
+              mission.empty() ? "" : "  mission ", mission.c_str());
+  if (!reason.empty()) std::printf("reason:          %s\n", reason.c_str());
+  std::printf("links:           mocap %s, drone %s\n", text(s, "mocap_link").c_str(),
+              text(s, "drone_link").c_str());
+  std::printf("distance:        %.3f m\n", number(s, "d_m"));
+  std::printf("battery:         %.0f %%\n", number(s, "battery_pct"));
+  std::printf("pose age:        %.1f ms    navdata age: %.1f ms\n", number(s, "pose_age_ms"),
+              number(s, "navdata_age_ms"));
+  for (const char* q : {"latency", "jitter", "compute"}) {
+    const std::string k = std::string(q) + "_us_";
+    std::printf("%-8s (us):    p50 %.0f  p99 %.0f  max %.0f\n", q, number(s, (k + "p50").c_str()),
+                number(s, (k + "p99").c_str()), number(s, (k + "max").c_str()));
+  }
+  const auto count = [&](const char* key) {
+    const auto it = s.find(key);
+    return it != s.end() && it->is_number() ? it->get<unsigned long long>() : 0ULL;
+  };
+  std::printf("deadline misses: %llu    ticks: %llu    poses: %llu    commands: %llu\n",
+              count("deadline_misses"), count("ticks"), count("poses"), count("commands_sent"));
+  const std::string realtime = text(s, "realtime");
+  std::printf("realtime:        %s\n", realtime.empty() ? "none" : realtime.c_str());
+  const std::string log = text(s, "flight_log");
+  std::printf("flight log:      %s (%llu rows, %llu dropped)\n", log.empty() ? "-" : log.c_str(),
+              count("flight_log_rows"), count("flight_log_dropped"));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (!parse_args(argc, argv, args)) {
+    std::fputs(kUsage, stderr);
+    return kExitUsage;
+  }
+  std::string reply;
+  const int rc = exchange(args.socket, quadtrack::daemon::format_request(args.request), reply);
+  if (rc != 0) return rc;
+  const auto j = nlohmann::json::parse(reply, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("ok") || !j["ok"].is_boolean()) {
+    std::fprintf(stderr, "quadtrackctl: unexpected reply from quadtrackd: %.200s\n", reply.c_str());
+    return kExitUnavailable;
+  }
+  const char* command = quadtrack::daemon::to_string(args.request.command);
+  if (!j["ok"].get<bool>()) {
+    const std::string error = text(j, "error");
+    std::fprintf(stderr, "quadtrackctl: %s refused: %s\n", command,
+                 error.empty() ? "(no reason given)" : error.c_str());
+    return kExitRefused;
+  }
+  if (args.request.command == OperatorCommand::kStatus) {
+    const auto status = j.find("status");
+    if (status == j.end() || !status->is_object()) {
+      std::fprintf(stderr, "quadtrackctl: the status reply has no status\n");
+      return kExitUnavailable;
+    }
+    if (args.request.json) {
+      std::printf("%s\n",
+                  status->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    } else {
+      print_human(*status);
+    }
+  } else {
+    std::printf("%s: ok\n", command);
+  }
+  return 0;
+}
