@@ -190,3 +190,9 @@ daemon:
   control:
     max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
     idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected
+
+# --- logging: quadtrackd's log and flight logs ------------------------------
+logging:
+  flight_dir: ""           # one flight-log CSV per flight here (flight-YYYYMMDD-HHMMSS-MISSION.csv, UTC); "" = none
+  max_flight_log_mb: 200   # MB, [0.001, 1e6]; cap per flight file (rows past it are dropped and counted)
+  flight_log_ring_rows: 4096  # [16, 1048576]; rows buffered for the writer thread (a full ring drops rows, counted)
