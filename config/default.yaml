@@ -32,14 +32,25 @@ control:
     feedforward_velocity: false  # true | false; beyond the paper: velocity targets = dw/dt in the vehicle frame (else 0, as the paper); default false
     feedforward_input: false     # true | false; beyond the paper: u_ref = model-inverse steady input of dw/dt (cost (u - u_ref)' R (u - u_ref), each clamped to [-1, 1]; else u_ref = 0, as the paper); default false
     feedforward_target_motion: false  # true | false; beyond the paper: the position target moves along the horizon at the reference's velocity, target(tau) = x_des + tau dw/dt (else it stands still over the horizon, as the paper); default false
+    preview: false         # true | false; beyond the paper: mission preview: where the mission is known in advance (ramp, square, waypoints, csv), the target at tau along the horizon is the mission's reference at t + tau, with the feed-forwards above at that point (overrides feedforward_target_motion there; hold keeps the single target); default false
   rate_hz: 100             # Hz, [1, 1000]; control loop rate (one Controller::update per tick)
   estimator:               # the state [x, y, z, psi, vx_V, vy_V] from mocap poses and navdata
+    type: kalman           # kalman (EKF on eq. 3, the commands sent as input) | differencing (filtered differences of mocap positions); default kalman
     velocity_source: auto  # mocap | navdata | auto (navdata while fresh, else mocap); default auto
-    velocity_cutoff_hz: 10.0  # Hz, [0.1, 1000]; low-pass on differenced mocap velocity; default 10
+    velocity_cutoff_hz: 10.0  # Hz, [0.1, 1000]; differencing only: low-pass on differenced mocap velocity; default 10
     min_dt_s: 0.002        # s, [0, 1]; closer poses are not differenced (jitter); default 0.002
     max_dt_s: 0.2          # s, [0.001, 10], > min_dt_s; a longer gap restarts differencing; default 0.2
     pose_timeout_s: 0.25   # s, [0.001, 10]; an older pose makes the estimate stale (hover); default 0.25
     velocity_timeout_s: 0.25  # s, [0.001, 10]; older navdata velocity is not used; default 0.25
+    latency_compensation_s: 0.0  # s, [0, 1] (and at most 126 ticks); predict the estimate this far ahead with the model and the commands already sent (set to the actuation delay); default 0
+    kalman:                # type kalman: noise levels (standard deviations and white-noise densities)
+      position_noise_m: 0.002     # m, [1e-6, 1]; mocap position noise; default 0.002
+      yaw_noise_rad: 0.005        # rad, [1e-6, 1]; mocap yaw noise; default 0.005
+      velocity_noise_mps: 0.05    # m/s, [1e-6, 10]; navdata velocity noise; default 0.05
+      position_process_noise: 0.002  # m/s/sqrt(Hz), [0, 100]; unmodelled velocity on x, y, z; default 0.002
+      yaw_process_noise: 0.05     # rad/s/sqrt(Hz), [0, 100]; unmodelled yaw rate; default 0.05
+      velocity_process_noise: 0.01   # m/s^2/sqrt(Hz), [0, 100]; unmodelled force on vx_V, vy_V (raise it if eq. 3 fits the drone poorly); default 0.01
+      initial_velocity_std_mps: 1.0  # m/s, [0.001, 100]; velocity uncertainty at the first pose; default 1
   tpc:                     # target position control, eq. (15): x_des = w + K_P e + K_I I(e)
     enabled: true          # true | false; default true (the presets ramp/square turn it off)
     integral: continuous   # continuous (I = integral of e dt, K_I in 1/s) | per_sample (I = sum of e per tick); default continuous
@@ -183,3 +194,16 @@ sim:
     noise_seed: 1          # [0, 2^30]; seed of the noise and dropout generator
     callback_same_source: true  # call back only the address a request came from
     max_links: 256         # [1, 256]; as the reference library
+
+# --- daemon: quadtrackd's operator control socket ---------------------------
+daemon:
+  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
+  control:
+    max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
+    idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected
+
+# --- logging: quadtrackd's log and flight logs ------------------------------
+logging:
+  flight_dir: ""           # one flight-log CSV per flight here (flight-YYYYMMDD-HHMMSS-MISSION.csv, UTC); "" = none
+  max_flight_log_mb: 200   # MB, [0.001, 1e6]; cap per flight file (rows past it are dropped and counted)
+  flight_log_ring_rows: 4096  # [16, 1048576]; rows buffered for the writer thread (a full ring drops rows, counted)
