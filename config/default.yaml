@@ -119,11 +119,12 @@ drone:
   takeoff_timeout_ms: 8000   # ms, [takeoff_start_timeout_ms, 60000]; -> HOVERING
   land_timeout_ms: 8000      # ms, [100, 60000]; REF land -> LANDED
   emergency_timeout_ms: 1000  # ms, [50, 10000]; REF bit 8 held -> state bit 31 changes
+  min_takeoff_battery_pct: 30  # %, [0, 100]; take-off refused below this navdata battery level
   navdata_demo: true         # true: demo navdata (~15 Hz); false: full navdata (~200 Hz)
   session_id: 5174a001       # 8 hex digits; multi-config ids sent as CONFIG_IDS before each CONFIG
   profile_id: 5174a002       # 8 hex digits
   application_id: 5174a003   # 8 hex digits
-  limits:                    # written to the drone at every (re)connect, one CONFIG at a time
+  limits:                    # written at connect, one CONFIG at a time (not again on a reconnect in the air; outdoor/hull never in flight)
     euler_angle_max: 0.2094  # rad, [0, 0.52]; tilt at full PCMD roll/pitch (control:euler_angle_max)
     control_vz_max: 0.7      # m/s, [0.2, 2.0]; climb rate at full PCMD gaz (sent in mm/s)
     control_yaw: 1.745       # rad/s, [0.7, 6.11]; yaw rate at full PCMD yaw

@@ -48,6 +48,11 @@ class FakeDrone {
   // Advances the vehicle and the link to `now`. Returns the navdata packet due
   // now (empty if none or no client); valid until the next call.
   std::span<const std::uint8_t> update(TimePoint now);
+  // The drone goes into emergency by itself (a motor cut out, a crash), as
+  // the firmware does: state bit 31 until cleared by a REF bit 8 edge.
+  void fail_emergency();
+  // The last PCMD accepted had the progressive flag (motion), false for hover.
+  bool last_pcmd_progressive() const { return pcmd_progressive_; }
 
   bool streaming() const { return streaming_; }          // a navdata client is registered
   bool session_active() const { return has_sequence_; }  // an AT client is being heard

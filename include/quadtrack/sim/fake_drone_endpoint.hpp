@@ -25,6 +25,7 @@ struct FakeDroneSnapshot {
   bool streaming = false;       // a navdata client is registered
   bool session_active = false;  // an AT client is being heard
   bool bootstrap = true;
+  bool last_pcmd_progressive = false;  // the last PCMD heard asked for motion
   FakeDroneCounters counters;
 };
 

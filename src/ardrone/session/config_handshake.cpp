@@ -18,29 +18,66 @@ std::string_view view(const std::array<char, 9>& id) { return {id.data(), 8}; }
 }  // namespace
 
 ConfigHandshake::ConfigHandshake(const SessionSettings& s)
-    : ack_timeout_(s.config_ack_timeout_ms), max_retries_(s.config_retries) {
+    : ack_timeout_(s.config_ack_timeout_ms),
+      max_retries_(s.config_retries),
+      navdata_demo_(s.navdata_demo) {
   copy_id(s.session_id, session_id_);
   copy_id(s.profile_id, profile_id_);
   copy_id(s.application_id, application_id_);
-  // Selecting (creating) our ids first: every later CONFIG then carries them.
-  add("custom:session_id", ConfigValue::text(view(session_id_)));
-  add("custom:profile_id", ConfigValue::text(view(profile_id_)));
-  add("custom:application_id", ConfigValue::text(view(application_id_)));
-  add("general:navdata_demo", ConfigValue::boolean(s.navdata_demo));
-  add("control:outdoor", ConfigValue::boolean(s.limits.outdoor));
-  add("control:flight_without_shell", ConfigValue::boolean(s.limits.flight_without_shell));
-  add("control:euler_angle_max", ConfigValue::real(s.limits.euler_angle_max));
-  add("control:control_vz_max",
-      ConfigValue::integer(std::lround(s.limits.control_vz_max * 1000.0)));
-  add("control:control_yaw", ConfigValue::real(s.limits.control_yaw));
-  add("control:altitude_max", ConfigValue::integer(std::lround(s.limits.altitude_max * 1000.0)));
+  using Kind = ConfigEntry::Kind;
+  // Leaving bootstrap first; then selecting (creating) our ids: every later
+  // CONFIG carries them.
+  add("general:navdata_demo", ConfigValue::boolean(s.navdata_demo), Kind::kNavdataMode);
+  add("custom:session_id", ConfigValue::text(view(session_id_)), Kind::kIds);
+  add("custom:profile_id", ConfigValue::text(view(profile_id_)), Kind::kIds);
+  add("custom:application_id", ConfigValue::text(view(application_id_)), Kind::kIds);
+  add("control:outdoor", ConfigValue::boolean(s.limits.outdoor), Kind::kFlightMode);
+  add("control:flight_without_shell", ConfigValue::boolean(s.limits.flight_without_shell),
+      Kind::kFlightMode);
+  add("control:euler_angle_max", ConfigValue::real(s.limits.euler_angle_max), Kind::kLimit);
+  add("control:control_vz_max", ConfigValue::integer(std::lround(s.limits.control_vz_max * 1000.0)),
+      Kind::kLimit);
+  add("control:control_yaw", ConfigValue::real(s.limits.control_yaw), Kind::kLimit);
+  add("control:altitude_max", ConfigValue::integer(std::lround(s.limits.altitude_max * 1000.0)),
+      Kind::kLimit);
+  restart(HandshakeStart{});
 }
 
-void ConfigHandshake::add(const char* key, const ConfigValue& value) {
-  entries_[count_++] = ConfigEntry{key, value};
+void ConfigHandshake::add(const char* key, const ConfigValue& value, ConfigEntry::Kind kind) {
+  entries_[count_++] = ConfigEntry{key, value, kind};
 }
 
-void ConfigHandshake::restart() {
+void ConfigHandshake::plan(std::size_t entry) {
+  plan_[plan_count_++] = static_cast<std::uint8_t>(entry);
+}
+
+void ConfigHandshake::restart(const HandshakeStart& start) {
+  using Kind = ConfigEntry::Kind;
+  plan_count_ = 0;
+  demo_before_ids_ = false;
+  std::size_t demo = count_;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (entries_[i].kind == Kind::kNavdataMode) demo = i;
+  }
+  const bool demo_due = start.bootstrap || start.navdata_demo != navdata_demo_;
+  const bool ids_due = !start.configured_before;
+  if (demo_due) plan(demo);
+  for (std::size_t i = 0; i < count_; ++i) {
+    switch (entries_[i].kind) {
+      case Kind::kNavdataMode:
+        break;
+      case Kind::kIds:
+        if (ids_due) plan(i);
+        break;
+      case Kind::kFlightMode:
+        if (!start.airborne && !start.configured_before) plan(i);
+        break;
+      case Kind::kLimit:
+        if (!start.configured_before) plan(i);
+        break;
+    }
+  }
+  demo_before_ids_ = demo_due && ids_due;
   index_ = 0;
   phase_ = Phase::kStart;
   attempts_ = 0;
@@ -55,8 +92,21 @@ void ConfigHandshake::next_entry() {
 }
 
 void ConfigHandshake::fail_current() {
-  if (failed_key_ == nullptr) failed_key_ = entries_[index_].key;
-  new_failure_ = entries_[index_].key;
+  if (index_ == 0 && demo_before_ids_) {
+    // Ignored before our ids were selected (another tool's session is
+    // active): try it again, with its retries, once the ids are.
+    demo_before_ids_ = false;
+    std::size_t after_ids = 1;
+    while (after_ids < plan_count_ && entries_[plan_[after_ids]].kind == ConfigEntry::Kind::kIds)
+      ++after_ids;
+    for (std::size_t i = plan_count_; i > after_ids; --i) plan_[i] = plan_[i - 1];
+    plan_[after_ids] = plan_[0];
+    ++plan_count_;
+    next_entry();
+    return;
+  }
+  if (failed_key_ == nullptr) failed_key_ = current().key;
+  new_failure_ = current().key;
   next_entry();
 }
 
@@ -78,7 +128,7 @@ void ConfigHandshake::update(TimePoint now, std::uint32_t drone_state, SequenceC
         return;
       }
       {
-        const ConfigEntry& e = entries_[index_];
+        const ConfigEntry& e = current();
         const bool written = sequence.append([&](std::uint32_t seq) {
           return config.config_ids(seq, view(session_id_), view(profile_id_),
                                    view(application_id_));
@@ -110,8 +160,9 @@ void ConfigHandshake::update(TimePoint now, std::uint32_t drone_state, SequenceC
         send_ack_reset();
         phase_ = Phase::kWaitClear;
         phase_start_ = now;
+        if (index_ == 0) demo_before_ids_ = false;  // heard: it stays where it is
       } else if (timed_out) {
-        if (attempts_ <= max_retries_) {
+        if (attempts_ <= max_retries_ && !(index_ == 0 && demo_before_ids_)) {
           ++retries_;
           phase_ = Phase::kStart;
           update(now, drone_state, sequence, stream, config);

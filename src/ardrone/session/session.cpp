@@ -26,6 +26,19 @@ void Session::start() {
   }
   local_at_port_ = at_socket_.local_endpoint().port();
   local_navdata_port_ = navdata_socket_.local_endpoint().port();
+  // Bound to any address: the one the kernel routes to the drone from (a
+  // connected probe socket; no datagram is sent), for the tap's records.
+  asio::ip::address_v4 source = local;
+  if (source.is_unspecified()) {
+    udp::socket probe(at_socket_.get_executor());
+    asio::error_code error;
+    probe.open(udp::v4(), error);
+    if (!error) probe.connect(at_endpoint_, error);
+    if (!error) source = probe.local_endpoint(error).address().to_v4();
+    if (error) source = local;
+  }
+  local_at_ = udp::endpoint(source, local_at_port_);
+  local_navdata_ = udp::endpoint(source, local_navdata_port_);
   running_ = true;
   const TimePoint now = Clock::now();
   core_.start(now);
@@ -42,6 +55,9 @@ void Session::stop() {
   if (!running_) return;
   running_ = false;
   timer_.cancel();
+  core_.stop(Clock::now(), output_);
+  for (const AtBatch& datagram : output_.datagrams())
+    send(datagram.bytes(), at_endpoint_, at_socket_);
   asio::error_code ignored;
   at_socket_.close(ignored);
   navdata_socket_.close(ignored);
@@ -56,10 +72,50 @@ void Session::set_command(const SessionCommand& command) {
 }
 
 std::uint32_t Session::request(FlightRequest request) {
-  const std::uint32_t id = ++request_counter_;
-  request_word_.store(static_cast<std::uint64_t>(id) << 8 | static_cast<std::uint8_t>(request),
-                      std::memory_order_release);
+  const std::uint32_t id = request_counter_.fetch_add(1, std::memory_order_relaxed) + 1;
+  const auto kind = static_cast<std::size_t>(request);
+  if (request == FlightRequest::kNone || kind >= kRequestKinds) return id;
+  request_ids_[kind].store(id, std::memory_order_relaxed);
+  pending_requests_.fetch_or(1u << kind, std::memory_order_release);
   return id;
+}
+
+void Session::take_requests(TimePoint now) {
+  const std::uint32_t pending = pending_requests_.exchange(0, std::memory_order_acquire);
+  if (pending == 0) return;
+  // Emergency first; then the others, land last so that it wins over a take-off.
+  static constexpr FlightRequest kOrder[] = {FlightRequest::kEmergency,
+                                             FlightRequest::kClearEmergency,
+                                             FlightRequest::kTakeoff, FlightRequest::kLand};
+  for (const FlightRequest r : kOrder) {
+    const auto kind = static_cast<std::size_t>(r);
+    if ((pending & (1u << kind)) != 0)
+      core_.request(r, now, request_ids_[kind].load(std::memory_order_relaxed));
+  }
+}
+
+TimePoint Session::send_now(const SessionCommand& command) {
+  set_command(command);
+  if (!running_ || !core_.flying_under_command() || core_.status().degraded) return TimePoint{};
+  last_at_send_ = TimePoint{};
+  next_tick_ = Clock::now();  // tick() schedules the next keep-alive a period from now
+  tick();
+  return last_at_send_;
+}
+
+void Session::report(TapDirection direction, const udp::endpoint& local,
+                     const udp::endpoint& remote, std::span<const std::uint8_t> bytes,
+                     TimePoint time) {
+  TapRecord record;
+  record.transport = TapTransport::kUdp;
+  record.direction = direction;
+  const TapEndpoint l{local.address().to_v4().to_uint(), local.port()};
+  const TapEndpoint r{remote.address().to_v4().to_uint(), remote.port()};
+  record.source = direction == TapDirection::kOut ? l : r;
+  record.destination = direction == TapDirection::kOut ? r : l;
+  record.time = time;
+  record.payload = bytes;
+  tap_->on_datagram(record);
 }
 
 void Session::receive() {
@@ -67,9 +123,11 @@ void Session::receive() {
       asio::buffer(receive_buffer_), sender_, [this](const asio::error_code& error, std::size_t n) {
         if (!running_ || error == asio::error::operation_aborted) return;
         if (!error) {
+          const TimePoint now = Clock::now();
+          const std::span<const std::uint8_t> bytes(receive_buffer_.data(), n);
+          if (tap_ != nullptr) report(TapDirection::kIn, local_navdata_, sender_, bytes, now);
           if (sender_ == navdata_endpoint_) {
-            core_.on_navdata(std::span<const std::uint8_t>(receive_buffer_.data(), n),
-                             Clock::now());
+            core_.on_navdata(bytes, now);
             publish(last_compute_time_s_);
             log_changes();
           } else {
@@ -95,18 +153,20 @@ void Session::schedule() {
 void Session::send(std::span<const std::uint8_t> bytes, const udp::endpoint& to,
                    udp::socket& socket) {
   asio::error_code error;
+  const TimePoint now = Clock::now();
   socket.send_to(asio::buffer(bytes.data(), bytes.size()), to, 0, error);
-  if (error) core_.on_send_error();
+  if (error) {
+    core_.on_send_error();
+    return;
+  }
+  const bool at = &socket == &at_socket_;
+  if (at) last_at_send_ = now;
+  if (tap_ != nullptr) report(TapDirection::kOut, at ? local_at_ : local_navdata_, to, bytes, now);
 }
 
 void Session::tick() {
   const TimePoint start = Clock::now();
-  const std::uint64_t word = request_word_.load(std::memory_order_acquire);
-  const auto id = static_cast<std::uint32_t>(word >> 8);
-  if (id != request_seen_) {
-    request_seen_ = id;
-    core_.request(static_cast<FlightRequest>(word & 0xffu), start);
-  }
+  take_requests(start);
   const CommandSlot slot = command_.load();
   SessionCommand command;
   for (int i = 0; i < 4; ++i) command.u(i) = slot.u[static_cast<std::size_t>(i)];

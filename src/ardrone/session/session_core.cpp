@@ -40,7 +40,13 @@ void SessionCore::start(TimePoint now) {
   status_.at_sequence = 0;
 }
 
+void SessionCore::clear_error() {
+  status_.error = SessionError::kNone;
+  status_.error_key = nullptr;
+}
+
 void SessionCore::raise(SessionError error, TimePoint now, const char* key) {
+  ++status_.counters.errors_by_kind[static_cast<std::size_t>(error)];
   status_.error = error;
   status_.error_key = key;
   status_.error_state = status_.navdata.state;
@@ -66,17 +72,30 @@ void SessionCore::restart_link(TimePoint now, SessionError reason) {
   start(now);
 }
 
-std::uint32_t SessionCore::request(FlightRequest request, TimePoint /*now*/) {
+std::uint32_t SessionCore::request(FlightRequest request, TimePoint /*now*/, std::uint32_t id) {
+  const bool emergency_standing =
+      (request_new_ && pending_ == FlightRequest::kEmergency) || op_ == Op::kEmergency;
+  if (emergency_standing && request != FlightRequest::kEmergency) {
+    ++status_.counters.requests_superseded;
+    return id != 0 ? id : status_.request_id + 1;
+  }
   pending_ = request;
   request_new_ = request != FlightRequest::kNone;
   status_.request = request;
   status_.request_state = RequestState::kPending;
-  return ++status_.request_id;
+  status_.request_id = id != 0 ? id : status_.request_id + 1;
+  return status_.request_id;
 }
 
 bool SessionCore::airborne_now() const {
   const Navdata& n = status_.navdata;
   return n.has_demo ? is_airborne(n.demo.major()) : has_bit(n, state_bits::kFlying);
+}
+
+bool SessionCore::flying_under_command() const {
+  const CtrlState major = major_of(status_.navdata);
+  return status_.link == LinkState::kReady && takeoff_ && op_ == Op::kNone &&
+         (major == CtrlState::kHovering || major == CtrlState::kFlying);
 }
 
 bool SessionCore::landed_now() const {
@@ -140,7 +159,13 @@ void SessionCore::adopt(const Navdata& navdata, TimePoint /*now*/) {
   emergency_bit_ = false;
   seen_non_bootstrap_ = !navdata.bootstrap();
   sequence_.reset();
-  handshake_.restart();
+  HandshakeStart start;
+  start.bootstrap = navdata.bootstrap();
+  start.navdata_demo = state_bits::has(navdata.state, state_bits::kNavdataDemo);
+  start.airborne = airborne_now();
+  // In the air it cannot have rebooted since we configured it: only what changed.
+  start.configured_before = configured_once_ && start.airborne;
+  handshake_.restart(start);
   status_.link = LinkState::kConfiguring;
   status_.configured = false;
 }
@@ -188,6 +213,8 @@ void SessionCore::update_connecting(TimePoint now, SessionOutput& out) {
 void SessionCore::finish_op(RequestState result, SessionError error, TimePoint now) {
   status_.request_state = result;
   if (error != SessionError::kNone) raise(error, now);
+  // A confirmed landing ends what went before: the drone is down and idle.
+  if (result == RequestState::kDone && status_.request == FlightRequest::kLand) clear_error();
   op_ = Op::kNone;
 }
 
@@ -230,6 +257,11 @@ void SessionCore::begin_request(TimePoint now) {
       op_ = Op::kClearEmergency;
       return;
     case FlightRequest::kTakeoff:
+      if (status_.link == LinkState::kConfigFailed) {
+        status_.request_state = RequestState::kFailed;
+        op_ = Op::kNone;
+        return raise(SessionError::kConfigNotAcknowledged, now, handshake_.failed_key());
+      }
       if (status_.link != LinkState::kReady || !status_.configured)
         return finish_op(RequestState::kFailed, SessionError::kNotReady, now);
       if ((n.state & state_bits::kPreflightFaults) != 0)
@@ -242,6 +274,9 @@ void SessionCore::begin_request(TimePoint now) {
       }
       if (!landed_now())
         return finish_op(RequestState::kFailed, SessionError::kTakeoffRefused, now);
+      if (!n.has_demo ||
+          n.demo.battery_pct < static_cast<std::uint32_t>(settings_.min_takeoff_battery_pct))
+        return finish_op(RequestState::kFailed, SessionError::kBatteryLow, now);
       // Flat trim on the ground first (docs/protocols/ardrone.md §3.4, §7 step 7); the take-off
       // bit follows.
       want_landed_ = false;
@@ -294,7 +329,10 @@ void SessionCore::track_op(TimePoint now) {
         return finish_op(RequestState::kFailed, SessionError::kLandTimeout, now);
       return;
     case Op::kEmergency:
-      if (emergency || elapsed > milliseconds(settings_.emergency_timeout_ms)) {
+      // Blind (degraded), bit 8 is held: a lost link keeps the request across
+      // the reconnect rather than giving it up here.
+      if (emergency ||
+          (!status_.degraded && elapsed > milliseconds(settings_.emergency_timeout_ms))) {
         emergency_bit_ = false;
         return finish_op(emergency ? RequestState::kDone : RequestState::kFailed,
                          emergency ? SessionError::kNone : SessionError::kEmergencyTimeout, now);
@@ -331,12 +369,9 @@ void SessionCore::watch_unrequested_changes(TimePoint now) {
 void SessionCore::build_stream(TimePoint now, const SessionCommand& command, TimePoint command_time,
                                AtBatch& stream) {
   const Navdata& n = status_.navdata;
-  const CtrlState major = major_of(n);
   const bool fresh = now - command_time <= milliseconds(settings_.command_timeout_ms);
   // Motion only when flying and healthy; everything else is position hold.
-  const bool move = !command.hover && fresh && !status_.degraded && takeoff_ &&
-                    status_.link == LinkState::kReady && op_ == Op::kNone &&
-                    (major == CtrlState::kHovering || major == CtrlState::kFlying);
+  const bool move = !command.hover && fresh && !status_.degraded && flying_under_command();
   const Pcmd pcmd = move ? pcmd_from_control(command.u) : Pcmd::hover();
   const bool trimming = op_ == Op::kTakeoff && ftrim_ticks_left_ > 0 && landed_now();
   if (trimming) sequence_.append([&](std::uint32_t seq) { return stream.ftrim(seq); });
@@ -394,14 +429,46 @@ void SessionCore::update(TimePoint now, const SessionCommand& command, TimePoint
       raise(SessionError::kConfigNotAcknowledged, now, key);
     status_.counters.config_retries = handshake_.retries();
     if (handshake_.done()) {
-      status_.link = LinkState::kReady;
       status_.configured = handshake_.failed_key() == nullptr;
+      status_.link = status_.configured ? LinkState::kReady : LinkState::kConfigFailed;
+      if (status_.configured) {
+        configured_once_ = true;
+        // Recovered: the link errors that led here no longer stand.
+        const SessionError e = status_.error;
+        if (e == SessionError::kNoNavdata || e == SessionError::kLinkLost ||
+            e == SessionError::kDroneRestarted || e == SessionError::kConfigNotAcknowledged)
+          clear_error();
+      }
     }
   }
   out.at_count = config.empty() ? 1 : 2;
+  count_sent(out);
+}
+
+void SessionCore::count_sent(const SessionOutput& out) {
   status_.counters.at_datagrams_sent += out.at_count;
-  status_.counters.at_commands_sent += stream.command_count() + config.command_count();
+  for (const AtBatch& datagram : out.datagrams())
+    status_.counters.at_commands_sent += datagram.command_count();
   status_.at_sequence = sequence_.last();
+}
+
+void SessionCore::stop(TimePoint /*now*/, SessionOutput& out) {
+  out.send_trigger = false;
+  out.at_count = 0;
+  out.at[0].clear();
+  out.at[1].clear();
+  // AT commands go out only once navdata was read (never in kConnecting).
+  if (status_.link == LinkState::kConfiguring || status_.link == LinkState::kReady ||
+      status_.link == LinkState::kConfigFailed) {
+    AtBatch& last = out.at[0];
+    const std::uint32_t ref = ref_bits::make(takeoff_, emergency_bit_);
+    sequence_.append([&](std::uint32_t seq) { return last.ref(seq, ref); });
+    sequence_.append([&](std::uint32_t seq) { return last.pcmd(seq, Pcmd::hover()); });
+    status_.pcmd_hover = true;
+    out.at_count = 1;
+    count_sent(out);
+  }
+  status_.link = LinkState::kIdle;
 }
 
 }  // namespace quadtrack::ardrone

@@ -71,6 +71,8 @@ SessionSettings SessionSettings::from_config(const config::Config& config,
   s.land_timeout_ms = config.get_int(key("land_timeout_ms"), d.land_timeout_ms, 100, 60000);
   s.emergency_timeout_ms =
       config.get_int(key("emergency_timeout_ms"), d.emergency_timeout_ms, 50, 10000);
+  s.min_takeoff_battery_pct =
+      config.get_int(key("min_takeoff_battery_pct"), d.min_takeoff_battery_pct, 0, 100);
   s.navdata_demo = config.get_bool(key("navdata_demo"), d.navdata_demo);
   s.session_id = read_hex_id(config, key("session_id"), d.session_id);
   s.profile_id = read_hex_id(config, key("profile_id"), d.profile_id);

@@ -16,6 +16,8 @@ std::string_view to_string(LinkState state) {
       return "configuring";
     case LinkState::kReady:
       return "ready";
+    case LinkState::kConfigFailed:
+      return "config_failed";
   }
   return "unknown";
 }
@@ -82,6 +84,8 @@ std::string_view to_string(SessionError error) {
       return "link_lost";
     case SessionError::kDroneRestarted:
       return "drone_restarted";
+    case SessionError::kBatteryLow:
+      return "battery_low";
   }
   return "unknown";
 }

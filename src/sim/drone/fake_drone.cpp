@@ -189,6 +189,10 @@ bool FakeDrone::apply_config(std::string_view key, std::string_view value) {
   return true;
 }
 
+void FakeDrone::fail_emergency() {
+  if (vehicle_.mode() != VehicleMode::kEmergency) vehicle_.toggle_emergency();
+}
+
 void FakeDrone::on_navdata_trigger(TimePoint now) {
   ++counters_.triggers;
   if (streaming_) return;

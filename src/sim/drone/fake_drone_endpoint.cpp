@@ -53,6 +53,7 @@ FakeDroneSnapshot FakeDroneEndpoint::snapshot() const {
   s.streaming = drone_.streaming();
   s.session_active = drone_.session_active();
   s.bootstrap = drone_.bootstrap();
+  s.last_pcmd_progressive = drone_.last_pcmd_progressive();
   s.counters = drone_.counters();
   return s;
 }

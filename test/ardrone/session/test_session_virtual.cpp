@@ -1,8 +1,10 @@
 // The session against the fake drone, joined in memory on a virtual clock:
 // deterministic, and free to wait out the drone's 2 s watchdog.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "quadtrack/ardrone/at_parser.hpp"
 #include "quadtrack/ardrone/navdata_encoder.hpp"
@@ -86,6 +88,12 @@ TEST_CASE("session reads navdata first - then configures the drone one CONFIG at
     CHECK(d.text.find("AT*CONFIG=") == d.text.rfind("AT*CONFIG="));
   }
   CHECK(configs == 10);
+  // navdata_demo first: the drone leaves bootstrap before anything else.
+  const auto first_config = std::find_if(link.sent.begin(), link.sent.end(), [](const auto& d) {
+    return contains(d.text, "AT*CONFIG=");
+  });
+  REQUIRE(first_config != link.sent.end());
+  CHECK(contains(first_config->text, "\"general:navdata_demo\""));
   CHECK(link.drone->counters().configs_applied == 10);
   CHECK(link.drone->counters().configs_ignored == 0);
   CHECK(link.drone->session_id() == "5174a001");
@@ -216,7 +224,9 @@ TEST_CASE("a stalled session: the drone hovers - drops it after 2 s - and the se
   REQUIRE(link.run_until([&] { return link.status().counters.reconnects >= 1 && link.ready(); },
                          6000ms));
   CHECK(link.status().configured);
-  CHECK(link.status().error == SessionError::kDroneRestarted);
+  CHECK(link.status()
+            .counters.errors_by_kind[static_cast<std::size_t>(SessionError::kDroneRestarted)] >= 1);
+  CHECK(link.status().error == SessionError::kNone);  // recovered: it no longer stands
   CHECK(link.drone->streaming());
   CHECK_FALSE(link.drone->bootstrap());
   CHECK(link.drone->vehicle().airborne());
@@ -326,7 +336,9 @@ TEST_CASE("session notices the drone landing by itself and does not take off aga
   FakeDroneSettings d;
   d.vehicle.battery_pct = 24.0;
   d.vehicle.battery_drain_pct_per_min = 60.0;  // 1 %/s: low 4 s after the take-off starts
-  VirtualLink link(session_settings(), d);
+  SessionSettings s = session_settings();
+  s.min_takeoff_battery_pct = 20;
+  VirtualLink link(s, d);
   take_off(link);
   REQUIRE(link.run_until([&] { return link.status().error == SessionError::kUnexpectedLanding; },
                          5000ms));
@@ -340,7 +352,9 @@ TEST_CASE("session reports a CONFIG that is never acknowledged by its key - and 
   link.at_filter = [](std::string_view text) {
     return !contains(std::string(text), "altitude_max");
   };
-  REQUIRE(link.run_until([&] { return link.ready(); }, 8000ms));
+  // A distinct state: streaming, but not ready.
+  REQUIRE(link.run_until([&] { return link.status().link == LinkState::kConfigFailed; }, 8000ms));
+  CHECK_FALSE(link.ready());
   CHECK_FALSE(link.status().configured);
   CHECK(link.status().error == SessionError::kConfigNotAcknowledged);
   REQUIRE(link.status().error_key != nullptr);
@@ -348,7 +362,11 @@ TEST_CASE("session reports a CONFIG that is never acknowledged by its key - and 
   CHECK(link.status().counters.config_retries == 2);
   link.request(FlightRequest::kTakeoff);
   link.run_for(200ms);
-  CHECK(link.status().error == SessionError::kNotReady);
+  CHECK(link.status().request_state == RequestState::kFailed);
+  // The refusal says why: the configuration failed, naming the key.
+  CHECK(link.status().error == SessionError::kConfigNotAcknowledged);
+  REQUIRE(link.status().error_key != nullptr);
+  CHECK(std::string(link.status().error_key) == "control:altitude_max");
   CHECK(link.truth().mode == VehicleMode::kLanded);
 }
 
@@ -361,7 +379,11 @@ TEST_CASE("session configures a drone on which another tool left a multi-config 
   connect(link);
   CHECK(link.drone->session_id() == "5174a001");
   CHECK(link.drone->vehicle().limits().altitude_max == Approx(2.5));
-  CHECK(link.drone->counters().configs_ignored == 0);
+  // navdata_demo, sent first, is ignored once under the other tool's session,
+  // then acknowledged after our ids were selected.
+  CHECK(link.drone->counters().configs_ignored == 1);
+  CHECK_FALSE(link.drone->bootstrap());
+  CHECK(link.status().configured);
 }
 
 TEST_CASE("session decays a stale setpoint to hover") {
@@ -376,7 +398,8 @@ TEST_CASE("session decays a stale setpoint to hover") {
   CHECK(link.sent.back().text.find(",0,0,0,0,0\r") != std::string::npos);
 }
 
-TEST_CASE("session counts rejected - stale and missing navdata - and re-establishes on renumbering") {
+TEST_CASE(
+    "session counts rejected - stale and missing navdata - and re-establishes on renumbering") {
   SessionCore core(session_settings());
   quadtrack::TimePoint now = quadtrack::TimePoint{} + 1000s;
   core.start(now);
@@ -503,4 +526,318 @@ TEST_CASE("session keeps a land request across a reconnect") {
       link.run_until([&] { return link.status().request_state == RequestState::kDone; }, 8000ms));
   CHECK(link.truth().mode == VehicleMode::kLanded);
   CHECK_FALSE(link.status().ref_takeoff);
+}
+
+// ---- Each branch of the state machine, by name ------------------------------
+
+namespace {
+
+// PCMD arguments as sent: ",<flag>,<roll>,<pitch>,<gaz>,<yaw>\r" after the number.
+bool sends_motion(const std::string& text) {
+  AtDatagramReader reader(text);
+  AtCommand command;
+  bool motion = false;
+  for (AtParseStatus st; (st = reader.next(command)) != AtParseStatus::kEnd;) {
+    if (st == AtParseStatus::kOk && command.type == AtCommandType::kPcmd)
+      motion |= !command.pcmd().is_hover();
+  }
+  return motion;
+}
+
+// Datagrams with motion in sent[from, to) (to: the end by default).
+std::size_t count_motion(const VirtualLink& link, std::size_t from, std::size_t to = SIZE_MAX) {
+  std::size_t n = 0;
+  for (std::size_t i = from; i < std::min(to, link.sent.size()); ++i)
+    n += sends_motion(link.sent[i].text) ? 1 : 0;
+  return n;
+}
+
+std::vector<std::string> config_keys(const VirtualLink& link, std::size_t from) {
+  std::vector<std::string> keys;
+  for (std::size_t i = from; i < link.sent.size(); ++i) {
+    AtDatagramReader reader(link.sent[i].text);
+    AtCommand command;
+    for (AtParseStatus st; (st = reader.next(command)) != AtParseStatus::kEnd;) {
+      if (st == AtParseStatus::kOk && command.type == AtCommandType::kConfig)
+        keys.emplace_back(command.config_key());
+    }
+  }
+  return keys;
+}
+
+bool done(const VirtualLink& link) { return link.status().request_state == RequestState::kDone; }
+bool failed(const VirtualLink& link) {
+  return link.status().request_state == RequestState::kFailed;
+}
+std::uint32_t errors_of(const VirtualLink& link, SessionError e) {
+  return link.status().counters.errors_by_kind[static_cast<std::size_t>(e)];
+}
+
+}  // namespace
+
+TEST_CASE("branch take-off and landing: position hold while they run whatever the command") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  connect(link);
+  link.set_command(axis(model::kUf, 0.5));  // the control loop asks for motion throughout
+  const std::size_t before_takeoff = link.sent.size();
+  link.request(FlightRequest::kTakeoff);
+  REQUIRE(link.run_until([&] { return done(link); }, 10000ms));
+  // The tick that saw HOVERING confirmed the take-off and may move: not before.
+  CHECK(count_motion(link, before_takeoff, link.sent.size() - 1) == 0);
+  link.run_for(300ms);
+  CHECK(count_motion(link, before_takeoff) > 0);  // flying under command: it moves
+
+  const std::size_t before_land = link.sent.size();
+  link.request(FlightRequest::kLand);
+  REQUIRE(link.run_until([&] { return done(link); }, 10000ms));
+  CHECK(count_motion(link, before_land) == 0);
+  CHECK(link.truth().mode == VehicleMode::kLanded);
+}
+
+TEST_CASE("branch connect to a drone taking off: position hold until it hovers") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  connect(link);
+  link.request(FlightRequest::kTakeoff);
+  REQUIRE(link.run_until([&] { return link.truth().mode == VehicleMode::kTakingOff; }, 2000ms));
+  link.restart_session();
+  link.set_command(axis(model::kUf, 0.5));
+  const std::size_t first = link.sent.size();
+  REQUIRE(link.run_until([&] { return link.truth().mode == VehicleMode::kHovering; }, 5000ms));
+  CHECK(link.status().ref_takeoff);  // adopted: it keeps flying
+  CHECK(count_motion(link, first) == 0);
+  link.run_for(500ms);
+  CHECK(count_motion(link, first) > 0);
+}
+
+TEST_CASE("branch unexpected emergency while flying: the take-off bit is cleared") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.drone->fail_emergency();  // a motor cut out
+  REQUIRE(link.run_until([&] { return link.status().error == SessionError::kUnexpectedEmergency; },
+                         1000ms));
+  CHECK_FALSE(link.status().ref_takeoff);
+  CHECK(errors_of(link, SessionError::kUnexpectedEmergency) == 1);
+  link.run_for(1000ms);  // it fell
+  const std::size_t first = link.sent.size();
+  link.request(FlightRequest::kClearEmergency);
+  REQUIRE(link.run_until([&] { return done(link); }, 2000ms));
+  link.run_for(2000ms);
+  CHECK(link.truth().mode == VehicleMode::kLanded);  // cleared, and not taken off again
+  for (std::size_t i = first; i < link.sent.size(); ++i)
+    CHECK_FALSE(contains(link.sent[i].text, ",290718208\r"));
+}
+
+TEST_CASE("branch unexpected emergency during take-off: the request fails and the bit is cleared") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  connect(link);
+  link.request(FlightRequest::kTakeoff);
+  REQUIRE(link.run_until([&] { return link.truth().mode == VehicleMode::kTakingOff; }, 2000ms));
+  link.drone->fail_emergency();
+  REQUIRE(link.run_until([&] { return failed(link); }, 1000ms));
+  CHECK(link.status().error == SessionError::kUnexpectedEmergency);
+  CHECK_FALSE(link.status().ref_takeoff);
+}
+
+TEST_CASE("branch unexpected emergency during landing: the request fails") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.request(FlightRequest::kLand);
+  REQUIRE(link.run_until([&] { return link.truth().mode == VehicleMode::kLanding; }, 2000ms));
+  link.drone->fail_emergency();
+  REQUIRE(link.run_until([&] { return failed(link); }, 1000ms));
+  CHECK(link.status().error == SessionError::kUnexpectedEmergency);
+  CHECK_FALSE(link.status().ref_takeoff);
+}
+
+TEST_CASE("branch emergency requested while the link is down: sent once navdata is back") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.link_up = false;
+  link.run_for(100ms);
+  link.request(FlightRequest::kEmergency);
+  link.run_for(3000ms);  // degraded, then lost: the session re-establishes
+  CHECK(link.status().counters.reconnects == 1);
+  CHECK(link.status().error == SessionError::kLinkLost);
+  CHECK(link.truth().mode == VehicleMode::kHovering);  // the drone never heard it
+  link.link_up = true;
+  REQUIRE(link.run_until([&] { return done(link); }, 5000ms));
+  CHECK(link.status().request == FlightRequest::kEmergency);
+  CHECK(link.truth().mode == VehicleMode::kEmergency);
+  CHECK(errors_of(link, SessionError::kEmergencyTimeout) == 0);
+}
+
+TEST_CASE("branch emergency requested just before the link is lost: kept across the reconnect") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.link_up = false;
+  link.run_for(1500ms);  // degraded, 0.5 s before link_lost_ms
+  link.request(FlightRequest::kEmergency);
+  link.run_for(1500ms);
+  CHECK(link.status().counters.reconnects == 1);
+  link.link_up = true;
+  REQUIRE(link.run_until([&] { return done(link); }, 5000ms));
+  CHECK(link.truth().mode == VehicleMode::kEmergency);
+}
+
+TEST_CASE("branch emergency then land in one tick: the emergency is sent") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.request(FlightRequest::kEmergency);
+  link.request(FlightRequest::kLand);  // no tick in between
+  REQUIRE(link.run_until([&] { return done(link); }, 2000ms));
+  CHECK(link.status().request == FlightRequest::kEmergency);
+  CHECK(link.truth().mode == VehicleMode::kEmergency);
+  CHECK(link.status().counters.requests_superseded == 1);
+  // A request while the emergency is still in progress does not undo it either.
+  VirtualLink second(session_settings(), FakeDroneSettings{});
+  take_off(second);
+  second.request(FlightRequest::kEmergency);
+  second.run_for(31ms);  // begun: REF bit 8 sent
+  second.request(FlightRequest::kClearEmergency);
+  REQUIRE(second.run_until([&] { return done(second); }, 2000ms));
+  CHECK(second.status().request == FlightRequest::kEmergency);
+  CHECK(second.truth().mode == VehicleMode::kEmergency);
+}
+
+TEST_CASE("branch take-off refused while the drone is landing") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.request(FlightRequest::kLand);
+  REQUIRE(link.run_until([&] { return link.truth().mode == VehicleMode::kLanding; }, 2000ms));
+  link.request(FlightRequest::kTakeoff);
+  link.run_for(300ms);
+  CHECK(failed(link));
+  CHECK(link.status().error == SessionError::kTakeoffRefused);
+  CHECK_FALSE(link.status().ref_takeoff);
+  REQUIRE(link.run_until([&] { return link.truth().mode == VehicleMode::kLanded; }, 5000ms));
+  link.run_for(1000ms);
+  CHECK(link.truth().mode == VehicleMode::kLanded);
+}
+
+TEST_CASE("branch take-off refused below min_takeoff_battery_pct") {
+  FakeDroneSettings d;
+  d.vehicle.battery_pct = 25.0;  // above the drone's own low-battery bit (20 %)
+  SessionSettings s = session_settings();
+  REQUIRE(s.min_takeoff_battery_pct == 30);
+  VirtualLink link(s, d);
+  connect(link);
+  REQUIRE_FALSE(state_bits::has(link.status().navdata.state, state_bits::kVbatLow));
+  link.request(FlightRequest::kTakeoff);
+  link.run_for(500ms);
+  CHECK(failed(link));
+  CHECK(link.status().error == SessionError::kBatteryLow);
+  CHECK(link.truth().mode == VehicleMode::kLanded);
+  CHECK_FALSE(link.status().ref_takeoff);
+
+  s.min_takeoff_battery_pct = 20;
+  VirtualLink lower(s, d);
+  take_off(lower);
+  CHECK(lower.status().error == SessionError::kNone);
+}
+
+TEST_CASE("branch emergency timeout: bit 31 never shows and REF bit 8 is released") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.at_filter = [](std::string_view text) {
+    return text.find(",290717952\r") == std::string_view::npos;  // REF with bit 8 lost
+  };
+  link.request(FlightRequest::kEmergency);
+  REQUIRE(link.run_until([&] { return failed(link); }, 3000ms));
+  CHECK(link.status().error == SessionError::kEmergencyTimeout);
+  CHECK_FALSE(link.status().ref_emergency);
+  CHECK(link.truth().mode != VehicleMode::kEmergency);
+}
+
+TEST_CASE("branch emergency clear timeout: bit 31 stays and REF bit 8 is released") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.request(FlightRequest::kEmergency);
+  REQUIRE(link.run_until([&] { return done(link); }, 2000ms));
+  link.run_for(1000ms);
+  link.at_filter = [](std::string_view text) {
+    return text.find(",290717952\r") == std::string_view::npos;
+  };
+  link.request(FlightRequest::kClearEmergency);
+  REQUIRE(link.run_until([&] { return failed(link); }, 3000ms));
+  CHECK(link.status().error == SessionError::kEmergencyClearTimeout);
+  CHECK_FALSE(link.status().ref_emergency);
+  CHECK(link.truth().mode == VehicleMode::kEmergency);
+}
+
+TEST_CASE("branch link lost: reported then cleared once the link is configured again") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.link_up = false;
+  link.run_for(2100ms);
+  CHECK(link.status().error == SessionError::kLinkLost);
+  CHECK(link.status().link == LinkState::kConnecting);
+  link.link_up = true;
+  REQUIRE(link.run_until([&] { return link.ready(); }, 6000ms));
+  CHECK(link.status().error == SessionError::kNone);
+  CHECK(errors_of(link, SessionError::kLinkLost) == 1);
+}
+
+TEST_CASE("branch a confirmed landing clears the standing error") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.request(FlightRequest::kClearEmergency);  // refused: not in emergency
+  link.run_for(100ms);
+  REQUIRE(link.status().error == SessionError::kNotInEmergency);
+  link.request(FlightRequest::kLand);
+  REQUIRE(link.run_until([&] { return done(link); }, 10000ms));
+  CHECK(link.status().error == SessionError::kNone);
+  CHECK(errors_of(link, SessionError::kNotInEmergency) == 1);
+}
+
+TEST_CASE("branch reconnect in the air: no flight-mode key and only what is needed") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  // The link goes for longer than the drone keeps a client: it drops us and
+  // goes back to bootstrap, still flying.
+  link.link_up = false;
+  link.run_for(2500ms);
+  const std::size_t first = link.sent.size();
+  link.link_up = true;
+  REQUIRE(link.run_until([&] { return link.ready(); }, 6000ms));
+  CHECK(config_keys(link, first) == std::vector<std::string>{"general:navdata_demo"});
+  CHECK(link.status().configured);
+  CHECK_FALSE(link.drone->bootstrap());
+
+  // A new session (the daemon restarted) does not know what the drone holds:
+  // ids and limits again, still never the flight mode in the air.
+  link.restart_session();
+  const std::size_t second = link.sent.size();
+  REQUIRE(link.run_until([&] { return link.ready(); }, 6000ms));
+  const std::vector<std::string> keys = config_keys(link, second);
+  CHECK(keys.size() == 7);
+  for (const auto& key : keys) {
+    CHECK(key != "control:outdoor");
+    CHECK(key != "control:flight_without_shell");
+    CHECK(key != "general:navdata_demo");  // already in demo mode
+  }
+  CHECK(link.truth().mode == VehicleMode::kHovering);
+}
+
+TEST_CASE("branch stop: the last AT command is a hover PCMD") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.set_command(axis(model::kUf, 0.5));
+  link.run_for(300ms);
+  REQUIRE(sends_motion(link.sent.back().text));
+  SessionOutput out;
+  link.session->stop(link.now, out);
+  REQUIRE(out.at_count == 1);
+  const std::string text(out.at[0].view());
+  CHECK_FALSE(sends_motion(text));
+  AtDatagramReader reader(text);
+  AtCommand command;
+  AtCommandType last = AtCommandType::kOther;
+  for (AtParseStatus st; (st = reader.next(command)) != AtParseStatus::kEnd;) {
+    REQUIRE(st == AtParseStatus::kOk);
+    last = command.type;
+  }
+  CHECK(last == AtCommandType::kPcmd);
+  CHECK(contains(text, "AT*REF="));
+  CHECK(contains(text, ",290718208\r"));  // still flying: the take-off bit as sent
+  CHECK(link.status().link == LinkState::kIdle);
 }

@@ -129,7 +129,9 @@ TEST_CASE("session writes the limits in the drone's units - as C-locale text") {
   CHECK(value("control:control_vz_max") == "1200");
   CHECK(value("control:control_yaw") == "3.5");
   CHECK(value("control:altitude_max") == "2500");
-  // The ids come first, and outdoor/hull before the limits they select.
-  CHECK(std::string(h.entry(0).key) == "custom:session_id");
+  // navdata_demo first (bootstrap is left early), then the ids, and
+  // outdoor/hull before the limits they select.
+  CHECK(std::string(h.entry(0).key) == "general:navdata_demo");
+  CHECK(std::string(h.entry(1).key) == "custom:session_id");
   CHECK(std::string(h.entry(4).key) == "control:outdoor");
 }

@@ -8,6 +8,12 @@
 //   session.set_command({u, false});      // each control tick (any one thread)
 //   session.request(FlightRequest::kTakeoff);
 //   SessionStatus s = session.status();   // link, request state, error, navdata
+//
+// Flight requests cross threads as a set of pending bits (one per kind, with
+// the id of the latest of each kind), taken by the io thread every tick in a
+// fixed order: emergency first, so an emergency is never lost or overtaken
+// by a lesser request made within the same tick; of take-off and land in one
+// tick, land wins.
 #pragma once
 
 #include <array>
@@ -19,6 +25,7 @@
 
 #include "quadtrack/ardrone/navdata.hpp"
 #include "quadtrack/ardrone/session/session_core.hpp"
+#include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
 
 namespace quadtrack::ardrone {
@@ -34,13 +41,25 @@ class Session {
   // Opens and binds the sockets (throws std::system_error), starts connecting.
   // Call before io.run(), or on the io thread.
   void start();
-  // Stops sending and receiving; the drone's own watchdog then hovers it.
-  // Call on the io thread, or after io.run() returned.
+  // Sends a last REF + hover PCMD (so the drone holds position, not its last
+  // motion), then stops sending and receiving. Call on the io thread, or
+  // after io.run() returned.
   void stop();
 
   // Thread-safe (one writer each): the latest setpoint, and flight requests.
   void set_command(const SessionCommand& command);
   std::uint32_t request(FlightRequest request);
+
+  // io thread only. Stores `command` as set_command does; if the link is
+  // ready and the drone flies under command, also runs a tick now (REF +
+  // PCMD for this command in one AT datagram) and restarts the keep-alive
+  // period from now, so a command computed from a pose leaves in the same
+  // handler as the pose. Returns the send time, or TimePoint{} if nothing was sent.
+  TimePoint send_now(const SessionCommand& command);
+  // io thread (or before start()): every AT datagram sent and every navdata
+  // datagram received is reported to `tap` (nullptr: none), with the local
+  // and remote IPv4 endpoints and the read/send time.
+  void set_tap(DatagramTap* tap) { tap_ = tap; }
   // Thread-safe snapshot of the latest status (navdata included).
   SessionStatus status() const { return status_.load(); }
 
@@ -58,6 +77,10 @@ class Session {
   void receive();
   void schedule();
   void tick();
+  void take_requests(TimePoint now);
+  void report(TapDirection direction, const asio::ip::udp::endpoint& local,
+              const asio::ip::udp::endpoint& remote, std::span<const std::uint8_t> bytes,
+              TimePoint time);
   void send(std::span<const std::uint8_t> bytes, const asio::ip::udp::endpoint& to,
             asio::ip::udp::socket& socket);
   void publish(double compute_time_s);
@@ -78,10 +101,15 @@ class Session {
   std::uint16_t local_navdata_port_ = 0;
 
   LatestValue<CommandSlot> command_;
-  std::atomic<std::uint64_t> request_word_{0};  // id << 8 | FlightRequest
-  std::uint32_t request_counter_ = 0;           // writer side
-  std::uint32_t request_seen_ = 0;              // io side
-  std::uint64_t foreign_ = 0;                   // navdata-socket datagrams not from the drone
+  static constexpr std::size_t kRequestKinds = 5;                        // FlightRequest values
+  std::atomic<std::uint32_t> pending_requests_{0};                       // bit per FlightRequest
+  std::array<std::atomic<std::uint32_t>, kRequestKinds> request_ids_{};  // latest id per kind
+  std::atomic<std::uint32_t> request_counter_{0};
+  DatagramTap* tap_ = nullptr;
+  asio::ip::udp::endpoint local_at_;  // the real local address (not 0.0.0.0), for the tap
+  asio::ip::udp::endpoint local_navdata_;
+  TimePoint last_at_send_{};
+  std::uint64_t foreign_ = 0;  // navdata-socket datagrams not from the drone
   double last_compute_time_s_ = 0.0;
   LatestValue<SessionStatus> status_;
 

@@ -56,14 +56,23 @@ class SessionCore {
   void start(TimePoint now);
   // One datagram received on the navdata socket from the drone.
   void on_navdata(std::span<const std::uint8_t> packet, TimePoint now);
-  // Latches a flight request; returns its id (status().request_id).
-  std::uint32_t request(FlightRequest request, TimePoint now);
+  // Latches a flight request; returns its id (status().request_id): `id`, or
+  // the next one if 0. An emergency is never lost or overtaken: while one is
+  // latched or in progress, any other request is dropped (counted as
+  // requests_superseded).
+  std::uint32_t request(FlightRequest request, TimePoint now, std::uint32_t id = 0);
   // One tick: `command` was set at `command_time` (older than
   // command_timeout_ms decays to hover). Fills `out` with what to send now.
   void update(TimePoint now, const SessionCommand& command, TimePoint command_time,
               SessionOutput& out);
+  // The last datagram before stopping: REF with the bits as sent now and a
+  // hover PCMD, so the drone holds position rather than its last motion
+  // until its own watchdog (empty if no AT command was ever sent). Then idle.
+  void stop(TimePoint now, SessionOutput& out);
   // The socket refused a datagram (counted; the next tick resends full state).
   void on_send_error() { ++status_.counters.send_errors; }
+  // The drone flies and takes motion commands (take-off confirmed, no request running).
+  bool flying_under_command() const;
 
   const SessionStatus& status() const { return status_; }
   const SessionSettings& settings() const { return settings_; }
@@ -75,6 +84,8 @@ class SessionCore {
   void adopt(const Navdata& navdata, TimePoint now);
   void restart_link(TimePoint now, SessionError reason);
   void raise(SessionError error, TimePoint now, const char* key = nullptr);
+  void clear_error();
+  void count_sent(const SessionOutput& out);
   void begin_request(TimePoint now);
   void finish_op(RequestState result, SessionError error, TimePoint now);
   void track_op(TimePoint now);
@@ -118,6 +129,7 @@ class SessionCore {
   bool takeoff_started_ = false;
   int ftrim_ticks_left_ = 0;
   TimePoint op_start_{};
+  bool configured_once_ = false;  // a handshake of this session completed without a failure
   FlightRequest pending_ = FlightRequest::kNone;  // latched, not yet begun
   bool request_new_ = false;
 };

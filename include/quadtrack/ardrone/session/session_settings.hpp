@@ -44,6 +44,7 @@ struct SessionSettings {
   int takeoff_timeout_ms = 8000;        // REF takeoff -> HOVERING / FLYING
   int land_timeout_ms = 8000;           // REF land -> LANDED
   int emergency_timeout_ms = 1000;      // REF bit 8 held -> emergency bit 31 changes
+  int min_takeoff_battery_pct = 30;     // %, take-off refused below (navdata battery)
 
   bool navdata_demo = true;  // true: demo navdata (15 Hz); false: full (200 Hz)
   // Multi-configuration ids (8 hex digits each), sent as CONFIG_IDS before every CONFIG.

@@ -4,6 +4,7 @@
 // threads through a LatestValue slot without locks or allocation.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -14,10 +15,11 @@
 namespace quadtrack::ardrone {
 
 enum class LinkState : std::uint8_t {
-  kIdle,         // not started
-  kConnecting,   // triggering navdata; no AT command is sent before navdata is read
-  kConfiguring,  // REF + PCMD streaming; CONFIG handshakes (navdata_demo, ids, limits) running
-  kReady,        // configured (or a CONFIG failed: see SessionStatus::configured)
+  kIdle,          // not started
+  kConnecting,    // triggering navdata; no AT command is sent before navdata is read
+  kConfiguring,   // REF + PCMD streaming; CONFIG handshakes (navdata_demo, ids, limits) running
+  kReady,         // configured: take-off and motion commands are accepted
+  kConfigFailed,  // streaming, but a CONFIG was not acknowledged (error_key): no take-off
 };
 
 enum class FlightRequest : std::uint8_t { kNone, kTakeoff, kLand, kEmergency, kClearEmergency };
@@ -45,8 +47,9 @@ enum class SessionError : std::uint8_t {
   kUnexpectedEmergency,    // the drone went into emergency by itself
   kLinkLost,               // no valid navdata for link_lost_ms: session re-established
   kDroneRestarted,         // navdata renumbered or back in bootstrap: session re-established
+  kBatteryLow,             // take-off refused: battery below min_takeoff_battery_pct (or unknown)
 };
-inline constexpr std::size_t kSessionErrorCount = 14;
+inline constexpr std::size_t kSessionErrorCount = 15;
 
 std::string_view to_string(LinkState state);
 std::string_view to_string(FlightRequest request);
@@ -66,7 +69,9 @@ struct SessionCounters {
   std::uint64_t send_errors = 0;  // datagrams the socket refused (dropped, never queued)
   std::uint64_t config_retries = 0;
   std::uint64_t reconnects = 0;
-  std::uint64_t errors = 0;  // every SessionError raised
+  std::uint64_t errors = 0;                                        // every SessionError raised
+  std::array<std::uint32_t, kSessionErrorCount> errors_by_kind{};  // by SessionError
+  std::uint64_t requests_superseded = 0;  // dropped for an emergency pending or in progress
   std::uint64_t ticks = 0;
   double tick_jitter_max_ms = 0.0;   // largest |interval - period| between two sends
   double tick_jitter_mean_ms = 0.0;  // running mean of |interval - period|
@@ -84,10 +89,13 @@ struct SessionStatus {
   RequestState request_state = RequestState::kNone;
   std::uint32_t request_id = 0;
 
-  SessionError error = SessionError::kNone;  // the latest error (sticky)
-  const char* error_key = nullptr;           // the drone config key, for kConfigNotAcknowledged
-  std::uint32_t error_state = 0;             // navdata state word when the error was raised
-  std::uint16_t error_ctrl_major = 0;        // navdata ctrl_state (major) then
+  // The standing error: the latest one raised, cleared when the link is
+  // configured again (after link errors) and when a landing is confirmed.
+  // counters.errors_by_kind keeps the history.
+  SessionError error = SessionError::kNone;
+  const char* error_key = nullptr;     // the drone config key, for kConfigNotAcknowledged
+  std::uint32_t error_state = 0;       // navdata state word when the error was raised
+  std::uint16_t error_ctrl_major = 0;  // navdata ctrl_state (major) then
   TimePoint error_time{};
 
   bool has_navdata = false;  // `navdata` holds a valid packet of this connection
