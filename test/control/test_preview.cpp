@@ -202,3 +202,25 @@ TEST_CASE("preview: Controller::update allocates nothing per tick") {
   CHECK(quadtrack::test::allocation_count() - before == 0);
   CHECK(previewed == 3090);
 }
+
+TEST_CASE(
+    "square-best.yaml: centimetre error on the nominal, the lagging and the mismatched plant") {
+  // The targets of the preset (whole-flight RMS d <= 2 cm, max d <= 6 cm, |u| <= 1,
+  // no hover, no solver fault) on the plants it was tuned for.
+  const std::vector<std::vector<std::string>> plants{
+      {},
+      {"plant.input_lag_s=0.15", "plant.actuation_delay_s=0.05"},
+      {"plant.model.velocity_gain=1.1664", "plant.model.velocity_damping=-0.61104"},
+      {"plant.model.velocity_gain=1.7496", "plant.model.velocity_damping=-0.40736"}};
+  for (const auto& plant : plants) {
+    auto sim = simulator("square-best.yaml", plant);
+    const auto r = fly(sim, 35.0);
+    INFO((plant.empty() ? std::string("nominal") : plant.front())
+         << ": RMS d " << r.summary.rms_d_m << " m, max d " << r.summary.max_d_m << " m");
+    CHECK(r.summary.rms_d_m <= 0.02);
+    CHECK(r.summary.max_d_m <= 0.06);
+    CHECK(r.summary.max_abs_u <= 1.0);
+    CHECK(r.summary.hover_ticks == 0);
+    CHECK(r.summary.solver_faults == 0);
+  }
+}
