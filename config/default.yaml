@@ -29,6 +29,12 @@ control:
     init_max_iterations: 50     # [1, 1000]; Newton iterations of the cold start; default 50
     init_gmres_iterations: 40   # [1, 1000]; GMRES iterations per Newton step of the cold start; default 40
     divergence_threshold: 1000  # [1e-9, 1e12]; ||F|| above this is a fault: no command, caller hovers; default 1000
+    convergence:           # not converged -> hover: ||F|| above residual_limit for hold_s is ControlResult kSolverNotConverged (u = 0)
+      enabled: true        # true | false; default true
+      residual_limit: 0.5  # ||F||, [1e-9, 1e6]; clean flights stay below 0.03 (p99); default 0.5
+      hold_s: 0.1          # s, [0, 10]; this long above the limit is the fault; default 0.1
+      clear_limit: 0.25    # ||F||, [0, residual_limit]; the fault clears only at or below this ...; default 0.25
+      clear_s: 0.5         # s, [0, 60]; ... for this long (hysteresis); default 0.5
     feedforward_velocity: false  # true | false; beyond the paper: velocity targets = dw/dt in the vehicle frame (else 0, as the paper); default false
     feedforward_input: false     # true | false; beyond the paper: u_ref = model-inverse steady input of dw/dt (cost (u - u_ref)' R (u - u_ref), each clamped to [-1, 1]; else u_ref = 0, as the paper); default false
     feedforward_target_motion: false  # true | false; beyond the paper: the position target moves along the horizon at the reference's velocity, target(tau) = x_des + tau dw/dt (else it stands still over the horizon, as the paper); default false

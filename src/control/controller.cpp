@@ -53,6 +53,15 @@ ControllerSettings ControllerSettings::from_config(const config::Config& c,
   s.estimator = estimation::EstimatorSettings::from_config(c, prefix + ".estimator");
   s.tpc = TpcSettings::from_config(c, prefix + ".tpc");
   s.nmpc = NmpcSettings::from_config(c, prefix + ".nmpc");
+  const std::string conv = prefix + ".nmpc.convergence.";
+  const ConvergenceSettings dc;
+  s.convergence.enabled = c.get_bool(conv + "enabled", dc.enabled);
+  s.convergence.residual_limit =
+      c.get_double(conv + "residual_limit", dc.residual_limit, 1e-9, 1e6);
+  s.convergence.hold_s = c.get_double(conv + "hold_s", dc.hold_s, 0, 10);
+  s.convergence.clear_limit =
+      c.get_double(conv + "clear_limit", dc.clear_limit, 0, s.convergence.residual_limit);
+  s.convergence.clear_s = c.get_double(conv + "clear_s", dc.clear_s, 0, 60);
   s.estimator.model = s.nmpc.model;  // one prediction model for the estimator and the NMPC
   // The command ring must reach back over the compensated latency plus a tick.
   const double ring_s = static_cast<double>(estimation::CommandHistory::kCapacity - 2) / s.rate_hz;
@@ -78,6 +87,7 @@ void Controller::reset() {
   tpc_.reset();
   solver_.reset();
   solver_fault_latched_ = false;
+  not_converged_ = above_ = below_ = false;
   has_last_t_ = false;
   last_u_.setZero();
 }
@@ -125,6 +135,9 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
     out.result = in.flying ? ControlResult::kEstimateFault : ControlResult::kIdle;
     out.x_des.head<4>() = out.tpc.x_des;
     solver_.reset();  // restart cold from the state we next trust
+    // On the ground a new flight is judged afresh; a brief estimate fault in
+    // the air does not clear a convergence fault (only its hysteresis does).
+    if (!in.flying) not_converged_ = above_ = below_ = false;
     last_u_.setZero();
     return out.result;
   }
@@ -184,9 +197,16 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   } else if (!cold_start) {
     solver_fault_latched_ = false;
   }
-  if (ok && !solver_fault_latched_) {
+  if (ok) monitor_convergence(t, nmpc_out.residual_norm);
+  if (ok && !solver_fault_latched_ && !not_converged_) {
     out.u = nmpc_out.u;
     out.result = ControlResult::kOk;
+  } else if (ok && !solver_fault_latched_) {
+    // Not converged: the solution is not trusted; the solver keeps iterating
+    // (from the state the hover leaves) so the residual can come down again.
+    out.u.setZero();
+    out.mode = ControlMode::kHover;
+    out.result = ControlResult::kSolverNotConverged;
   } else {
     // Never fly a faulty solution: u = 0 is the drone's own hover.
     out.u.setZero();
@@ -195,6 +215,27 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   }
   last_u_ = out.u;
   return out.result;
+}
+
+void Controller::monitor_convergence(double t, double residual) {
+  const ConvergenceSettings& c = settings_.convergence;
+  if (!c.enabled) return;
+  constexpr double kEpsilon = 1e-9;  // s; tick times k * dt do not subtract exactly
+  if (residual > c.residual_limit) {
+    below_ = false;
+    if (!above_) above_since_ = t;
+    above_ = true;
+    if (t - above_since_ >= c.hold_s - kEpsilon) not_converged_ = true;
+  } else {
+    above_ = false;
+    if (residual <= c.clear_limit) {
+      if (!below_) below_since_ = t;
+      below_ = true;
+      if (t - below_since_ >= c.clear_s - kEpsilon) not_converged_ = false;
+    } else {
+      below_ = false;
+    }
+  }
 }
 
 }  // namespace quadtrack::control

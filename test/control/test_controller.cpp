@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <new>
 #include <numbers>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -241,4 +242,116 @@ TEST_CASE("a flight-log row has one field per header column") {
   }
   CHECK(row.rfind("0.0000,0.0000,mission,ok,0,", 0) == 0);
   CHECK(format_flight_csv_row(out, line, 20) == 0);  // too small: refused, not truncated
+}
+
+TEST_CASE("an unconverged solver is a fault with hysteresis, then clears") {
+  // Differenced velocity from poses that jump 2 cm every tick: the
+  // continuation's residual stays far above its limit (the solver chatters,
+  // every step still "ok"), then clean poses let it converge again.
+  ControllerSettings settings;
+  settings.estimator.type = estimation::EstimatorType::kDifferencing;
+  settings.estimator.velocity_source = estimation::VelocitySource::kMocap;
+  const ConvergenceSettings& c = settings.convergence;
+  REQUIRE(c.enabled);
+  Controller controller(settings, square());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  // An independent model of the monitor, fed the residual each tick reports.
+  bool expected_fault = false;
+  double above_since = -1, below_since = -1;
+  int faults = 0, noisy_faults = 0, cleared_after_noise = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k * 0.01;
+    const bool noisy = k >= 50 && k < 150;
+    State x(0.0, 0.0, 1.5, 0, 0, 0);
+    if (noisy) x.head<2>() += Eigen::Vector2d(noise(rng), noise(rng));
+    ControllerInput in = pose_input(x, t);
+    in.has_velocity = false;
+    const ControllerOutput out = tick(controller, in);
+    if (out.nmpc_status != NmpcStatus::kOk) continue;
+    if (out.residual > c.residual_limit) {
+      below_since = -1;
+      if (above_since < 0) above_since = t;
+      if (t - above_since >= c.hold_s - 1e-9) expected_fault = true;
+    } else {
+      above_since = -1;
+      if (out.residual <= c.clear_limit) {
+        if (below_since < 0) below_since = t;
+        if (t - below_since >= c.clear_s - 1e-9) expected_fault = false;
+      } else {
+        below_since = -1;
+      }
+    }
+    INFO("tick " << k << " residual " << out.residual);
+    CHECK((out.result == ControlResult::kSolverNotConverged) == expected_fault);
+    if (out.result == ControlResult::kSolverNotConverged) {
+      ++faults;
+      noisy_faults += noisy;
+      CHECK(out.u.isZero());
+      CHECK(out.mode == ControlMode::kHover);
+    } else {
+      CHECK(out.result == ControlResult::kOk);
+      cleared_after_noise += k >= 150;
+    }
+  }
+  CHECK(noisy_faults > 50);        // most of the noisy second is reported
+  CHECK(faults > noisy_faults);    // and it outlasts the noise (hysteresis) ...
+  CHECK(cleared_after_noise > 0);  // ... but clears
+}
+
+TEST_CASE("start_mission sets mission time 0 and reset forgets the solution") {
+  ControllerSettings settings;
+  Controller controller(settings, square());
+  const State x(0.0, 0.0, 1.5, 0, 0, 0);
+  ControllerOutput out = tick(controller, pose_input(x, 10.0));
+  CHECK(out.mission_t == 10.0);
+  CHECK(out.reference.w == controller.mission().sample(10.0).w);
+  controller.start_mission(10.0);
+  out = tick(controller, pose_input(x, 10.01));
+  CHECK(out.mission_t == Approx(0.01));
+  CHECK(out.reference.w == controller.mission().sample(out.mission_t).w);
+
+  // Hold 0.1 m ahead (one segment throughout, so only reset() restarts the integrator).
+  ControllerInput in = pose_input(x, 10.02);
+  in.hold = true;
+  in.hold_target = Target(0.1, 0.0, 1.5, 0.0);
+  for (int k = 2; k < 50; ++k) {
+    in.t_s = in.pose.t_s = in.velocity.t_s = 10 + k * 0.01;
+    out = tick(controller, in);
+  }
+  REQUIRE(controller.solver().initialized());
+  REQUIRE(out.tpc.integral(0) > 0.04);  // ~0.1 m for ~0.48 s
+  const double horizon_before = controller.solver().horizon();
+  controller.reset();
+  CHECK_FALSE(controller.solver().initialized());
+  // The next tick, 10 s later: a cold start (T(0) = 0 again) with the TPC
+  // integrator restarted and integrating over the first tick's nominal dt
+  // (not the 10 s gap, nor its 0.1 s clamp); mission time is kept.
+  in.t_s = in.pose.t_s = in.velocity.t_s = 20.0;
+  out = tick(controller, in);
+  CHECK(out.result == ControlResult::kOk);
+  CHECK(controller.solver().horizon() < horizon_before);
+  CHECK(controller.solver().horizon() == 0.0);
+  CHECK(out.tpc.integral(0) == Approx(0.1 * 0.01));
+  CHECK(out.mission_t == Approx(10.0));
+}
+
+TEST_CASE("dt is the nominal period first then the measured one within 0 and 10 periods") {
+  // Observed through the TPC's continuous integral: it grows by e dt per tick.
+  ControllerSettings settings;
+  Controller controller(settings, square());
+  ControllerInput in = pose_input(State(0.0, 0.0, 1.5, 0, 0, 0), 0.0);
+  in.hold = true;
+  in.hold_target = Target(0.1, 0.0, 1.5, 0.0);  // e_x = 0.1 m
+  const auto at = [&](double t) {
+    in.t_s = in.pose.t_s = in.velocity.t_s = t;
+    return tick(controller, in).tpc.integral(0);
+  };
+  CHECK(at(0.0) == Approx(0.1 * 0.01));   // first tick: 1 / rate_hz
+  CHECK(at(0.02) == Approx(0.1 * 0.03));  // measured 20 ms
+  // A caller stalled for 5 s integrates one bounded step (10 periods), not 5 s.
+  CHECK(at(5.02) == Approx(0.1 * 0.13));
+  // A clock that steps back does not integrate backwards (dt 0; the pose is
+  // not newer, so the estimate stays as it was).
+  CHECK(at(5.0) == Approx(0.1 * 0.13));
 }

@@ -138,3 +138,19 @@ control:
   CHECK_THROWS_WITH(TpcSettings::from_config(cfg, "control.tpc"),
                     Catch::Contains("control.tpc.y.kp") && Catch::Contains("out of range"));
 }
+
+TEST_CASE("the yaw channel is clamped in radians and the position channels in metres") {
+  TpcSettings s;
+  s.gains[0] = {1.0, 0.0};
+  s.gains[3] = {1.0, 0.0};
+  s.max_shift_m = 1.0;
+  s.max_shift_rad = 0.5;
+  TargetPositionControl tpc(s);
+  TpcOutput out;
+  TpcInput in = input(0.7, 0.0);  // e_x = 0.7 m: inside 1 m, beyond 0.5
+  in.reference.w(3) = 0.6;        // e_psi = 0.6 rad: beyond 0.5 rad, inside 1
+  CHECK(tpc.update(in, out) == TpcResult::kClamped);
+  CHECK(out.shift(0) == Approx(0.7));
+  CHECK(out.shift(3) == Approx(0.5));
+  CHECK(out.clamped_mask == 0b1000);
+}

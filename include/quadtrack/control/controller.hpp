@@ -22,6 +22,18 @@ class Config;
 
 namespace quadtrack::control {
 
+// "Not converged -> hover": the continuation's residual ||F|| (NmpcOutput::
+// residual_norm) above residual_limit for hold_s is a fault; it clears once the
+// residual has stayed at or below clear_limit (< residual_limit: hysteresis in
+// level) for clear_s (in time). Keys `control.nmpc.convergence.*`.
+struct ConvergenceSettings {
+  bool enabled = true;
+  double residual_limit = 0.5;  // ||F||; clean flights stay below 0.03 (p99), noisy ones 0.6
+  double hold_s = 0.1;          // s above the limit before the fault
+  double clear_limit = 0.25;    // ||F|| at or below which the fault may clear
+  double clear_s = 0.5;         // s at or below clear_limit before it clears
+};
+
 struct ControllerSettings {
   double rate_hz = 100.0;  // control loop rate; also the first tick's dt
   // Beyond the paper: the NMPC's velocity targets are the reference's
@@ -38,8 +50,10 @@ struct ControllerSettings {
   estimation::EstimatorSettings estimator;
   TpcSettings tpc;
   NmpcSettings nmpc;
+  ConvergenceSettings convergence;
 
-  // Reads `<prefix>.rate_hz`, `<prefix>.nmpc.*` (with the `feedforward_*` keys),
+  // Reads `<prefix>.rate_hz`, `<prefix>.nmpc.*` (with the `feedforward_*` and `convergence.*`
+  // keys),
   // `<prefix>.tpc.*`, `<prefix>.estimator.*` and the top-level `model.*`.
   static ControllerSettings from_config(const config::Config& config,
                                         const std::string& prefix = "control");
@@ -121,6 +135,9 @@ class Controller {
   const NmpcSolver& solver() const { return solver_; }
 
  private:
+  // Updates the convergence fault from this tick's residual at time t.
+  void monitor_convergence(double t, double residual);
+
   ControllerSettings settings_;
   std::unique_ptr<Reference> mission_;
   estimation::StateEstimator estimator_;
@@ -129,6 +146,11 @@ class Controller {
   double mission_t0_ = 0;
   double solver_t0_ = 0;
   bool solver_fault_latched_ = false;  // hover until a continuation step succeeds again
+  // Convergence monitor: whether and since when the residual has been above
+  // the limit / at or below the clear limit.
+  bool not_converged_ = false;
+  bool above_ = false, below_ = false;
+  double above_since_ = 0, below_since_ = 0;
   bool has_last_t_ = false;
   double last_t_ = 0;
   model::Control last_u_ = model::Control::Zero();  // the last command output (sent)
