@@ -38,6 +38,7 @@ control:
     feedforward_velocity: false  # true | false; beyond the paper: velocity targets = dw/dt in the vehicle frame (else 0, as the paper); default false
     feedforward_input: false     # true | false; beyond the paper: u_ref = model-inverse steady input of dw/dt (cost (u - u_ref)' R (u - u_ref), each clamped to [-1, 1]; else u_ref = 0, as the paper); default false
     feedforward_target_motion: false  # true | false; beyond the paper: the position target moves along the horizon at the reference's velocity, target(tau) = x_des + tau dw/dt (else it stands still over the horizon, as the paper); default false
+    preview: false         # true | false; beyond the paper: mission preview: where the mission is known in advance (ramp, square, waypoints, csv), the target at tau along the horizon is the mission's reference at t + tau, with the feed-forwards above at that point (overrides feedforward_target_motion there; hold keeps the single target); default false
   rate_hz: 100             # Hz, [1, 1000]; control loop rate (one Controller::update per tick)
   estimator:               # the state [x, y, z, psi, vx_V, vy_V] from mocap poses and navdata
     type: kalman           # kalman (EKF on eq. 3, the commands sent as input) | differencing (filtered differences of mocap positions); default kalman
@@ -199,3 +200,16 @@ sim:
     noise_seed: 1          # [0, 2^30]; seed of the noise and dropout generator
     callback_same_source: true  # call back only the address a request came from
     max_links: 256         # [1, 256]; as the reference library
+
+# --- daemon: quadtrackd's operator control socket ---------------------------
+daemon:
+  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
+  control:
+    max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
+    idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected
+
+# --- logging: quadtrackd's log and flight logs ------------------------------
+logging:
+  flight_dir: ""           # one flight-log CSV per flight here (flight-YYYYMMDD-HHMMSS-MISSION.csv, UTC); "" = none
+  max_flight_log_mb: 200   # MB, [0.001, 1e6]; cap per flight file (rows past it are dropped and counted)
+  flight_log_ring_rows: 4096  # [16, 1048576]; rows buffered for the writer thread (a full ring drops rows, counted)
