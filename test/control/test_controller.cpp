@@ -244,7 +244,7 @@ TEST_CASE("a flight-log row has one field per header column") {
   CHECK(format_flight_csv_row(out, line, 20) == 0);  // too small: refused, not truncated
 }
 
-TEST_CASE("an unconverged solver is a fault with hysteresis, then clears") {
+TEST_CASE("an unconverged solver is a fault with hysteresis and then clears") {
   // Differenced velocity from poses that jump 2 cm every tick: the
   // continuation's residual stays far above its limit (the solver chatters,
   // every step still "ok"), then clean poses let it converge again.
