@@ -93,7 +93,7 @@ TEST_CASE("a solver fault gives a hover command and is reported") {
   CHECK(faults == 99);
 }
 
-TEST_CASE("an absurd state is a fault, never a command") {
+TEST_CASE("an absurd state is a fault - never a command") {
   ControllerSettings settings;
   settings.estimator.type =
       GENERATE(estimation::EstimatorType::kDifferencing, estimation::EstimatorType::kKalman);
@@ -127,7 +127,7 @@ TEST_CASE("an absurd state is a fault, never a command") {
   CHECK(out.u(model::kUf) < 0);  // back toward the square's corner at x = 0
 }
 
-TEST_CASE("a stale or missing estimate hovers, not flying is idle") {
+TEST_CASE("a stale or missing estimate hovers - not flying is idle") {
   ControllerSettings settings;
   settings.estimator.pose_timeout_s = 0.1;
   Controller controller(settings, square());
@@ -244,7 +244,7 @@ TEST_CASE("a flight-log row has one field per header column") {
   CHECK(format_flight_csv_row(out, line, 20) == 0);  // too small: refused, not truncated
 }
 
-TEST_CASE("an unconverged solver is a fault with hysteresis, then clears") {
+TEST_CASE("an unconverged solver is a fault with hysteresis - then clears") {
   // Differenced velocity from poses that jump 2 cm every tick: the
   // continuation's residual stays far above its limit (the solver chatters,
   // every step still "ok"), then clean poses let it converge again.
@@ -354,4 +354,33 @@ TEST_CASE("dt is the nominal period first then the measured one within 0 and 10 
   // A clock that steps back does not integrate backwards (dt 0; the pose is
   // not newer, so the estimate stays as it was).
   CHECK(at(5.0) == Approx(0.1 * 0.13));
+}
+
+TEST_CASE("convergence settings come from control.nmpc.convergence and are checked") {
+  auto cfg = config::Config::from_file(std::string(QUADTRACK_SOURCE_DIR) + "/config/default.yaml");
+  const ConvergenceSettings d;
+  auto s = ControllerSettings::from_config(cfg, "control");
+  CHECK(s.convergence.enabled == d.enabled);
+  CHECK(s.convergence.residual_limit == d.residual_limit);
+  CHECK(s.convergence.hold_s == d.hold_s);
+  CHECK(s.convergence.clear_limit == d.clear_limit);
+  CHECK(s.convergence.clear_s == d.clear_s);
+  cfg.set("control.nmpc.convergence.residual_limit", "2");
+  cfg.set("control.nmpc.convergence.hold_s", "0.3");
+  s = ControllerSettings::from_config(cfg, "control");
+  CHECK(s.convergence.residual_limit == 2.0);
+  CHECK(s.convergence.hold_s == 0.3);
+  cfg.set("control.nmpc.convergence.clear_limit", "3");  // above the limit: no hysteresis
+  CHECK_THROWS_WITH(ControllerSettings::from_config(cfg, "control"),
+                    Catch::Contains("control.nmpc.convergence.clear_limit"));
+  cfg.set("control.nmpc.convergence.clear_limit", "1");
+  cfg.set("control.rate_hz", "200");
+  cfg.set("control.estimator.latency_compensation_s", "0.7");  // beyond the 126-tick ring (0.63 s)
+  CHECK_THROWS_WITH(ControllerSettings::from_config(cfg, "control"),
+                    Catch::Contains("control.estimator.latency_compensation_s"));
+  cfg.set("control.estimator.latency_compensation_s", "0.6");
+  CHECK_NOTHROW(ControllerSettings::from_config(cfg, "control"));
+  cfg.set("control.estimator.latency_compensation_s", "1.5");  // beyond the key's range
+  CHECK_THROWS_WITH(ControllerSettings::from_config(cfg, "control"),
+                    Catch::Contains("control.estimator.latency_compensation_s"));
 }

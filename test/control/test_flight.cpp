@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/sim/flight.hpp"
@@ -20,7 +21,7 @@ TEST_CASE("quantile is nearest-rank on a sorted copy") {
   CHECK(sim::quantile({5, 1, 4, 2, 3}, 0.0) == 1.0);
 }
 
-TEST_CASE("summary, JSON line and CSV of a flight") {
+TEST_CASE("summary - JSON line and CSV of a flight") {
   auto cfg = preset("square-tpc.yaml");
   cfg.set("mission.duration_s", "2");
   auto simulator = sim::FlightSimulator::from_config(cfg);
@@ -33,7 +34,19 @@ TEST_CASE("summary, JSON line and CSV of a flight") {
   CHECK(r.summary.max_d_m == max_d);
   CHECK(r.summary.final_d_m == r.rows.back().d_m);
   CHECK(r.summary.rms_d_m <= r.summary.max_d_m);
-  CHECK(r.summary.solve_us_p50 > 0);
+  // The solve-time and residual quantiles are those of the rows the solver
+  // produced (their values are compute times: reported, never asserted).
+  std::vector<double> solve_us, residual;
+  for (const auto& row : r.rows) {
+    if (row.nmpc_status != control::NmpcStatus::kOk) continue;
+    solve_us.push_back(row.solve_us);
+    residual.push_back(row.residual);
+  }
+  CHECK(solve_us.size() == r.rows.size());
+  CHECK(r.summary.solve_us_p50 == sim::quantile(solve_us, 0.5));
+  CHECK(r.summary.solve_us_p99 == sim::quantile(solve_us, 0.99));
+  CHECK(r.summary.solve_us_max == sim::quantile(solve_us, 1.0));
+  CHECK(r.summary.residual_p99 == sim::quantile(residual, 0.99));
   CHECK(r.summary.solve_us_p99 >= r.summary.solve_us_p50);
 
   const std::string json = sim::to_json(r.summary);
@@ -66,20 +79,52 @@ TEST_CASE("noisy mocap is reproducible with its seed and still tracks") {
   const auto b = sim::FlightSimulator::from_config(cfg).run();
   CHECK(a.summary.rms_d_m == b.summary.rms_d_m);  // same seed, same flight
   CHECK(a.summary.solver_faults == 0);
-  CHECK(a.summary.max_d_m < 0.5);
+  CHECK(a.summary.not_converged_ticks == 0);
+  // Against the same flight without noise (measured: max d 0.3487 vs 0.3470 m,
+  // RMS d 0.2684 vs 0.2682 m): the Kalman filter keeps the noise out of the
+  // tracking; bounds 2% over the clean flight's max and 1% around its RMS.
+  auto clean_cfg = preset("square-tpc.yaml");
+  clean_cfg.set("mission.duration_s", "10");
+  const auto clean = sim::FlightSimulator::from_config(clean_cfg).run();
+  INFO("max d " << a.summary.max_d_m << " clean " << clean.summary.max_d_m << "; RMS d "
+                << a.summary.rms_d_m << " clean " << clean.summary.rms_d_m);
+  CHECK(a.summary.max_d_m < 1.02 * clean.summary.max_d_m);
+  CHECK(a.summary.rms_d_m == Approx(clean.summary.rms_d_m).epsilon(0.01));
   cfg.set("plant.noise_seed", "2");
   const auto c = sim::FlightSimulator::from_config(cfg).run();
   CHECK(c.summary.rms_d_m != a.summary.rms_d_m);
 }
 
-TEST_CASE("a mismatched plant (input lag, delay) is still flown without faults") {
+TEST_CASE("differenced noisy velocity leaves the solver unconverged and the controller says so") {
+  // The same noisy flight with the differencing estimator: the residual stays
+  // above the convergence limit (measured p50 1.8, limit 0.5), so most ticks
+  // are reported as kSolverNotConverged and hover (u = 0) instead of flying a
+  // chattering command as "ok".
+  auto cfg = preset("square-tpc.yaml");
+  cfg.set("mission.duration_s", "10");
+  cfg.set("plant.position_noise_m", "0.002");
+  cfg.set("sim.flight.navdata_velocity", "false");
+  cfg.set("control.estimator.type", "differencing");
+  const auto r = sim::FlightSimulator::from_config(cfg).run();
+  INFO("not converged " << r.summary.not_converged_ticks << " of " << r.summary.ticks);
+  CHECK(r.summary.not_converged_ticks > r.summary.ticks / 2);
+  for (const auto& row : r.rows) {
+    if (row.result == control::ControlResult::kSolverNotConverged) CHECK(row.u.isZero());
+  }
+}
+
+TEST_CASE("a mismatched plant (input lag - delay) is still flown without faults") {
   auto cfg = preset("square-tpc.yaml");
   cfg.set("plant.input_lag_s", "0.1");
   cfg.set("plant.actuation_delay_s", "0.05");
   const auto r = sim::FlightSimulator::from_config(cfg).run();
-  INFO("RMS d " << r.summary.rms_d_m);
+  INFO("RMS d " << r.summary.rms_d_m << ", max d " << r.summary.max_d_m);
   CHECK(r.summary.solver_faults == 0);
-  CHECK(r.summary.max_d_m < 0.6);
+  CHECK(r.summary.not_converged_ticks == 0);
+  // Measured max d 0.361 m, RMS d 0.2285 m (0.347 and 0.2267 without the
+  // mismatch): bounds 5% and 2% around them.
+  CHECK(r.summary.max_d_m == Approx(0.361).epsilon(0.05));
+  CHECK(r.summary.rms_d_m == Approx(0.2285).epsilon(0.02));
   CHECK(r.summary.max_abs_u <= 1.0 + 1e-3);
 }
 

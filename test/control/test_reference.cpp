@@ -26,7 +26,7 @@ TEST_CASE("ramp follows eq. (9) and hover stays put") {
   CHECK(hover.sample(100.0).w_dot.isZero());
 }
 
-TEST_CASE("the paper's square: a = 1.5 m at 0.2 m/s, one segment per side") {
+TEST_CASE("the paper's square: a = 1.5 m at 0.2 m/s - one segment per side") {
   const auto sq = PathReference::square(1.5, 0.2, 1.5, 0, 0, 0, false, 2);
   CHECK(sq.legs_per_lap() == 4);
   CHECK(sq.lap_duration_s() == Approx(30.0));
@@ -56,7 +56,7 @@ TEST_CASE("the paper's square: a = 1.5 m at 0.2 m/s, one segment per side") {
   CHECK(cw.sample(7.5 + 7.5).w(1) == Approx(1 - 1.5));
 }
 
-TEST_CASE("waypoints are flown at constant speed, yaw interpolated") {
+TEST_CASE("waypoints are flown at constant speed - yaw interpolated") {
   const PathReference path({Target(0, 0, 1, 0), Target(0, 0, 1, 0), Target(3, 4, 1, 1.0)}, 1.0,
                            false);
   CHECK(path.legs_per_lap() == 1);  // the repeated point is dropped
@@ -72,7 +72,7 @@ TEST_CASE("waypoints are flown at constant speed, yaw interpolated") {
   CHECK(single.sample(3.0).w == Target(1, 1, 1, 0));
 }
 
-TEST_CASE("a CSV trajectory is interpolated, with its slope as derivative") {
+TEST_CASE("a CSV trajectory is interpolated - with its slope as derivative") {
   std::istringstream text("t,x,y,z,psi\n0,0,0,1,0\n1,1,0,1,0\n3, 1, 2, 1, 0.5\n");
   const auto csv = CsvReference::parse(text);
   auto s = csv.sample(0.5);

@@ -1,11 +1,14 @@
 // The paper's simulated flights, reproduced with the in-process simulator
 // (Controller against the RK4 plant, no mismatch, no noise).
+#include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quadtrack/config/config.hpp"
+#include "quadtrack/control/nmpc/nmpc_solver.hpp"
 #include "quadtrack/sim/flight.hpp"
 
 using namespace quadtrack;
@@ -36,6 +39,52 @@ double ramp_lag(double horizon_s, int steps) {
       fly("ramp.yaml", {"control.nmpc.horizon_s=" + std::to_string(horizon_s),
                         "control.nmpc.steps=" + std::to_string(steps), "mission.duration_s=40"});
   return d_at(r, 40.0);
+}
+
+// The continuous-time steady ramp lag d of OCP (4)-(8) on the x channel at
+// psi = 0, where it is linear-quadratic: z = [e, v~] with e = x - x_des (x_des
+// held still over the horizon, as the paper), v~ = v - v_des, u~ = u - u_ref,
+//   z' = A z + B u~ + c,  cost  int_0^T (q_x e^2 + q_v v~^2 + r u~^2) dt,
+// A = [0 1; 0 a], B = [0; b], c the drift the feed-forwards leave. The
+// finite-horizon solution is u~(0) = -(b/r) (P(0) z + s(0))_2 with the Riccati
+// equation -P' = A'P + PA - P B B' P / r + Q and -s' = (A - B B' P / r)' s + P c
+// integrated back from P(T) = 0, s(T) = 0. In steady tracking the vehicle holds
+// v0, so u(0) must be the steady input u_ss = -a v0 / b: that fixes d.
+double riccati_ramp_lag(double horizon_s, bool feedforward_velocity, bool feedforward_input) {
+  const control::NmpcSettings nmpc;  // the weights and model the presets fly
+  const double a = nmpc.model.velocity_damping, b = nmpc.model.velocity_gain;
+  const double qx = nmpc.q[model::kX], qv = nmpc.q[model::kVx], r = nmpc.r[model::kUf];
+  const double u_ss = -a * kV0 / b;
+  const Eigen::Matrix2d A{{0, 1}, {0, a}};
+  const Eigen::Vector2d B(0, b);
+  const Eigen::Matrix2d Q = Eigen::Vector2d(qx, qv).asDiagonal();
+  // e' = v = v~ + v_des; v~' = a v~ + b u~ + (a v_des + b u_ref).
+  const double v_des = feedforward_velocity ? kV0 : 0.0;
+  const double u_ref = feedforward_input ? u_ss : 0.0;
+  const Eigen::Vector2d c(v_des, a * v_des + b * u_ref);
+  using Pair = std::pair<Eigen::Matrix2d, Eigen::Vector2d>;
+  const auto backward = [&](const Pair& ps) {  // -d/dt of (P, s)
+    const Eigen::Matrix2d& P = ps.first;
+    const Eigen::Matrix2d closed = A - B * B.transpose() * P / r;
+    return Pair(A.transpose() * P + P * A - P * B * B.transpose() * P / r + Q,
+                closed.transpose() * ps.second + P * c);
+  };
+  const auto add = [](const Pair& x, const Pair& k, double h) {
+    return Pair(x.first + h * k.first, x.second + h * k.second);
+  };
+  Pair ps(Eigen::Matrix2d::Zero(), Eigen::Vector2d::Zero());
+  const int n = 4000;  // RK4 steps backwards in time from T to 0
+  const double h = horizon_s / n;
+  for (int i = 0; i < n; ++i) {
+    const Pair k1 = backward(ps), k2 = backward(add(ps, k1, h / 2));
+    const Pair k3 = backward(add(ps, k2, h / 2)), k4 = backward(add(ps, k3, h));
+    ps.first += h / 6 * (k1.first + 2 * k2.first + 2 * k3.first + k4.first);
+    ps.second += h / 6 * (k1.second + 2 * k2.second + 2 * k3.second + k4.second);
+  }
+  // u(0) = u_ref - (b/r) (P21 e + P22 v~ + s2) = u_ss with e = -d, v~ = v0 - v_des.
+  const Eigen::Matrix2d& P = ps.first;
+  const double v_tilde = kV0 - v_des;
+  return ((u_ss - u_ref) * r / b + P(1, 1) * v_tilde + ps.second(1)) / P(1, 0);
 }
 
 // Eq. (14): the PT1 response to the ramp v0 t.
@@ -89,10 +138,22 @@ TEST_CASE("ramp without TPC: d converges to a constant (Fig. 2)") {
   CHECK(r.summary.max_abs_u <= 1.0 + 1e-3);
 }
 
-TEST_CASE("ramp lag approaches the continuous-time OCP's as 1/N (0.740 m, 0.425 m)") {
+TEST_CASE("the continuous-time ramp lags come from the Riccati solution of the OCP") {
+  // The values the scenarios below compare with, computed here from the model
+  // and the weights (riccati_ramp_lag); they were quoted to 3 digits.
+  CHECK(riccati_ramp_lag(1.0, false, false) == Approx(0.740).margin(0.0005));
+  CHECK(riccati_ramp_lag(2.0, false, false) == Approx(0.425).margin(0.0005));
+  CHECK(riccati_ramp_lag(1.0, true, false) == Approx(0.249).margin(0.0005));
+  CHECK(riccati_ramp_lag(1.0, true, true) == Approx(0.126).margin(0.0005));
+}
+
+TEST_CASE("ramp lag approaches the continuous-time OCP's as 1/N (0.740 m - 0.425 m)") {
   // Continuous-time values: the finite-horizon Riccati solution of OCP (4)-(8)
-  // on the x channel (d_inf = (r a v0 / b^2 + P22 v0) / P21 at the horizon's start).
-  const struct { double horizon_s, continuous; } cases[] = {{1.0, 0.740}, {2.0, 0.425}};
+  // on the x channel (riccati_ramp_lag).
+  const struct {
+    double horizon_s, continuous;
+  } cases[] = {{1.0, riccati_ramp_lag(1.0, false, false)},
+               {2.0, riccati_ramp_lag(2.0, false, false)}};
   for (const auto& c : cases) {
     const double d10 = ramp_lag(c.horizon_s, 10);
     const double d20 = ramp_lag(c.horizon_s, 20);
@@ -109,7 +170,7 @@ TEST_CASE("ramp lag approaches the continuous-time OCP's as 1/N (0.740 m, 0.425 
   }
 }
 
-TEST_CASE("ramp with the paper's TPC follows the PT1 analysis, eq. (22) (Fig. 7)") {
+TEST_CASE("ramp with the paper's TPC follows the PT1 analysis - eq. (22) (Fig. 7)") {
   const auto plain = fly("ramp.yaml");
   const double T = fit_pt1(plain);
   const double pt1_rms = rms_x_difference(plain, [T](double t) { return pt1_ramp(t, T); });
@@ -163,7 +224,7 @@ TEST_CASE("velocity feed-forward alone leaves the control-effort lag (about 0.25
   const auto ff = fly("ramp.yaml", {"control.nmpc.feedforward_velocity=true",
                                     "control.nmpc.steps=50", "mission.duration_s=40"});
   INFO("feed-forward, N = 50: d(40) = " << d_at(ff, 40.0));
-  CHECK(d_at(ff, 40.0) == Approx(0.249).epsilon(0.05));
+  CHECK(d_at(ff, 40.0) == Approx(riccati_ramp_lag(1.0, true, false)).epsilon(0.05));
 }
 
 TEST_CASE("square: TPC halves the RMS tracking error within the input bounds (Figs. 8-10)") {
@@ -196,13 +257,14 @@ TEST_CASE("velocity and input feed-forward halve the lag but do not reach 2 cm (
     INFO("both feed-forwards, N = " << steps << ": d(30) = " << d_at(r, 30.0)
                                     << "; velocity only, N = 20: " << d_at(velocity_only, 30.0));
     CHECK(r.summary.solver_faults == 0);
-    CHECK(d_at(r, 30.0) == Approx(0.126).epsilon(0.05));
+    CHECK(d_at(r, 30.0) == Approx(riccati_ramp_lag(1.0, true, true)).epsilon(0.05));
     CHECK(d_at(r, 30.0) < 0.5 * d_at(velocity_only, 30.0));
     CHECK(r.summary.max_abs_u <= 1.0 + 1e-3);
   }
 }
 
-TEST_CASE("full feed-forward (target motion, velocity, input): d(30 s) < 2 cm without TPC") {
+TEST_CASE(
+    "full feed-forward (target motion - velocity - input): d(30 s) about 2.5 mm without TPC") {
   // With target(tau) = w + tau dw/dt, v_V = dw/dt and u_ref the steady input,
   // the ramp is followed exactly at zero cost (forward Euler is exact for a
   // constant velocity), so only the transient and the bounds' barrier remain.
@@ -215,7 +277,8 @@ TEST_CASE("full feed-forward (target motion, velocity, input): d(30 s) < 2 cm wi
     const auto r = fly("ramp.yaml", overrides);
     INFO("N = " << steps << ": d(30) = " << d_at(r, 30.0));
     CHECK(r.summary.solver_faults == 0);
-    CHECK(d_at(r, 30.0) < 0.02);
+    // Measured 2.52 mm (N = 20) and 2.46 mm (N = 50), still converging at 30 s: 20% band.
+    CHECK(d_at(r, 30.0) == Approx(0.0025).epsilon(0.2));
     CHECK(r.summary.max_abs_u <= 1.0 + 1e-3);
   }
   // Target motion alone is not enough: the velocity and input costs still fight it.

@@ -94,7 +94,7 @@ TEST_CASE("plant actuation delay and input lag slow the response") {
   CHECK(lagged.state()(model::kZ) < 0.5 * 0.5);
 }
 
-TEST_CASE("plant inputs are clamped to [-1, 1] and noise is seeded") {
+TEST_CASE("plant inputs are clamped to [-1 - 1] and noise is seeded") {
   plant::PlantSettings settings;
   settings.position_noise_m = 0.01;
   plant::Plant a(settings), b(settings);

@@ -11,7 +11,7 @@
 
 using namespace quadtrack;
 
-TEST_CASE("update() and initialize() allocate nothing, in either Jacobian mode") {
+TEST_CASE("update() and initialize() allocate nothing - in either Jacobian mode") {
   for (const auto jacobian :
        {control::NmpcJacobian::kAnalytic, control::NmpcJacobian::kFiniteDifference}) {
     control::NmpcSettings settings;

@@ -18,7 +18,7 @@ TEST_CASE("NMPC defaults are the paper's weights and the issue's horizon") {
   CHECK(s.model.velocity_gain == 1.458);
 }
 
-TEST_CASE("NMPC settings come from config, with the top-level model") {
+TEST_CASE("NMPC settings come from config - with the top-level model") {
   auto cfg = config::Config::from_string(R"(
 control:
   nmpc:
@@ -66,8 +66,10 @@ TEST_CASE("the control.nmpc section of default.yaml matches the built-in default
   CHECK(s.divergence_threshold == d.divergence_threshold);
   // Every key of the section is the solver's, except the controller's own.
   for (const auto& key : cfg.unread_keys("control.nmpc")) {
+    INFO(key);
     CHECK((key == "control.nmpc.feedforward_velocity" || key == "control.nmpc.feedforward_input" ||
-           key == "control.nmpc.feedforward_target_motion" || key == "control.nmpc.preview"));
+           key == "control.nmpc.feedforward_target_motion" || key == "control.nmpc.preview" ||
+           key.rfind("control.nmpc.convergence.", 0) == 0));
   }
 }
 

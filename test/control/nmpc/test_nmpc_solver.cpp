@@ -102,7 +102,7 @@ TEST_CASE("cold start from a 1 m offset stays within the bounds and converges") 
   }
 }
 
-TEST_CASE("a large step drives the inputs onto their bounds, never past them") {
+TEST_CASE("a large step drives the inputs onto their bounds - never past them") {
   // 5 m in x and 3 m in z: the unconstrained optimum would ask for |u| > 1.
   const auto s = fly(NmpcSettings{}, hover(0, 0, 0), hover(5, 0, 3), 20.0);
   CHECK(s.faults == 0);
@@ -214,7 +214,7 @@ TEST_CASE("non-finite inputs are refused without touching the solution") {
   CHECK_FALSE(solver.initialized());
 }
 
-TEST_CASE("a diverging or non-finite solution is a fault, never a command") {
+TEST_CASE("a diverging or non-finite solution is a fault - never a command") {
   NmpcSettings settings;
   NmpcSolver solver(settings);
   NmpcInput in;
