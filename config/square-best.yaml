@@ -13,7 +13,13 @@ extends: square-tpc.yaml
 control:
   nmpc:
     horizon_alpha: 100     # the full 1 s horizon (and so the preview) from the first 50 ms
-    q: [100, 100, 8, 3, 1.5, 1.5]  # position x, y 100x the paper's: corners are cut by cm, not dm
+    # Position x, y weighted 100x the paper's relative to everything else (corners are
+    # cut by cm, not dm); the whole cost is then divided by 100 (the same optimum), so
+    # that ||F||, which scales with the cost, stays on the paper's scale and
+    # control.nmpc.convergence.residual_limit means the same (p99 0.006-0.009 here).
+    q: [1, 1, 0.08, 0.03, 0.015, 0.015]
+    r: [0.015, 0.015, 0.03, 0.031]
+    dummy_weight: 0.0001
     feedforward_velocity: true
     feedforward_input: true
     feedforward_target_motion: true
