@@ -66,6 +66,9 @@ quadtrack_add_library(mocap/client DEPS quadtrack_mocap asio spdlog::spdlog)
 quadtrack_add_library(sim/flight DEPS quadtrack_control quadtrack_plant)
 quadtrack_add_library(sim/drone DEPS quadtrack_ardrone quadtrack_plant asio spdlog::spdlog)
 quadtrack_add_library(sim/mocap DEPS quadtrack_mocap asio spdlog::spdlog)
+# The daemon's core (supervisor, adapters, flight loop, assembly).
+quadtrack_add_library(daemon DEPS quadtrack_control quadtrack_ardrone_session quadtrack_mocap_client
+                      quadtrack_config)
 quadtrack_add_library(inspect DEPS quadtrack_ardrone quadtrack_mocap PkgConfig::PCAP)
 
 # Programs: each folder in tools/ with C++ sources is one executable.

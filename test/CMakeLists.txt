@@ -30,6 +30,7 @@ quadtrack_add_tests(ardrone/session quadtrack_ardrone_session quadtrack_sim_dron
 quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
+quadtrack_add_tests(daemon quadtrack_daemon)
 include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
 
 # The simulator as a user runs it (needs the quadtrack-sim program).

@@ -1,0 +1,116 @@
+// One control-loop tick, without I/O: the latest pose and session status in,
+// the command, the flight request and one flight-log row out.
+//
+//   tick = adapters (pose, navdata) -> controller -> supervisor -> command
+//
+// The daemon's flight thread runs it on every mocap pose (and on a deadline
+// timer when poses stop, so the failsafes still run) and sends what it
+// returns; the replay tool runs the same class over a capture on a virtual
+// clock. It reads no clock: the tick's time comes in. Nothing allocates after
+// construction.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "quadtrack/ardrone/session/session_core.hpp"
+#include "quadtrack/ardrone/session/session_status.hpp"
+#include "quadtrack/control/controller.hpp"
+#include "quadtrack/daemon/supervisor.hpp"
+#include "quadtrack/mocap/client/vrpn_client.hpp"
+
+namespace quadtrack::daemon {
+
+struct FlightLoopSettings {
+  double nominal_period_s = 0.01;  // the mocap report period (1 / control.rate_hz)
+  // No pose for deadline_factor periods: tick anyway (the daemon's timer).
+  double deadline_factor = 1.5;
+  // A tick later than (deadline_factor + 0.5) periods after the previous one
+  // missed its deadline: the deadline tick itself came half a period late.
+  double miss_factor = 2.0;
+  bool autostart = false;
+};
+
+// One named mission: its own controller (all built at start-up, so switching
+// missions in flight allocates nothing).
+struct FlightMission {
+  std::string name;
+  std::unique_ptr<control::Controller> controller;
+};
+
+enum class TickCause : std::uint8_t { kPose, kDeadline };
+
+struct FlightLoopInput {
+  TimePoint now{};  // this tick (a pose tick: the pose's receive time or later)
+  TickCause cause = TickCause::kPose;
+  bool has_pose = false;  // a new pose for this tick
+  mocap::TrackedPose pose;
+  const ardrone::SessionStatus* session = nullptr;  // the latest snapshot (required)
+  SupervisorRequest request = SupervisorRequest::kNone;
+  int mission = -1;  // kMission: index into the missions (-1: the current one)
+  bool shutdown = false;
+};
+
+struct FlightLoopOutput {
+  ardrone::SessionCommand command;                                        // for Session::send_now
+  ardrone::FlightRequest flight_request = ardrone::FlightRequest::kNone;  // for Session::request
+  SupervisorResult result = SupervisorResult::kSteady;
+  SupervisorOutput supervisor;
+  control::ControllerOutputs control;  // the flight-log row's controller columns
+  const char* mission = "";            // the active mission's name
+  double pose_age_s = 0;               // -1 before the first pose
+  double navdata_age_s = 0;            // -1 before the first navdata
+  double battery_pct = 0;
+  double interval_s = 0;  // since the previous tick (0 on the first)
+  double jitter_s = 0;    // |interval - nominal period| (0 on the first)
+  bool deadline_miss = false;
+  bool airborne = false;  // taking off .. landing: the flight log records this tick
+};
+
+struct FlightLoopCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t pose_ticks = 0;
+  std::uint64_t deadline_ticks = 0;
+  std::uint64_t deadline_misses = 0;
+  std::uint64_t transitions = 0;
+  std::uint64_t refused_requests = 0;
+};
+
+class FlightLoop {
+ public:
+  // `missions` must not be empty; index 0 is the default (`mission`). Time 0
+  // of the controllers is `origin`.
+  FlightLoop(const FlightLoopSettings& settings, const SupervisorSettings& supervisor,
+             std::vector<FlightMission> missions, TimePoint origin);
+
+  void update(const FlightLoopInput& in, FlightLoopOutput& out);
+
+  // The index of a mission by name, -1 if none.
+  int find_mission(const char* name) const;
+  std::size_t mission_count() const { return missions_.size(); }
+  const std::string& mission_name(std::size_t i) const { return missions_[i].name; }
+  const FlightLoopCounters& counters() const { return counters_; }
+  const Supervisor& supervisor() const { return supervisor_; }
+  const FlightLoopSettings& settings() const { return settings_; }
+  TimePoint origin() const { return origin_; }
+
+ private:
+  FlightLoopSettings settings_;
+  Supervisor supervisor_;
+  std::vector<FlightMission> missions_;
+  std::size_t active_ = 0;
+  TimePoint origin_;
+  FlightLoopCounters counters_;
+  bool has_last_tick_ = false;
+  TimePoint last_tick_{};
+  bool has_pose_ = false;
+  mocap::TrackedPose last_pose_;
+  TimePoint last_navdata_time_{};
+  ControlDemand demand_ = ControlDemand::kIdle;  // the supervisor's, from the previous tick
+  control::Target hold_target_ = control::Target::Zero();
+};
+
+}  // namespace quadtrack::daemon

@@ -1,0 +1,53 @@
+// Settings of the flight supervisor: the failsafe thresholds (`failsafe.*`),
+// the take-off and mission rules (`supervisor.*`) and the geofence box
+// (`geofence.*`). Times are milliseconds in config, seconds inside.
+#pragma once
+
+#include <array>
+
+namespace quadtrack::config {
+class Config;
+}
+
+namespace quadtrack::daemon {
+
+// An axis-aligned box in the world frame (m).
+struct GeofenceSettings {
+  bool enabled = true;
+  std::array<double, 3> min{-3.0, -3.0, -0.5};
+  std::array<double, 3> max{3.0, 3.0, 3.0};
+
+  bool contains(const std::array<double, 3>& p) const {
+    for (int i = 0; i < 3; ++i)
+      if (!(p[i] >= min[i] && p[i] <= max[i])) return false;  // NaN is outside
+    return true;
+  }
+};
+
+struct SupervisorSettings {
+  // Health thresholds: older than this is stale.
+  double mocap_stale_s = 0.15;
+  double navdata_stale_s = 0.5;
+  // How long a fault may last while hovering before the supervisor lands.
+  double mocap_grace_s = 1.0;
+  double navdata_grace_s = 2.0;
+  double geofence_grace_s = 1.0;
+  double controller_grace_s = 2.0;
+  // Battery: below land_pct in flight it lands; below takeoff_pct no take-off.
+  double battery_land_pct = 25.0;
+  double battery_takeoff_pct = 30.0;
+  // Take-off: airborne within this, else back to landed (and a land request).
+  double takeoff_timeout_s = 10.0;
+  // Landing: the land request is repeated this often while still airborne.
+  double land_retry_s = 5.0;
+  // A mission (autostart or operator) begins once the drone is within this
+  // distance of the mission's start point; until then it holds there.
+  double mission_start_radius_m = 0.15;
+  GeofenceSettings geofence;
+
+  // Reads `failsafe.*`, `supervisor.*` and `geofence.*`; throws
+  // config::ConfigError naming the key, value and limit.
+  static SupervisorSettings from_config(const config::Config& config);
+};
+
+}  // namespace quadtrack::daemon

@@ -1,0 +1,132 @@
+#include "quadtrack/daemon/flight_loop.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "quadtrack/daemon/adapters.hpp"
+
+namespace quadtrack::daemon {
+
+namespace {
+
+// The one call into the controller (its per-tick API is being reshaped; only
+// this function changes with it).
+void run_controller(control::Controller& controller, const control::ControllerInputs& in,
+                    double t_s, control::ControllerOutputs& out) {
+  out = controller.step(in, t_s);
+}
+
+bool flies(ControlDemand demand) {
+  return demand == ControlDemand::kHold || demand == ControlDemand::kMission;
+}
+
+}  // namespace
+
+FlightLoop::FlightLoop(const FlightLoopSettings& settings, const SupervisorSettings& supervisor,
+                       std::vector<FlightMission> missions, TimePoint origin)
+    : settings_(settings),
+      supervisor_(supervisor),
+      missions_(std::move(missions)),
+      origin_(origin) {
+  if (missions_.empty()) throw std::invalid_argument("FlightLoop: no mission");
+  for (const auto& m : missions_)
+    if (!m.controller) throw std::invalid_argument("FlightLoop: mission without a controller");
+}
+
+int FlightLoop::find_mission(const char* name) const {
+  for (std::size_t i = 0; i < missions_.size(); ++i)
+    if (missions_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
+  const ardrone::SessionStatus& s = *in.session;
+  ++counters_.ticks;
+  ++(in.cause == TickCause::kPose ? counters_.pose_ticks : counters_.deadline_ticks);
+
+  out.interval_s = 0;
+  out.jitter_s = 0;
+  out.deadline_miss = false;
+  if (has_last_tick_) {
+    out.interval_s = seconds_since(last_tick_, in.now);
+    out.jitter_s = std::abs(out.interval_s - settings_.nominal_period_s);
+    out.deadline_miss = out.interval_s > settings_.miss_factor * settings_.nominal_period_s;
+    if (out.deadline_miss) ++counters_.deadline_misses;
+  }
+  has_last_tick_ = true;
+  last_tick_ = in.now;
+
+  if (in.has_pose) {
+    last_pose_ = in.pose;
+    has_pose_ = true;
+  }
+  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, in.now) : -1.0;
+  out.navdata_age_s = s.has_navdata ? seconds_since(s.navdata_time, in.now) : -1.0;
+  const bool new_navdata =
+      s.has_navdata && s.navdata.has_demo && s.navdata_time != last_navdata_time_;
+  if (new_navdata) last_navdata_time_ = s.navdata_time;
+  out.battery_pct = s.has_navdata && s.navdata.has_demo ? s.navdata.demo.battery_pct : 0.0;
+
+  // Controller, with the supervisor's demand of the previous tick.
+  const double t = seconds_since(origin_, in.now);
+  control::ControllerInputs ci;
+  ci.has_pose = in.has_pose;
+  if (in.has_pose) ci.pose = pose_measurement(in.pose, origin_);
+  ci.has_velocity = new_navdata;
+  if (new_navdata) ci.velocity = velocity_measurement(s.navdata.demo, s.navdata_time, origin_);
+  ci.flying = flies(demand_);
+  ci.hold = demand_ == ControlDemand::kHold;
+  ci.hold_target = hold_target_;
+  run_controller(*missions_[active_].controller, ci, t, out.control);
+  if (missions_.size() > 1) {
+    // The other missions' estimators stay current, so switching is seamless.
+    control::ControllerInputs idle = ci;
+    idle.flying = false;
+    control::ControllerOutputs ignored;
+    for (std::size_t i = 0; i < missions_.size(); ++i)
+      if (i != active_) run_controller(*missions_[i].controller, idle, t, ignored);
+  }
+
+  // Supervisor.
+  std::size_t candidate = active_;
+  if (in.request == SupervisorRequest::kMission && in.mission >= 0 &&
+      static_cast<std::size_t>(in.mission) < missions_.size())
+    candidate = static_cast<std::size_t>(in.mission);
+  SupervisorInput si;
+  si.now = in.now;
+  si.link_ready = s.link == ardrone::LinkState::kReady;
+  si.drone = drone_state(s.has_navdata, s.navdata);
+  si.has_navdata = s.has_navdata;
+  si.navdata_age_s = out.navdata_age_s;
+  si.has_pose = has_pose_;
+  si.pose_age_s = out.pose_age_s;
+  si.position = last_pose_.position;
+  si.yaw_rad = last_pose_.yaw;
+  si.battery_pct = s.has_navdata && s.navdata.has_demo ? s.navdata.demo.battery_pct : 100.0;
+  si.controller = flies(demand_) ? controller_verdict(out.control) : ControllerVerdict::kOk;
+  si.mission_finished = demand_ == ControlDemand::kMission && out.control.reference.finished;
+  si.mission_start = missions_[candidate].controller->mission().sample(0.0).w;
+  si.request = in.request;
+  si.autostart = settings_.autostart;
+  si.shutdown = in.shutdown;
+  out.result = supervisor_.update(si, out.supervisor);
+  const SupervisorOutput& so = out.supervisor;
+  if (out.result == SupervisorResult::kTransition) ++counters_.transitions;
+  if (so.request_refused) ++counters_.refused_requests;
+  if (in.request == SupervisorRequest::kMission && !so.request_refused && candidate != active_) {
+    active_ = candidate;
+    missions_[active_].controller->reset();
+  }
+  if (so.start_mission) missions_[active_].controller->start_mission(t);
+  demand_ = so.demand;
+  hold_target_ = so.hold_target;
+
+  out.command = session_command(out.control, so);
+  out.flight_request = so.flight_request;
+  out.mission = missions_[active_].name.c_str();
+  out.airborne = so.state == SupervisorState::kTakingOff || so.state == SupervisorState::kFlying ||
+                 so.state == SupervisorState::kFailsafe || so.state == SupervisorState::kLanding;
+}
+
+}  // namespace quadtrack::daemon

@@ -1,0 +1,635 @@
+// The supervisor as a truth table over its inputs (every combination of
+// mocap, navdata, battery, geofence, controller verdict, operator request and
+// drone state, from each state it can be in), the way PX4 tests its
+// controller's validity; then sequences on a virtual clock for the grace
+// periods, autostart, shutdown and emergency.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <sstream>
+
+#include "quadtrack/daemon/supervisor.hpp"
+
+using namespace quadtrack;
+using namespace quadtrack::daemon;
+using namespace std::chrono_literals;
+using ardrone::FlightRequest;
+
+namespace {
+
+constexpr auto kTick = 10ms;
+
+SupervisorSettings test_settings() {
+  SupervisorSettings s;
+  s.mocap_stale_s = 0.15;
+  s.navdata_stale_s = 0.5;
+  s.mocap_grace_s = 1.0;
+  s.navdata_grace_s = 2.0;
+  s.geofence_grace_s = 0.5;
+  s.controller_grace_s = 1.5;
+  s.battery_land_pct = 25;
+  s.battery_takeoff_pct = 30;
+  s.takeoff_timeout_s = 8.0;
+  s.land_retry_s = 3.0;
+  s.mission_start_radius_m = 0.15;
+  s.geofence.min = {-3, -3, -0.5};
+  s.geofence.max = {3, 3, 3};
+  return s;
+}
+
+// Healthy inputs at the hover point (0, 0, 1).
+SupervisorInput healthy(DroneState drone) {
+  SupervisorInput in;
+  in.link_ready = true;
+  in.drone = drone;
+  in.has_navdata = true;
+  in.navdata_age_s = 0.02;
+  in.has_pose = true;
+  in.pose_age_s = 0.005;
+  in.position = {0, 0, 1};
+  in.battery_pct = 80;
+  in.mission_start = control::Target(0, 0, 1, 0);
+  return in;
+}
+
+// A supervisor on a virtual clock.
+struct Bench {
+  Supervisor supervisor{test_settings()};
+  TimePoint now = TimePoint{} + 100s;
+  SupervisorOutput out;
+  int transitions = 0;
+
+  SupervisorOutput& step(SupervisorInput in) {
+    now += kTick;
+    in.now = now;
+    if (supervisor.update(in, out) == SupervisorResult::kTransition) ++transitions;
+    return out;
+  }
+  void run(const SupervisorInput& in, std::chrono::milliseconds duration) {
+    for (auto t = 0ms; t < duration; t += kTick) step(in);
+  }
+};
+
+enum class Start { kLanded, kTakingOff, kFlyingHold, kFlyingMission, kLanding, kEmergency };
+const char* name(Start s) {
+  switch (s) {
+    case Start::kLanded:
+      return "landed";
+    case Start::kTakingOff:
+      return "taking_off";
+    case Start::kFlyingHold:
+      return "flying_hold";
+    case Start::kFlyingMission:
+      return "flying_mission";
+    case Start::kLanding:
+      return "landing";
+    case Start::kEmergency:
+      return "emergency";
+  }
+  return "?";
+}
+
+// Drives a fresh supervisor into `start` with healthy inputs only.
+void reach(Bench& b, Start start) {
+  b.step(healthy(DroneState::kLanded));
+  REQUIRE(b.out.state == SupervisorState::kLanded);
+  if (start == Start::kLanded) return;
+  if (start == Start::kEmergency) {
+    auto in = healthy(DroneState::kLanded);
+    in.request = SupervisorRequest::kEmergency;
+    b.step(in);
+    b.step(healthy(DroneState::kEmergency));
+    REQUIRE(b.out.state == SupervisorState::kEmergency);
+    return;
+  }
+  auto in = healthy(DroneState::kLanded);
+  in.request = SupervisorRequest::kTakeoff;
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kTakingOff);
+  b.step(healthy(DroneState::kTakingOff));
+  if (start == Start::kTakingOff) return;
+  b.step(healthy(DroneState::kFlying));
+  REQUIRE(b.out.state == SupervisorState::kFlying);
+  if (start == Start::kFlyingHold) return;
+  if (start == Start::kLanding) {
+    in = healthy(DroneState::kFlying);
+    in.request = SupervisorRequest::kLand;
+    b.step(in);
+    REQUIRE(b.out.state == SupervisorState::kLanding);
+    b.step(healthy(DroneState::kLanding));
+    return;
+  }
+  in = healthy(DroneState::kFlying);
+  in.request = SupervisorRequest::kMission;
+  b.step(in);
+  b.step(healthy(DroneState::kFlying));
+  REQUIRE(b.out.demand == ControlDemand::kMission);
+}
+
+struct Case {
+  Start start;
+  bool mocap, navdata, battery, inside, solver;
+  SupervisorRequest request;
+  DroneState drone;
+};
+
+struct Expect {
+  SupervisorState state;
+  FlightRequest flight_request;
+  ControlDemand demand;
+  bool refused = false;
+};
+
+// The expected outcome of one tick, written from the rules in supervisor.hpp.
+Expect expected(const Case& c) {
+  using S = SupervisorState;
+  using D = ControlDemand;
+  using R = SupervisorRequest;
+  const bool fault = !c.mocap || !c.navdata || !c.inside || !c.solver;
+  if (c.start != Start::kEmergency && c.request == R::kEmergency)
+    return {S::kEmergency, FlightRequest::kEmergency, D::kIdle};
+  if (c.start != Start::kEmergency && c.drone == DroneState::kEmergency)
+    return {S::kEmergency, FlightRequest::kNone, D::kIdle};
+  switch (c.start) {
+    case Start::kLanded: {
+      if (c.drone == DroneState::kFlying || c.drone == DroneState::kTakingOff) {
+        if (!c.battery) return {S::kLanding, FlightRequest::kLand, D::kHover};
+        if (fault) return {S::kFailsafe, FlightRequest::kNone, D::kHover};
+        return {S::kFlying, FlightRequest::kNone, D::kHold};
+      }
+      const bool wants = c.request == R::kTakeoff || c.request == R::kMission;
+      if (wants && c.mocap && c.navdata && c.battery && c.inside && c.drone == DroneState::kLanded)
+        return {S::kTakingOff, FlightRequest::kTakeoff, D::kHover};
+      return {S::kLanded, FlightRequest::kNone, D::kIdle, wants || c.request == R::kHold};
+    }
+    case Start::kTakingOff:
+      if (c.request == R::kLand || !c.battery)
+        return {S::kLanding, FlightRequest::kLand, D::kHover};
+      if (c.drone == DroneState::kFlying) {
+        if (fault) return {S::kFailsafe, FlightRequest::kNone, D::kHover};
+        return {S::kFlying, FlightRequest::kNone, D::kHold};
+      }
+      return {S::kTakingOff, FlightRequest::kNone, D::kHover};
+    case Start::kFlyingHold:
+    case Start::kFlyingMission: {
+      if (c.request == R::kLand) return {S::kLanding, FlightRequest::kLand, D::kHover};
+      if (c.drone == DroneState::kLanded) return {S::kLanded, FlightRequest::kNone, D::kIdle};
+      if (c.drone == DroneState::kLanding || !c.battery)
+        return {S::kLanding, FlightRequest::kLand, D::kHover};
+      if (fault)
+        return {S::kFailsafe, FlightRequest::kNone, D::kHover,
+                c.request == R::kHold || c.request == R::kMission || c.request == R::kTakeoff};
+      // A mission goes on only while the drone reports flying.
+      const D keep = c.start == Start::kFlyingMission && c.drone == DroneState::kFlying
+                         ? D::kMission
+                         : D::kHold;
+      if (c.request == R::kHold) return {S::kFlying, FlightRequest::kNone, D::kHold};
+      if (c.request == R::kMission)  // restarts from its start point (a hold there first)
+        return {S::kFlying, FlightRequest::kNone, D::kHold, c.drone != DroneState::kFlying};
+      return {S::kFlying, FlightRequest::kNone, keep, c.request == R::kTakeoff};
+    }
+    case Start::kLanding: {
+      const bool flight_request =
+          c.request == R::kTakeoff || c.request == R::kHold || c.request == R::kMission;
+      if (c.drone == DroneState::kLanded)
+        return {S::kLanded, FlightRequest::kNone, D::kIdle, flight_request};
+      return {S::kLanding, FlightRequest::kNone, D::kHover, flight_request};
+    }
+    case Start::kEmergency: {
+      const bool flight_request =
+          c.request == R::kTakeoff || c.request == R::kHold || c.request == R::kMission;
+      if (c.request == R::kReset && c.drone == DroneState::kLanded)
+        return {S::kLanded, FlightRequest::kNone, D::kIdle};
+      if (c.request == R::kReset && c.drone == DroneState::kEmergency)
+        return {S::kEmergency, FlightRequest::kClearEmergency, D::kIdle};
+      return {S::kEmergency, FlightRequest::kNone, D::kIdle, flight_request};
+    }
+  }
+  return {};
+}
+
+SupervisorInput inputs(const Case& c) {
+  SupervisorInput in = healthy(c.drone);
+  if (!c.mocap) in.pose_age_s = 0.4;
+  if (!c.navdata) in.navdata_age_s = 1.0;
+  if (!c.battery) in.battery_pct = 10;
+  if (!c.inside) in.position = {4, 0, 1};
+  if (!c.solver) in.controller = ControllerVerdict::kSolverFault;
+  in.request = c.request;
+  return in;
+}
+
+std::string describe(const Case& c) {
+  std::ostringstream s;
+  s << "from " << name(c.start) << ": mocap " << (c.mocap ? "ok" : "stale") << ", navdata "
+    << (c.navdata ? "ok" : "stale") << ", battery " << (c.battery ? "ok" : "low") << ", "
+    << (c.inside ? "inside" : "outside") << ", solver " << (c.solver ? "ok" : "fault")
+    << ", request " << to_string(c.request) << ", drone " << to_string(c.drone);
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("supervisor truth table: every combination of inputs from every state") {
+  const Start starts[] = {Start::kLanded,        Start::kTakingOff, Start::kFlyingHold,
+                          Start::kFlyingMission, Start::kLanding,   Start::kEmergency};
+  const SupervisorRequest requests[] = {SupervisorRequest::kNone,    SupervisorRequest::kTakeoff,
+                                        SupervisorRequest::kLand,    SupervisorRequest::kHold,
+                                        SupervisorRequest::kMission, SupervisorRequest::kEmergency,
+                                        SupervisorRequest::kReset};
+  const DroneState drones[] = {DroneState::kLanded, DroneState::kTakingOff, DroneState::kFlying,
+                               DroneState::kLanding, DroneState::kEmergency};
+  int cases = 0, mismatches = 0;
+  for (const Start start : starts)
+    for (int bits = 0; bits < 32; ++bits)
+      for (const SupervisorRequest request : requests)
+        for (const DroneState drone : drones) {
+          const Case c{start,           (bits & 1) != 0,  (bits & 2) != 0, (bits & 4) != 0,
+                       (bits & 8) != 0, (bits & 16) != 0, request,         drone};
+          Bench b;
+          reach(b, start);
+          const SupervisorState before = b.supervisor.state();
+          const SupervisorOutput& out = b.step(inputs(c));
+          const Expect e = expected(c);
+          ++cases;
+          const bool match = out.state == e.state && out.flight_request == e.flight_request &&
+                             out.demand == e.demand && out.request_refused == e.refused;
+          if (!match && ++mismatches <= 5) {
+            INFO(describe(c));
+            CHECK(to_string(out.state) == std::string(to_string(e.state)));
+            CHECK(ardrone::to_string(out.flight_request) == ardrone::to_string(e.flight_request));
+            CHECK(to_string(out.demand) == std::string(to_string(e.demand)));
+            CHECK(out.request_refused == e.refused);
+          }
+          // Safety invariants, whatever the table says.
+          const bool healthy_all = c.mocap && c.navdata && c.inside && c.solver && c.battery;
+          if (out.demand == ControlDemand::kMission) {
+            INFO(describe(c));
+            CHECK((healthy_all && drone == DroneState::kFlying));
+          }
+          if (out.demand == ControlDemand::kHold) {
+            INFO(describe(c));
+            CHECK((c.mocap && c.inside && c.solver));
+          }
+          if (out.flight_request == FlightRequest::kTakeoff) {
+            INFO(describe(c));
+            // (the controller does not run on the ground: its verdict does not matter)
+            CHECK((c.mocap && c.navdata && c.battery && c.inside && drone == DroneState::kLanded &&
+                   start == Start::kLanded));
+          }
+          // A change of state is always reported, with the state it left.
+          if (out.state != before && !(out.transition && out.from == before)) {
+            INFO(describe(c));
+            FAIL("state changed without a reported transition");
+          }
+        }
+  CHECK(cases == 6 * 32 * 7 * 5);
+  CHECK(mismatches == 0);
+}
+
+TEST_CASE("supervisor: each transition is reported once with its reason") {
+  Bench b;
+  b.step(healthy(DroneState::kLanded));
+  CHECK(b.out.transition);
+  CHECK(b.out.from == SupervisorState::kInit);
+  CHECK(b.out.reason == TransitionReason::kLinkUp);
+  b.run(healthy(DroneState::kLanded), 500ms);
+  CHECK(b.transitions == 1);
+
+  auto in = healthy(DroneState::kLanded);
+  in.request = SupervisorRequest::kTakeoff;
+  b.step(in);
+  CHECK(b.out.reason == TransitionReason::kOperatorTakeoff);
+  b.run(healthy(DroneState::kTakingOff), 1s);
+  b.run(healthy(DroneState::kFlying), 1s);
+  CHECK(b.transitions == 3);
+  auto stale = healthy(DroneState::kFlying);
+  stale.pose_age_s = 0.3;
+  b.run(stale, 500ms);
+  CHECK(b.transitions == 4);
+  CHECK(b.out.state == SupervisorState::kFailsafe);
+  CHECK(b.out.fault == TransitionReason::kMocapStale);
+}
+
+TEST_CASE("supervisor: not flying until the link is up and navdata has come") {
+  Bench b;
+  auto in = healthy(DroneState::kLanded);
+  in.link_ready = false;
+  in.request = SupervisorRequest::kTakeoff;
+  b.run(in, 300ms);
+  CHECK(b.out.state == SupervisorState::kInit);
+  CHECK(b.out.flight_request == FlightRequest::kNone);
+  in.link_ready = true;
+  in.has_navdata = false;
+  b.run(in, 300ms);
+  CHECK(b.out.state == SupervisorState::kInit);
+}
+
+TEST_CASE("supervisor: found airborne at start it holds where the drone is") {
+  Bench b;
+  auto in = healthy(DroneState::kFlying);
+  in.position = {1, 2, 1.2};
+  in.yaw_rad = 0.3;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.demand == ControlDemand::kHold);
+  CHECK(b.out.hold_target(0) == 1);
+  CHECK(b.out.hold_target(1) == 2);
+  CHECK(b.out.hold_target(3) == Approx(0.3));
+}
+
+namespace {
+// Flying and holding, at tick `b.now`.
+void fly(Bench& b) {
+  reach(b, Start::kFlyingHold);
+  b.run(healthy(DroneState::kFlying), 200ms);
+}
+// Runs `in` until the supervisor leaves failsafe; returns how long it hovered.
+std::chrono::milliseconds hover_time(Bench& b, const SupervisorInput& in) {
+  auto t = 0ms;
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kFailsafe);
+  REQUIRE(b.out.demand == ControlDemand::kHover);
+  while (b.out.state == SupervisorState::kFailsafe && t < 30s) {
+    b.step(in);
+    t += kTick;
+  }
+  return t;
+}
+}  // namespace
+
+TEST_CASE("supervisor: mocap stale hovers, then lands after its grace period") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.pose_age_s = 0.2;
+  const auto hovered = hover_time(b, in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.flight_request == FlightRequest::kLand);
+  CHECK(b.out.reason == TransitionReason::kMocapStale);
+  CHECK(hovered == 1000ms);  // mocap_grace_s, to the tick
+}
+
+TEST_CASE("supervisor: mocap back within its grace period holds, no landing") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.pose_age_s = 0.2;
+  b.run(in, 900ms);
+  CHECK(b.out.state == SupervisorState::kFailsafe);
+  auto back = healthy(DroneState::kFlying);
+  back.position = {0.5, 0.1, 1.1};
+  b.step(back);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.reason == TransitionReason::kRecovered);
+  CHECK(b.out.demand == ControlDemand::kHold);
+  CHECK(b.out.hold_target(0) == 0.5);
+  b.run(back, 3s);
+  CHECK(b.out.state == SupervisorState::kFlying);
+}
+
+TEST_CASE("supervisor: the staleness thresholds are the configured ones") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.pose_age_s = 0.15;  // at the threshold: still fresh
+  in.navdata_age_s = 0.5;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  in.pose_age_s = 0.151;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFailsafe);
+  CHECK(b.out.fault == TransitionReason::kMocapStale);
+  Bench c;
+  fly(c);
+  in = healthy(DroneState::kFlying);
+  in.navdata_age_s = 0.51;
+  c.step(in);
+  CHECK(c.out.fault == TransitionReason::kNavdataLost);
+}
+
+TEST_CASE("supervisor: navdata lost hovers, then lands if it persists") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.navdata_age_s = 0.8;
+  const auto hovered = hover_time(b, in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.reason == TransitionReason::kNavdataLost);
+  CHECK(hovered == 2000ms);
+}
+
+TEST_CASE("supervisor: outside the geofence hovers, then lands") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.position = {0, 3.2, 1};
+  const auto hovered = hover_time(b, in);
+  CHECK(b.out.reason == TransitionReason::kGeofence);
+  CHECK(hovered == 500ms);
+}
+
+TEST_CASE("supervisor: a solver fault hovers and recovers; a lasting one lands") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.controller = ControllerVerdict::kSolverFault;
+  b.step(in);
+  CHECK(b.out.demand == ControlDemand::kHover);
+  CHECK(b.out.fault == TransitionReason::kSolverFault);
+  b.step(healthy(DroneState::kFlying));
+  CHECK(b.out.demand == ControlDemand::kHold);
+  const auto hovered = hover_time(b, in);
+  CHECK(hovered == 1500ms);
+  CHECK(b.out.reason == TransitionReason::kSolverFault);
+}
+
+TEST_CASE("supervisor: the grace period runs from the first fault when faults alternate") {
+  Bench b;
+  fly(b);
+  auto mocap = healthy(DroneState::kFlying);
+  mocap.pose_age_s = 0.3;
+  auto solver = healthy(DroneState::kFlying);
+  solver.controller = ControllerVerdict::kSolverFault;
+  auto t = 0ms;
+  while (t < 5s) {
+    b.step((t / kTick) % 2 == 0 ? mocap : solver);
+    t += kTick;
+    if (b.out.state == SupervisorState::kLanding) break;
+  }
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(t <= 1500ms);
+}
+
+TEST_CASE("supervisor: low battery lands at once, from flying and from failsafe") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.battery_pct = 24.9;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.reason == TransitionReason::kBatteryLow);
+  CHECK(b.out.flight_request == FlightRequest::kLand);
+
+  Bench c;
+  fly(c);
+  auto stale = healthy(DroneState::kFlying);
+  stale.pose_age_s = 0.3;
+  c.step(stale);
+  CHECK(c.out.state == SupervisorState::kFailsafe);
+  stale.battery_pct = 20;
+  c.step(stale);
+  CHECK(c.out.state == SupervisorState::kLanding);
+  CHECK(c.out.reason == TransitionReason::kBatteryLow);
+}
+
+TEST_CASE("supervisor: no take-off below the take-off battery level") {
+  Bench b;
+  b.step(healthy(DroneState::kLanded));
+  auto in = healthy(DroneState::kLanded);
+  in.battery_pct = 29;
+  in.request = SupervisorRequest::kTakeoff;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanded);
+  CHECK(b.out.request_refused);
+  CHECK(b.out.refused_because == TransitionReason::kBatteryLow);
+}
+
+TEST_CASE("supervisor: landing repeats the land request while airborne and ends landed") {
+  Bench b;
+  reach(b, Start::kLanding);
+  int requests = 0;
+  for (auto t = 0ms; t < 7s; t += kTick) {
+    b.step(healthy(DroneState::kLanding));
+    if (b.out.flight_request == FlightRequest::kLand) ++requests;
+  }
+  CHECK(requests == 2);  // land_retry_s = 3
+  b.step(healthy(DroneState::kLanded));
+  CHECK(b.out.state == SupervisorState::kLanded);
+  CHECK(b.out.flight_ended);
+}
+
+TEST_CASE("supervisor: a take-off that does not happen times out and lands") {
+  Bench b;
+  reach(b, Start::kTakingOff);
+  b.run(healthy(DroneState::kLanded), 7900ms);
+  CHECK(b.out.state == SupervisorState::kTakingOff);
+  b.run(healthy(DroneState::kLanded), 200ms);
+  CHECK(b.out.state == SupervisorState::kLanded);  // landing saw it on the ground
+}
+
+TEST_CASE("supervisor: autostart waits for health, flies the mission once, lands") {
+  Bench b;
+  auto in = healthy(DroneState::kLanded);
+  in.autostart = true;
+  in.pose_age_s = 1.0;  // mocap not yet there
+  b.run(in, 500ms);
+  CHECK(b.out.state == SupervisorState::kLanded);
+  CHECK_FALSE(b.out.request_refused);  // autostart waits silently
+  in.pose_age_s = 0.01;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kTakingOff);
+  CHECK(b.out.reason == TransitionReason::kAutostart);
+  CHECK(b.out.flight_request == FlightRequest::kTakeoff);
+  in.drone = DroneState::kFlying;
+  in.position = {0, 0, 1.0};
+  in.mission_start = control::Target(0, 0, 1.5, 0);
+  b.run(in, 1s);
+  // Holding at the mission's start point until it gets there.
+  CHECK(b.out.demand == ControlDemand::kHold);
+  CHECK(b.out.hold_target(2) == 1.5);
+  CHECK(b.out.on_mission);
+  in.position = {0.05, 0, 1.4};
+  b.step(in);
+  CHECK(b.out.start_mission);
+  CHECK(b.out.reason == TransitionReason::kMissionStarted);
+  CHECK(b.out.demand == ControlDemand::kMission);
+  b.step(in);
+  CHECK_FALSE(b.out.start_mission);
+  in.mission_finished = true;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.reason == TransitionReason::kMissionComplete);
+  in.drone = DroneState::kLanded;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanded);
+  CHECK(b.out.flight_ended);
+  in.mission_finished = false;
+  b.run(in, 1s);
+  CHECK(b.out.state == SupervisorState::kLanded);  // once only
+}
+
+TEST_CASE("supervisor: autostart flight that recovers from a fault lands") {
+  Bench b;
+  auto in = healthy(DroneState::kLanded);
+  in.autostart = true;
+  b.step(in);
+  b.step(in);
+  in.drone = DroneState::kFlying;
+  b.run(in, 200ms);
+  CHECK(b.out.demand == ControlDemand::kMission);
+  auto stale = in;
+  stale.pose_age_s = 0.3;
+  b.run(stale, 300ms);
+  CHECK(b.out.state == SupervisorState::kFailsafe);
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+}
+
+TEST_CASE("supervisor: a mission is refused unless mocap and navdata are healthy") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.navdata_age_s = 0.9;
+  in.request = SupervisorRequest::kMission;
+  b.step(in);
+  CHECK(b.out.demand == ControlDemand::kHover);
+  CHECK(b.out.request_refused);
+  b.run(healthy(DroneState::kFlying), 100ms);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.demand == ControlDemand::kHold);  // not the mission
+}
+
+TEST_CASE("supervisor: shutdown in flight lands, then may exit; on the ground at once") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.shutdown = true;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.reason == TransitionReason::kShutdown);
+  CHECK_FALSE(b.out.may_exit);
+  in.drone = DroneState::kLanding;
+  b.run(in, 1s);
+  CHECK_FALSE(b.out.may_exit);
+  in.drone = DroneState::kLanded;
+  b.step(in);
+  CHECK(b.out.may_exit);
+
+  Bench c;
+  c.step(healthy(DroneState::kLanded));
+  auto ground = healthy(DroneState::kLanded);
+  ground.shutdown = true;
+  ground.autostart = true;
+  c.step(ground);
+  CHECK(c.out.may_exit);
+  CHECK(c.out.flight_request == FlightRequest::kNone);
+}
+
+TEST_CASE("supervisor: emergency from any state; reset clears it and returns to landed") {
+  Bench b;
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  in.request = SupervisorRequest::kEmergency;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kEmergency);
+  CHECK(b.out.flight_request == FlightRequest::kEmergency);
+  b.run(healthy(DroneState::kEmergency), 200ms);
+  auto reset = healthy(DroneState::kEmergency);
+  reset.request = SupervisorRequest::kReset;
+  b.step(reset);
+  CHECK(b.out.flight_request == FlightRequest::kClearEmergency);
+  CHECK(b.out.state == SupervisorState::kEmergency);
+  b.step(healthy(DroneState::kLanded));
+  CHECK(b.out.state == SupervisorState::kLanded);
+  CHECK(b.out.reason == TransitionReason::kOperatorReset);
+}
