@@ -47,14 +47,14 @@ DroneState drone_state(bool has_navdata, const ardrone::Navdata& navdata) {
   return DroneState::kUnknown;
 }
 
-ardrone::SessionCommand session_command(const control::ControllerOutputs& control,
+ardrone::SessionCommand session_command(const control::ControllerOutput& control,
                                         const SupervisorOutput& supervisor) {
   ardrone::SessionCommand command;  // hover
   const bool may_fly =
       supervisor.demand == ControlDemand::kHold || supervisor.demand == ControlDemand::kMission;
-  const bool has_command = (control.mode == control::ControlMode::kMission ||
+  const bool has_command = control.result == control::ControlResult::kOk &&
+                           (control.mode == control::ControlMode::kMission ||
                             control.mode == control::ControlMode::kHold) &&
-                           control.fault == control::ControllerFault::kNone &&
                            control.u.allFinite();
   if (may_fly && has_command) {
     command.hover = false;
@@ -63,16 +63,19 @@ ardrone::SessionCommand session_command(const control::ControllerOutputs& contro
   return command;
 }
 
-ControllerVerdict controller_verdict(const control::ControllerOutputs& control) {
-  switch (control.fault) {
-    case control::ControllerFault::kNone:
+ControllerVerdict controller_verdict(const control::ControllerOutput& control) {
+  switch (control.result) {
+    case control::ControlResult::kOk:
+    case control::ControlResult::kIdle:
       return ControllerVerdict::kOk;
-    case control::ControllerFault::kSolver:
-      return ControllerVerdict::kSolverFault;
-    case control::ControllerFault::kEstimate:
+    case control::ControlResult::kEstimateFault:
       return ControllerVerdict::kEstimateFault;
+    case control::ControlResult::kSolverFault:
+      return ControllerVerdict::kSolverFault;
+    case control::ControlResult::kSolverNotConverged:
+      return ControllerVerdict::kNotConverged;
   }
-  return ControllerVerdict::kOk;
+  return ControllerVerdict::kSolverFault;
 }
 
 }  // namespace quadtrack::daemon

@@ -10,11 +10,10 @@ namespace quadtrack::daemon {
 
 namespace {
 
-// The one call into the controller (its per-tick API is being reshaped; only
-// this function changes with it).
-void run_controller(control::Controller& controller, const control::ControllerInputs& in,
-                    double t_s, control::ControllerOutputs& out) {
-  out = controller.step(in, t_s);
+// The one call into the controller.
+void run_controller(control::Controller& controller, const control::ControllerInput& in,
+                    control::ControllerOutput& out) {
+  controller.update(in, out);  // the verdict is also out.result
 }
 
 bool flies(ControlDemand demand) {
@@ -70,7 +69,8 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
 
   // Controller, with the supervisor's demand of the previous tick.
   const double t = seconds_since(origin_, in.now);
-  control::ControllerInputs ci;
+  control::ControllerInput ci;
+  ci.t_s = t;
   ci.has_pose = in.has_pose;
   if (in.has_pose) ci.pose = pose_measurement(in.pose, origin_);
   ci.has_velocity = new_navdata;
@@ -78,14 +78,14 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   ci.flying = flies(demand_);
   ci.hold = demand_ == ControlDemand::kHold;
   ci.hold_target = hold_target_;
-  run_controller(*missions_[active_].controller, ci, t, out.control);
+  run_controller(*missions_[active_].controller, ci, out.control);
   if (missions_.size() > 1) {
     // The other missions' estimators stay current, so switching is seamless.
-    control::ControllerInputs idle = ci;
+    control::ControllerInput idle = ci;
     idle.flying = false;
-    control::ControllerOutputs ignored;
+    control::ControllerOutput ignored;
     for (std::size_t i = 0; i < missions_.size(); ++i)
-      if (i != active_) run_controller(*missions_[i].controller, idle, t, ignored);
+      if (i != active_) run_controller(*missions_[i].controller, idle, ignored);
   }
 
   // Supervisor.

@@ -122,6 +122,8 @@ const char* to_string(TransitionReason reason) {
       return "outside_geofence";
     case TransitionReason::kSolverFault:
       return "solver_fault";
+    case TransitionReason::kSolverNotConverged:
+      return "solver_not_converged";
     case TransitionReason::kEstimateFault:
       return "estimate_fault";
     case TransitionReason::kRecovered:
@@ -152,6 +154,8 @@ Supervisor::Health Supervisor::assess(const SupervisorInput& in) const {
     h.fault = TransitionReason::kNavdataLost;
   } else if (in.controller == ControllerVerdict::kSolverFault) {
     h.fault = TransitionReason::kSolverFault;
+  } else if (in.controller == ControllerVerdict::kNotConverged) {
+    h.fault = TransitionReason::kSolverNotConverged;
   } else if (in.controller == ControllerVerdict::kEstimateFault) {
     h.fault = TransitionReason::kEstimateFault;
   }
@@ -167,6 +171,7 @@ double Supervisor::grace_s(TransitionReason fault) const {
     case TransitionReason::kNavdataLost:
       return settings_.navdata_grace_s;
     case TransitionReason::kSolverFault:
+    case TransitionReason::kSolverNotConverged:
     case TransitionReason::kEstimateFault:
       return settings_.controller_grace_s;
     default:

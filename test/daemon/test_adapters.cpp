@@ -66,9 +66,10 @@ TEST_CASE("adapters: drone state from ctrl_state and the emergency bit") {
 }
 
 namespace {
-control::ControllerOutputs flying_output(const model::Control& u) {
-  control::ControllerOutputs c;
+control::ControllerOutput flying_output(const model::Control& u) {
+  control::ControllerOutput c;
   c.mode = control::ControlMode::kMission;
+  c.result = control::ControlResult::kOk;
   c.u = u;
   return c;
 }
@@ -92,7 +93,7 @@ TEST_CASE("adapters: the command carries u only while the supervisor lets it fly
   }
   // A controller fault or hover mode, or a non-finite u, hovers whatever the supervisor says.
   auto faulty = flying_output(u);
-  faulty.fault = control::ControllerFault::kSolver;
+  faulty.result = control::ControlResult::kSolverFault;
   CHECK(session_command(faulty, demanding(ControlDemand::kMission)).hover);
   auto hover = flying_output(u);
   hover.mode = control::ControlMode::kHover;
@@ -116,10 +117,15 @@ TEST_CASE("adapters: forward and left in the controller are nose-down and left b
 }
 
 TEST_CASE("adapters: the controller verdict names its fault") {
-  control::ControllerOutputs c;
+  control::ControllerOutput c;
+  c.result = control::ControlResult::kIdle;
   CHECK(controller_verdict(c) == ControllerVerdict::kOk);
-  c.fault = control::ControllerFault::kSolver;
+  c.result = control::ControlResult::kOk;
+  CHECK(controller_verdict(c) == ControllerVerdict::kOk);
+  c.result = control::ControlResult::kSolverFault;
   CHECK(controller_verdict(c) == ControllerVerdict::kSolverFault);
-  c.fault = control::ControllerFault::kEstimate;
+  c.result = control::ControlResult::kSolverNotConverged;
+  CHECK(controller_verdict(c) == ControllerVerdict::kNotConverged);
+  c.result = control::ControlResult::kEstimateFault;
   CHECK(controller_verdict(c) == ControllerVerdict::kEstimateFault);
 }

@@ -34,10 +34,10 @@ DroneState drone_state(bool has_navdata, const ardrone::Navdata& navdata);
 // lets it fly (hold or mission) and the controller produced a command (no
 // fault, finite); otherwise hover (PCMD flag 0). The PCMD signs are applied
 // by the session (ardrone/pcmd_mapping).
-ardrone::SessionCommand session_command(const control::ControllerOutputs& control,
+ardrone::SessionCommand session_command(const control::ControllerOutput& control,
                                         const SupervisorOutput& supervisor);
 
 // The controller's verdict for the supervisor.
-ControllerVerdict controller_verdict(const control::ControllerOutputs& control);
+ControllerVerdict controller_verdict(const control::ControllerOutput& control);
 
 }  // namespace quadtrack::daemon

@@ -59,10 +59,10 @@ struct FlightLoopOutput {
   ardrone::FlightRequest flight_request = ardrone::FlightRequest::kNone;  // for Session::request
   SupervisorResult result = SupervisorResult::kSteady;
   SupervisorOutput supervisor;
-  control::ControllerOutputs control;  // the flight-log row's controller columns
-  const char* mission = "";            // the active mission's name
-  double pose_age_s = 0;               // -1 before the first pose
-  double navdata_age_s = 0;            // -1 before the first navdata
+  control::ControllerOutput control;  // the flight-log row's controller columns
+  const char* mission = "";           // the active mission's name
+  double pose_age_s = 0;              // -1 before the first pose
+  double navdata_age_s = 0;           // -1 before the first navdata
   double battery_pct = 0;
   double interval_s = 0;  // since the previous tick (0 on the first)
   double jitter_s = 0;    // |interval - nominal period| (0 on the first)

@@ -51,7 +51,7 @@ enum class DroneState : std::uint8_t {
 };
 const char* to_string(DroneState state);
 
-enum class ControllerVerdict : std::uint8_t { kOk, kSolverFault, kEstimateFault };
+enum class ControllerVerdict : std::uint8_t { kOk, kSolverFault, kNotConverged, kEstimateFault };
 
 enum class SupervisorRequest : std::uint8_t {
   kNone,
@@ -96,6 +96,7 @@ enum class TransitionReason : std::uint8_t {
   kBatteryLow,
   kGeofence,
   kSolverFault,
+  kSolverNotConverged,
   kEstimateFault,
   kRecovered,       // the fault cleared within its grace period: holding
   kDroneNotFlying,  // the drone does not report flying (a mission needs it)
