@@ -70,6 +70,7 @@ quadtrack_add_library(sim/drone DEPS quadtrack_ardrone quadtrack_plant asio spdl
 quadtrack_add_library(sim/mocap DEPS quadtrack_mocap asio spdlog::spdlog)
 # The daemon's core (supervisor, adapters, flight loop, assembly).
 quadtrack_add_library(daemon DEPS quadtrack_control quadtrack_ardrone_session quadtrack_mocap_client
+                      quadtrack_daemon_io
                       quadtrack_config)
 quadtrack_add_library(inspect DEPS quadtrack_ardrone quadtrack_mocap PkgConfig::PCAP)
 # quadtrackd's I/O parts: control socket and protocol, status, flight log, pcap, telemetry...
@@ -89,6 +90,16 @@ endfunction()
 quadtrack_add_tool(quadtrack-sim sim quadtrack_sim_flight quadtrack_sim_drone quadtrack_sim_mocap
                    spdlog::spdlog)
 quadtrack_add_tool(quadtrack-inspect inspect quadtrack_inspect)
+# quadtrackd, with the version `git describe` gives at build time.
+add_custom_target(quadtrack_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DOUT=${PROJECT_BINARY_DIR}/generated/quadtrack_version.hpp -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/quadtrack_version.hpp)
+quadtrack_add_tool(quadtrackd quadtrackd quadtrack_daemon spdlog::spdlog)
+if(TARGET quadtrackd)
+  add_dependencies(quadtrackd quadtrack_version)
+  target_include_directories(quadtrackd PRIVATE ${PROJECT_BINARY_DIR}/generated)
+endif()
 quadtrack_add_tool(quadtrack-bench bench quadtrack_control quadtrack_plant quadtrack_mocap quadtrack_ardrone)
 # Registration objects in bench files must not be dropped by the linker: they are
 # in the executable itself, not in a library, so nothing more is needed.

@@ -142,6 +142,50 @@ mocap:
   ping_interval_ms: 1000       # ms, [0, 60000]; liveness ping to the server (0 = none)
   stale_ms: 100                # ms, [1, 10000]; a pose older than this is stale
 
+# --- daemon: quadtrackd -----------------------------------------------------
+daemon:
+  socket: /run/quadtrack/ctl.sock  # control socket path (quadtrackctl --socket); mode 0660
+  autostart: false         # true | false; take off once mocap and navdata are healthy, fly `mission`, land
+  exit_when_landed: false  # true | false; exit 0 once landed after a flight
+  shutdown_timeout_ms: 20000  # ms, [100, 600000]; SIGTERM in flight: wait this long for landed, then exit 75
+  deadline_factor: 1.5     # [1.05, 10]; no pose for this many control periods (1/control.rate_hz): tick anyway; a tick later than deadline_factor + 0.5 periods is a deadline miss
+  realtime:                # the flight thread; what was granted is logged and shown in status
+    sched_fifo_priority: 0 # [0, 99]; 0 = normal scheduling, else SCHED_FIFO at this priority (needs CAP_SYS_NICE or LimitRTPRIO)
+    mlockall: false        # true | false; lock all pages in memory (needs LimitMEMLOCK)
+    cpu: -1                # [-1, 1023]; pin the flight thread to this CPU (-1 = any)
+
+# --- logging ------------------------------------------------------------------
+logging:
+  flight_dir: ""           # folder for one flight-log CSV per flight ("" = no flight log)
+
+# --- supervisor: take-off and missions ---------------------------------------
+supervisor:
+  battery_takeoff_pct: 30  # %, [0, 100], >= failsafe.battery_land_pct; no take-off below
+  takeoff_timeout_ms: 10000  # ms, [100, 120000]; not flying by then: land (clears the take-off bit)
+  land_retry_ms: 5000      # ms, [100, 120000]; the land request repeats this often while airborne
+  mission_start_radius_m: 0.15  # m, [0.01, 100]; a mission starts once within this of its start point (held there until then)
+
+# --- failsafe: what the supervisor does when an input fails -----------------
+failsafe:
+  mocap_stale_ms: 150      # ms, [1, 10000]; an older pose is stale: hover (PCMD flag 0)...
+  mocap_grace_ms: 1000     # ms, [0, 60000]; ...and land if it stays stale this long
+  navdata_stale_ms: 500    # ms, [1, 60000]; older navdata is lost: hover...
+  navdata_grace_ms: 2000   # ms, [0, 60000]; ...and land if it persists
+  geofence_grace_ms: 1000  # ms, [0, 60000]; outside the geofence: hover, then land after this
+  controller_grace_ms: 2000  # ms, [0, 60000]; solver or estimate fault: hover, then land after this
+  battery_land_pct: 25     # %, [0, 100]; below this in flight: land at once
+
+# --- geofence: the box the drone must stay in (world frame) -----------------
+geofence:
+  enabled: true            # true | false
+  min_m: [-3, -3, -0.5]    # m, each [-1000, 1000]; x, y, z lower corner
+  max_m: [3, 3, 3]         # m, each [-1000, 1000], above min_m; upper corner
+
+# --- missions: more named missions for `quadtrackctl mission NAME` -------------
+# `mission` (above) is the default, named after its type; each entry here has
+# the keys of `mission`, e.g.  missions: {small: {type: square, square: {side_m: 0.5}}}
+missions: {}
+
 # --- sim: the simulator's network endpoints (quadtrack-sim serve) ----------
 sim:
   flight:                  # the in-process flight of `quadtrack-sim run`
@@ -166,6 +210,13 @@ sim:
     model_euler_angle_max: 0.2094  # rad, [0.01, 0.52]; limits plant.model was identified at:
     model_control_vz_max: 0.7      # m/s, [0.05, 2]; the plant's gains scale by
     model_control_yaw: 1.745       # rad/s, [0.1, 6.11]; (drone's CONFIG limit / this)
+  faults:                  # faults quadtrack-sim serve injects, timed from the drone's first take-off
+    mocap_blackout:        # the VRPN server sends no reports
+      at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
+      duration_s: 0        # s, [0, 86400]
+    navdata_blackout:      # the fake drone sends no navdata (it still obeys AT commands)
+      at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
+      duration_s: 0        # s, [0, 86400]
   vrpn:                    # the VRPN server publishing the simulated pose (both modes on one port)
     address: 127.0.0.1     # IPv4 to bind, TCP and UDP (0.0.0.0 = every interface)
     port: 3883             # [0, 65535]; TCP listener and UDP request port (0 = ephemeral)

@@ -40,3 +40,9 @@ quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
 if(TARGET quadtrack-test-sim)
   add_dependencies(quadtrack-test-sim quadtrack-sim)
 endif()
+
+# quadtrackd and quadtrack-sim serve as separate processes.
+quadtrack_add_tests(daemon/integration)
+if(TARGET quadtrack-test-daemon-integration)
+  add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrack-sim)
+endif()

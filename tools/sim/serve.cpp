@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/sim/fake_drone_endpoint.hpp"
+#include "quadtrack/sim/sim_faults.hpp"
 #include "quadtrack/sim/vrpn_server.hpp"
 #include "quadtrack/sim/vrpn_server_frame.hpp"
 
@@ -72,11 +73,13 @@ int serve_command(const std::vector<std::string>& args) {
   std::optional<config::Config> config;
   sim::FakeDroneEndpointSettings drone_settings;
   sim::VrpnServerSettings vrpn_settings;
+  sim::SimFaultSettings fault_settings;
   try {
     config = config::load_layered(options.config_path, options.assignments);
     drone_settings = sim::FakeDroneEndpointSettings::from_config(*config);
     vrpn_settings = sim::VrpnServerSettings::from_config(*config, "sim.vrpn");
-    config->reject_unknown({"sim.drone", "sim.vrpn"});
+    fault_settings = sim::SimFaultSettings::from_config(*config, "sim.faults");
+    config->reject_unknown({"sim.drone", "sim.vrpn", "sim.faults"});
   } catch (const config::ConfigError& error) {
     std::cerr << "quadtrack-sim serve: config error: " << error.what() << "\n";
     return config::kConfigExitCode;
@@ -103,9 +106,25 @@ int serve_command(const std::vector<std::string>& args) {
   // The mocap server publishes the vehicle's true pose; both endpoints run on
   // this one io thread, so the newest truth needs no lock.
   sim::VehicleTruth truth;
-  drone->set_observer([&truth](const sim::VehicleTruth& newest) { truth = newest; });
-  vrpn->set_pose_source([&truth](std::int32_t) {
-    return std::optional(sim::level_pose(truth.state.head<3>(), truth.state(model::kPsi)));
+  // Faults (sim.faults), timed from the first take-off; each start and end is logged.
+  sim::FaultSchedule faults(fault_settings);
+  bool mocap_dark = false, navdata_dark = false;
+  drone->set_observer([&](const sim::VehicleTruth& newest) {
+    truth = newest;
+    faults.update(newest.time_s, newest.mode != sim::VehicleMode::kLanded);
+    if (faults.mocap_blackout() != mocap_dark) {
+      mocap_dark = faults.mocap_blackout();
+      spdlog::info("fault: mocap blackout {}", mocap_dark ? "starts" : "ends");
+    }
+    if (faults.navdata_blackout() != navdata_dark) {
+      navdata_dark = faults.navdata_blackout();
+      drone->set_navdata_muted(navdata_dark);
+      spdlog::info("fault: navdata blackout {}", navdata_dark ? "starts" : "ends");
+    }
+  });
+  vrpn->set_pose_source([&](std::int32_t) -> std::optional<mocap::WorldPose> {
+    if (mocap_dark) return std::nullopt;
+    return sim::level_pose(truth.state.head<3>(), truth.state(model::kPsi));
   });
   drone->start();
   vrpn->start();

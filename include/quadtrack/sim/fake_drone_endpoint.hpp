@@ -48,6 +48,8 @@ class FakeDroneEndpoint {
 
   // Called on the io thread after each update (set before start()).
   void set_observer(Observer observer) { observer_ = std::move(observer); }
+  // Fault hook (io thread): while muted no navdata is sent; AT commands still act.
+  void set_navdata_muted(bool muted) { navdata_muted_ = muted; }
   FakeDroneSnapshot snapshot() const;
 
  private:
@@ -70,6 +72,7 @@ class FakeDroneEndpoint {
   std::uint16_t at_port_ = 0;
   std::uint16_t navdata_port_ = 0;
   bool running_ = false;
+  bool navdata_muted_ = false;
   Observer observer_;
 
   mutable std::mutex mutex_;  // guards drone_ against snapshot() from other threads

@@ -103,7 +103,7 @@ void FakeDroneEndpoint::tick() {
   {
     const std::lock_guard lock(mutex_);
     const std::span<const std::uint8_t> packet = drone_.update(FakeDroneClock::now());
-    if (!packet.empty()) {
+    if (!packet.empty() && !navdata_muted_) {
       asio::error_code error;  // a full socket buffer drops the packet, as UDP may
       navdata_socket_.send_to(asio::buffer(packet.data(), packet.size()), client_, 0, error);
     }

@@ -1,0 +1,308 @@
+#include "quadtrack/daemon/daemon.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <asio/executor_work_guard.hpp>
+#include <asio/io_context.hpp>
+#include <asio/post.hpp>
+#include <asio/steady_timer.hpp>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <system_error>
+#include <thread>
+
+#include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/common/latest_value.hpp"
+#include "quadtrack/control/mission.hpp"
+#include "quadtrack/daemon/flight_loop.hpp"
+#include "quadtrack/daemon/io/daemon_status.hpp"
+#include "quadtrack/daemon/io/timing_stats.hpp"
+#include "quadtrack/mocap/client/vrpn_client.hpp"
+
+namespace quadtrack::daemon {
+
+namespace {
+
+double to_us(Duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
+
+// An operator request on its way from the service thread to the flight thread.
+struct RequestSlot {
+  std::uint64_t id = 0;
+  SupervisorRequest request = SupervisorRequest::kNone;
+  int mission = -1;
+};
+
+// Applies the configured real-time settings to the calling thread; returns
+// what was granted (and what was refused, with the reason), for logs and status.
+std::string apply_realtime(const RealtimeSettings& rt) {
+  std::string granted;
+  const auto add = [&granted](const std::string& part) {
+    if (!granted.empty()) granted += ", ";
+    granted += part;
+  };
+  if (rt.sched_fifo_priority > 0) {
+    sched_param param{};
+    param.sched_priority = rt.sched_fifo_priority;
+    const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+    add(error == 0 ? "SCHED_FIFO " + std::to_string(rt.sched_fifo_priority)
+                   : "SCHED_FIFO refused (" + std::string(std::strerror(error)) + ")");
+  }
+  if (rt.mlockall) {
+    add(::mlockall(MCL_CURRENT | MCL_FUTURE) == 0
+            ? std::string("mlockall")
+            : "mlockall refused (" + std::string(std::strerror(errno)) + ")");
+  }
+  if (rt.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(rt.cpu, &set);
+    const int error = pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+    add(error == 0 ? "cpu " + std::to_string(rt.cpu)
+                   : "cpu " + std::to_string(rt.cpu) + " refused (" + std::strerror(error) + ")");
+  }
+  return granted.empty() ? "none requested" : granted;
+}
+
+}  // namespace
+
+struct Daemon::Impl {
+  DaemonSettings settings;
+  DaemonOptions options;
+  TimePoint start_time = Clock::now();
+
+  asio::io_context flight_io;
+  std::optional<ardrone::Session> session;
+  std::optional<mocap::VrpnClient> mocap;
+  std::unique_ptr<FlightLoop> loop;
+  asio::steady_timer deadline{flight_io};
+  Duration deadline_period{};
+
+  // Flight thread only.
+  ardrone::SessionStatus session_status;
+  FlightLoopInput in;
+  FlightLoopOutput out;
+  TimingStats latency_us, jitter_us, compute_us;
+  std::uint64_t request_seen = 0;
+  std::uint64_t commands_sent = 0;
+  std::uint64_t poses = 0;
+  double mission_sum_d2 = 0, mission_max_d = 0;  // over the ticks flown on the mission
+  std::uint64_t mission_ticks = 0;
+  char reason[96] = {};
+  char realtime[96] = {};
+
+  // Across threads.
+  LatestValue<RequestSlot> requests;  // service -> flight (one writer: the service thread)
+  std::uint64_t request_counter = 0;  // writer side
+  LatestValue<DaemonStatus> status;   // flight -> service
+  std::atomic<bool> shutdown{false};
+  std::atomic<bool> exit_now{false};
+  std::atomic<bool> airborne{false};
+
+  Impl(DaemonSettings s, DaemonOptions o) : settings(std::move(s)), options(std::move(o)) {
+    std::vector<FlightMission> missions;
+    for (const auto& m : settings.missions)
+      missions.push_back(
+          {m.name, std::make_unique<control::Controller>(
+                       settings.controller, control::make_reference(m.settings, m.prefix))});
+    const FlightLoopSettings fl = settings.flight_loop();
+    deadline_period = from_seconds(fl.deadline_factor * fl.nominal_period_s);
+    loop = std::make_unique<FlightLoop>(fl, settings.supervisor, std::move(missions), start_time);
+    session.emplace(flight_io, settings.session);
+    mocap.emplace(flight_io, settings.mocap);
+    mocap->on_pose([this](std::size_t index, const mocap::TrackedPose& pose) {
+      if (index == 0) tick(TickCause::kPose, &pose);
+    });
+  }
+
+  // The one place a command leaves: handed to the session now. (With
+  // Session::send_now this sends the AT datagram at once and returns its time.)
+  TimePoint send_command(const ardrone::SessionCommand& command) {
+    session->set_command(command);
+    return Clock::now();
+  }
+
+  void arm_deadline(TimePoint from) {
+    deadline.expires_at(from + deadline_period);
+    deadline.async_wait([this](const asio::error_code& error) {
+      if (!error) tick(TickCause::kDeadline, nullptr);
+    });
+  }
+
+  void tick(TickCause cause, const mocap::TrackedPose* pose) {
+    const TimePoint start = Clock::now();
+    session_status = session->status();
+    in.now = start;
+    in.cause = cause;
+    in.has_pose = pose != nullptr;
+    if (pose != nullptr) {
+      in.pose = *pose;
+      ++poses;
+    }
+    in.session = &session_status;
+    in.request = SupervisorRequest::kNone;
+    in.mission = -1;
+    RequestSlot r;
+    if (requests.load(r) && r.id != request_seen) {
+      request_seen = r.id;
+      in.request = r.request;
+      in.mission = r.mission;
+    }
+    in.shutdown = shutdown.load(std::memory_order_relaxed);
+
+    loop->update(in, out);
+    if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
+    const TimePoint sent = send_command(out.command);
+    ++commands_sent;
+
+    compute_us.add(to_us(Clock::now() - start));
+    if (pose != nullptr) latency_us.add(to_us(sent - pose->receive_time));
+    if (out.interval_s > 0) jitter_us.add(out.jitter_s * 1e6);
+    if (out.control.mode == control::ControlMode::kMission) {
+      mission_sum_d2 += out.control.d_m * out.control.d_m;
+      mission_max_d = std::max(mission_max_d, out.control.d_m);
+      ++mission_ticks;
+    }
+    if (out.result == SupervisorResult::kTransition) report_transition();
+    if (out.supervisor.request_refused)
+      spdlog::warn("request {} refused: {}", to_string(in.request),
+                   to_string(out.supervisor.refused_because));
+    if (loop->counters().ticks % 10 == 1 || out.result == SupervisorResult::kTransition)
+      publish_status();
+    airborne.store(out.airborne, std::memory_order_relaxed);
+    if ((in.shutdown && out.supervisor.may_exit) ||
+        (settings.exit_when_landed && out.supervisor.flight_ended))
+      exit_now.store(true);
+    arm_deadline(start);
+  }
+
+  void report_transition() {
+    const SupervisorOutput& so = out.supervisor;
+    std::snprintf(reason, sizeof reason, "%s -> %s: %s", to_string(so.from), to_string(so.state),
+                  to_string(so.reason));
+    spdlog::info("supervisor: {} (mission {}, d = {:.3f} m, battery {:.0f} %)", reason, out.mission,
+                 out.control.d_m, out.battery_pct);
+    if (mission_ticks > 0 && !so.on_mission) {
+      spdlog::info("mission summary: mission {} ticks={} rms_d_m={:.5f} max_d_m={:.5f}",
+                   out.mission, mission_ticks,
+                   std::sqrt(mission_sum_d2 / static_cast<double>(mission_ticks)), mission_max_d);
+      mission_sum_d2 = mission_max_d = 0;
+      mission_ticks = 0;
+    }
+  }
+
+  void publish_status() {
+    DaemonStatus s;
+    set_text(s.state, to_string(out.supervisor.state));
+    set_text(s.mission, out.mission);
+    set_text(s.reason, reason);
+    set_text(s.realtime, realtime);
+    set_text(s.mocap_link, out.pose_age_s >= 0 && out.pose_age_s * 1e3 > settings.mocap.stale_ms
+                               ? "stale"
+                               : mocap::to_string(mocap->state()));
+    set_text(s.drone_link, session_status.degraded ? std::string_view("degraded")
+                                                   : ardrone::to_string(session_status.link));
+    s.uptime_s = seconds_since(start_time, Clock::now());
+    s.d_m = out.control.d_m;
+    s.battery_pct = out.battery_pct;
+    s.pose_age_ms = out.pose_age_s * 1e3;
+    s.navdata_age_ms = out.navdata_age_s * 1e3;
+    s.latency_us_p50 = latency_us.percentile(50);
+    s.latency_us_p99 = latency_us.percentile(99);
+    s.latency_us_max = latency_us.max();
+    s.jitter_us_p50 = jitter_us.percentile(50);
+    s.jitter_us_p99 = jitter_us.percentile(99);
+    s.jitter_us_max = jitter_us.max();
+    s.compute_us_p50 = compute_us.percentile(50);
+    s.compute_us_p99 = compute_us.percentile(99);
+    s.compute_us_max = compute_us.max();
+    s.deadline_misses = loop->counters().deadline_misses;
+    s.ticks = loop->counters().ticks;
+    s.poses = poses;
+    s.commands_sent = commands_sent;
+    status.store(s);
+  }
+
+  // Service thread: queue an operator request for the flight thread.
+  void push_request(SupervisorRequest request, int mission) {
+    requests.store(RequestSlot{++request_counter, request, mission});
+  }
+};
+
+Daemon::Daemon(DaemonSettings settings, DaemonOptions options)
+    : impl_(std::make_unique<Impl>(std::move(settings), std::move(options))) {}
+
+Daemon::~Daemon() = default;
+
+int Daemon::run() {
+  Impl& d = *impl_;
+  // Signals go to main only: block them before any thread starts.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  try {
+    d.session->start();
+    d.mocap->start();
+  } catch (const std::system_error& error) {
+    spdlog::error("cannot open the drone or mocap sockets: {}", error.what());
+    return kExitUnavailable;
+  }
+  d.arm_deadline(Clock::now());
+  auto guard = asio::make_work_guard(d.flight_io);
+  std::thread flight([&d] {
+    const std::string granted = apply_realtime(d.settings.realtime);
+    set_text(d.realtime, granted);
+    spdlog::info("flight thread real-time: {}", granted);
+    d.flight_io.run();
+  });
+  spdlog::info("quadtrackd {} running: config {}, drone {}:{}, mocap {}, missions {}{}",
+               d.options.version, d.options.config_path, d.settings.session.host,
+               d.settings.session.at_port, d.settings.mocap.subscriptions.front().tracker,
+               d.loop->mission_count(), d.settings.autostart ? ", autostart" : "");
+
+  int code = kExitOk;
+  TimePoint shutdown_deadline{};
+  while (!d.exit_now.load()) {
+    const timespec wait{0, 100'000'000};
+    const int sig = sigtimedwait(&signals, nullptr, &wait);
+    if ((sig == SIGTERM || sig == SIGINT) && !d.shutdown.load()) {
+      d.shutdown.store(true);
+      shutdown_deadline = Clock::now() + from_seconds(d.settings.shutdown_timeout_s);
+      spdlog::info("{}: {}", sig == SIGTERM ? "SIGTERM" : "SIGINT",
+                   d.airborne.load() ? "landing before exit" : "exiting");
+    }
+    if (d.shutdown.load() && Clock::now() > shutdown_deadline) {
+      spdlog::error("still airborne {:.0f} s after the stop signal: exiting anyway",
+                    d.settings.shutdown_timeout_s);
+      code = kExitShutdownTimeout;
+      break;
+    }
+  }
+  asio::post(d.flight_io, [&d] {
+    d.deadline.cancel();
+    d.mocap->stop();
+    d.session->stop();
+    d.flight_io.stop();
+  });
+  flight.join();
+  const DaemonStatus s = d.status.load();
+  spdlog::info(
+      "quadtrackd exits ({}): {} ticks, {} poses, {} deadline misses; latency p50/p99/max "
+      "{:.0f}/{:.0f}/{:.0f} us, jitter p99 {:.0f} us, compute p99 {:.0f} us",
+      s.state, s.ticks, s.poses, s.deadline_misses, s.latency_us_p50, s.latency_us_p99,
+      s.latency_us_max, s.jitter_us_p99, s.compute_us_p99);
+  return code;
+}
+
+}  // namespace quadtrack::daemon

@@ -1,0 +1,239 @@
+// quadtrackd as an operator runs it: `quadtrack-sim serve` and `quadtrackd`
+// as separate processes on ephemeral loopback ports. Every wait is bounded;
+// the flights are short (a 0.5 m square, a few seconds of hover).
+#include <signal.h>
+#include <sys/stat.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/process.hpp"
+#include "support/sim_serve.hpp"
+
+using namespace quadtrack;
+using namespace quadtrack::test;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kDaemon = QUADTRACK_BINARY_DIR "/quadtrackd";
+const std::string kSim = QUADTRACK_BINARY_DIR "/quadtrack-sim";
+const std::string kSimConfig = QUADTRACK_SOURCE_DIR "/config/sim.yaml";
+
+// The square of the autostart test: side 0.5 m at 0.25 m/s (8 s), at 1.3 m
+// (above the 1 m take-off height, so the daemon holds at the start point first).
+const std::vector<std::string> kSquare = {"mission.type=square", "mission.square.side_m=0.5",
+                                          "mission.square.speed_mps=0.25",
+                                          "mission.square.altitude_m=1.3"};
+
+std::string unique_dir() {
+  char templ[] = "/tmp/quadtrackd-test-XXXXXX";
+  const char* dir = ::mkdtemp(templ);
+  REQUIRE(dir != nullptr);
+  return dir;
+}
+
+// Serve (fake drone + VRPN at 100 Hz, 1 s take-off) and the daemon's --set list for it.
+struct World {
+  SimServe serve;
+  std::string dir = unique_dir();
+  explicit World(const std::vector<std::string>& serve_sets = {}, double duration_s = 90)
+      : serve(duration_s, with_takeoff(serve_sets)) {
+    REQUIRE(serve.read_ports());
+  }
+  static std::vector<std::string> with_takeoff(std::vector<std::string> sets) {
+    sets.insert(sets.begin(), "sim.drone.takeoff_s=1.0");
+    return sets;
+  }
+  std::vector<std::string> daemon_args(const std::vector<std::string>& sets) const {
+    std::vector<std::string> args = {"--config", kSimConfig};
+    std::vector<std::string> all = serve.client_sets();
+    all.push_back("daemon.socket=" + dir + "/ctl.sock");
+    all.push_back("logging.flight_dir=" + dir);
+    all.insert(all.end(), sets.begin(), sets.end());
+    for (const auto& s : all) {
+      args.push_back("--set");
+      args.push_back(s);
+    }
+    return args;
+  }
+};
+
+// Waits for a stderr line containing `text`.
+bool saw(Process& p, const std::string& text, std::chrono::milliseconds limit) {
+  return p
+      .wait_for_line([&](const std::string& line) { return line.find(text) != std::string::npos; },
+                     limit, true)
+      .has_value();
+}
+
+double number_after(const std::string& text, const std::string& key) {
+  const auto at = text.find(key);
+  if (at == std::string::npos) return -1;
+  return std::stod(text.substr(at + key.size()));
+}
+
+}  // namespace
+
+TEST_CASE("quadtrackd: --version and --check-config of the sim preset") {
+  const auto version = run_process(kDaemon, {"--version"}, 10s);
+  CHECK(version.status.success());
+  CHECK(version.out.rfind("quadtrackd ", 0) == 0);
+  const auto ok = run_process(kDaemon, {"--config", kSimConfig, "--check-config"}, 10s);
+  INFO(ok.err);
+  CHECK(ok.status.success());
+  const auto defaults = run_process(
+      kDaemon, {"--config", QUADTRACK_SOURCE_DIR "/config/default.yaml", "--check-config"}, 10s);
+  CHECK(defaults.status.success());
+}
+
+TEST_CASE("quadtrackd: a bad config exits 78 with one line naming the key") {
+  const std::string dir = unique_dir();
+  struct Bad {
+    const char* what;
+    std::vector<std::string> args;
+    const char* named;
+  };
+  const std::vector<Bad> cases = {
+      {"unknown key",
+       {"--config", kSimConfig, "--set", "daemon.autostrat=true"},
+       "daemon.autostrat"},
+      {"unknown key in a named mission",
+       {"--config", kSimConfig, "--set", "missions.small.type=square", "--set",
+        "missions.small.square.sied_m=1"},
+       "missions.small.square.sied_m"},
+      {"wrong type",
+       {"--config", kSimConfig, "--set", "daemon.autostart=maybe"},
+       "daemon.autostart"},
+      {"out of range",
+       {"--config", kSimConfig, "--set", "failsafe.mocap_stale_ms=0"},
+       "failsafe.mocap_stale_ms"},
+      {"out of range (geofence)",
+       {"--config", kSimConfig, "--set", "geofence.max_m=[1, 1, -1]"},
+       "geofence.max_m"},
+      {"missing file", {"--config", dir + "/missing.yaml"}, "missing.yaml"},
+      {"unreadable file (a directory)", {"--config", dir}, dir.c_str()},
+  };
+  for (const auto& c : cases) {
+    for (const bool check : {true, false}) {
+      auto args = c.args;
+      if (check) args.push_back("--check-config");
+      INFO(c.what << (check ? " (--check-config)" : " (start)"));
+      const auto r = run_process(kDaemon, args, 10s);
+      INFO("stderr: " << r.err);
+      CHECK(r.status.exited);
+      CHECK(r.status.code == 78);
+      CHECK(r.err.find(c.named) != std::string::npos);
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    }
+  }
+}
+
+TEST_CASE("quadtrackd: autostart flies the square with TPC, lands and exits 0") {
+  World w;
+  auto sets = kSquare;
+  sets.insert(sets.end(), {"daemon.autostart=true", "daemon.exit_when_landed=true"});
+  Process daemon(kDaemon, w.daemon_args(sets));
+  const auto status = daemon.wait(90s);
+  const std::string err = daemon.stderr_text();
+  INFO(err);
+  REQUIRE(status.has_value());
+  CHECK(status->success());
+  CHECK(err.find("-> taking_off: autostart") != std::string::npos);
+  CHECK(err.find("mission_started") != std::string::npos);
+  CHECK(err.find("flying -> landing: mission_complete") != std::string::npos);
+  CHECK(err.find("landing -> landed: drone_landed") != std::string::npos);
+
+  // The in-process flight of the same config and mission, from its start point.
+  std::vector<std::string> run_args = {"run",
+                                       "--config",
+                                       kSimConfig,
+                                       "--duration",
+                                       "8",
+                                       "--set",
+                                       "sim.flight.initial_state=[0, 0, 1.3, 0, 0, 0]"};
+  for (const auto& s : kSquare) run_args.insert(run_args.end(), {"--set", s});
+  const auto in_process = run_process(kSim, run_args, 60s);
+  REQUIRE(in_process.status.success());
+  const double reference = number_after(in_process.out, "\"rms_d_m\":");
+  const auto summary = err.find("mission summary:");
+  REQUIRE(summary != std::string::npos);
+  const double rms_d = number_after(err.substr(summary), "rms_d_m=");
+  INFO("daemon RMS d " << rms_d << " m, in-process " << reference << " m");
+  // The daemon flies the same controller against the same plant model, but
+  // through the link: PCMD refreshed every 30 ms by the session's stream,
+  // 15 Hz navdata, the pose 0-10 ms old. 25 % (+ 2 cm) is the allowance.
+  CHECK(rms_d > 0);
+  CHECK(rms_d <= 1.25 * reference + 0.02);
+}
+
+TEST_CASE("quadtrackd: SIGTERM in flight lands before it exits 0") {
+  World w;
+  Process daemon(kDaemon, w.daemon_args({"daemon.autostart=true", "mission.type=hover",
+                                         "mission.hover.position=[0, 0, 1.0]"}));
+  REQUIRE(saw(daemon, "-> flying", 30s));
+  std::this_thread::sleep_for(1s);
+  daemon.signal(SIGTERM);
+  const auto status = daemon.wait(30s);
+  const std::string err = daemon.stderr_text();
+  INFO(err);
+  REQUIRE(status.has_value());
+  CHECK(status->success());
+  CHECK(err.find("SIGTERM: landing before exit") != std::string::npos);
+  CHECK(err.find("-> landing: shutdown") != std::string::npos);
+  CHECK(err.find("landing -> landed: drone_landed") != std::string::npos);
+}
+
+TEST_CASE("quadtrackd: SIGTERM on the ground exits at once") {
+  World w;
+  Process daemon(kDaemon, w.daemon_args({}));
+  REQUIRE(saw(daemon, "init -> landed", 30s));
+  daemon.signal(SIGTERM);
+  const auto status = daemon.wait(5s);
+  REQUIRE(status.has_value());
+  CHECK(status->success());
+}
+
+namespace {
+// An autostart hover at 1 m; the fault comes from the simulator; the daemon
+// must hover, then land, then exit 0 (exit_when_landed).
+std::string fly_into_fault(const std::vector<std::string>& serve_sets, const char* failsafe_line,
+                           const char* landing_line) {
+  World w(serve_sets);
+  Process daemon(kDaemon, w.daemon_args({"daemon.autostart=true", "daemon.exit_when_landed=true",
+                                         "mission.type=hover", "mission.duration_s=30",
+                                         "mission.hover.position=[0, 0, 1.0]"}));
+  const auto status = daemon.wait(60s);
+  const std::string err = daemon.stderr_text();
+  INFO(err);
+  REQUIRE(status.has_value());
+  CHECK(status->success());
+  if (failsafe_line != nullptr) CHECK(err.find(failsafe_line) != std::string::npos);
+  CHECK(err.find(landing_line) != std::string::npos);
+  CHECK(err.find("landing -> landed: drone_landed") != std::string::npos);
+  return err;
+}
+}  // namespace
+
+TEST_CASE("quadtrackd: mocap stopped mid-flight hovers, then lands") {
+  fly_into_fault({"sim.faults.mocap_blackout.at_s=3", "sim.faults.mocap_blackout.duration_s=6"},
+                 "flying -> failsafe: mocap_stale", "failsafe -> landing: mocap_stale");
+}
+
+TEST_CASE("quadtrackd: navdata stopped mid-flight hovers, then lands") {
+  fly_into_fault({"sim.faults.navdata_blackout.at_s=3", "sim.faults.navdata_blackout.duration_s=4"},
+                 "flying -> failsafe: navdata_lost", "failsafe -> landing: navdata_lost");
+}
+
+TEST_CASE("quadtrackd: low battery lands") {
+  // 33 % draining 4 %/s: below failsafe.battery_land_pct (25) about 2 s after
+  // the motors start, before the fake drone's own cut-off at 20 %.
+  fly_into_fault({"sim.drone.battery_pct=33", "sim.drone.battery_drain_pct_per_min=240"}, nullptr,
+                 "-> landing: battery_low");
+}
