@@ -90,6 +90,7 @@ endfunction()
 quadtrack_add_tool(quadtrack-sim sim quadtrack_sim_flight quadtrack_sim_drone quadtrack_sim_mocap
                    spdlog::spdlog)
 quadtrack_add_tool(quadtrack-inspect inspect quadtrack_inspect)
+quadtrack_add_tool(quadtrackctl quadtrackctl quadtrack_daemon_io)
 # quadtrackd, with the version `git describe` gives at build time.
 add_custom_target(quadtrack_version
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}

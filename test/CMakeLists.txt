@@ -33,6 +33,9 @@ quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quad
 quadtrack_add_tests(inspect quadtrack_inspect)
 quadtrack_add_tests(daemon quadtrack_daemon quadtrack_sim_drone quadtrack_sim_flight)
 quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect)
+if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect as processes
+  add_dependencies(quadtrack-test-daemon-io quadtrackctl quadtrack-inspect)
+endif()
 include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
 
 # The simulator as a user runs it (needs the quadtrack-sim program).
@@ -44,7 +47,7 @@ endif()
 # quadtrackd and quadtrack-sim serve as separate processes.
 quadtrack_add_tests(daemon/integration)
 if(TARGET quadtrack-test-daemon-integration)
-  add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrack-sim)
+  add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrackctl quadtrack-sim)
 endif()
 
 # tools/quadtrack-tune (Python 3 with numpy): one ctest entry per case of test/tune/test_tune.py.

@@ -24,7 +24,10 @@
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
+#include "quadtrack/daemon/io/control_protocol.hpp"
+#include "quadtrack/daemon/io/control_socket.hpp"
 #include "quadtrack/daemon/io/daemon_status.hpp"
+#include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack/daemon/io/timing_stats.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 
@@ -72,6 +75,26 @@ std::string apply_realtime(const RealtimeSettings& rt) {
   return granted.empty() ? "none requested" : granted;
 }
 
+SupervisorRequest supervisor_request(OperatorCommand command) {
+  switch (command) {
+    case OperatorCommand::kTakeoff:
+      return SupervisorRequest::kTakeoff;
+    case OperatorCommand::kLand:
+      return SupervisorRequest::kLand;
+    case OperatorCommand::kHold:
+      return SupervisorRequest::kHold;
+    case OperatorCommand::kMission:
+      return SupervisorRequest::kMission;
+    case OperatorCommand::kEmergency:
+      return SupervisorRequest::kEmergency;
+    case OperatorCommand::kReset:
+      return SupervisorRequest::kReset;
+    case OperatorCommand::kStatus:
+      break;
+  }
+  return SupervisorRequest::kNone;
+}
+
 }  // namespace
 
 struct Daemon::Impl {
@@ -85,6 +108,10 @@ struct Daemon::Impl {
   std::unique_ptr<FlightLoop> loop;
   asio::steady_timer deadline{flight_io};
   Duration deadline_period{};
+  FlightLog flight_log;  // its writer thread does the file I/O
+
+  asio::io_context service_io;
+  std::optional<ControlSocket> control;
 
   // Flight thread only.
   ardrone::SessionStatus session_status;
@@ -107,7 +134,8 @@ struct Daemon::Impl {
   std::atomic<bool> exit_now{false};
   std::atomic<bool> airborne{false};
 
-  Impl(DaemonSettings s, DaemonOptions o) : settings(std::move(s)), options(std::move(o)) {
+  Impl(DaemonSettings s, DaemonOptions o)
+      : settings(std::move(s)), options(std::move(o)), flight_log(settings.flight_log) {
     std::vector<FlightMission> missions;
     for (const auto& m : settings.missions)
       missions.push_back(
@@ -121,6 +149,22 @@ struct Daemon::Impl {
     mocap->on_pose([this](std::size_t index, const mocap::TrackedPose& pose) {
       if (index == 0) tick(TickCause::kPose, &pose);
     });
+    control.emplace(service_io, settings.control,
+                    [this](const OperatorRequest& request) { return handle(request); });
+  }
+
+  // Service thread: one request from the control socket. Flight requests are
+  // queued for the flight thread (the supervisor may still refuse them: the
+  // log and `status` say so); status answers from the latest snapshot.
+  std::string handle(const OperatorRequest& request) {
+    if (request.command == OperatorCommand::kStatus) return reply_ok(status.load());
+    int mission = -1;
+    if (request.command == OperatorCommand::kMission) {
+      mission = loop->find_mission(request.mission);  // names are fixed after start-up
+      if (mission < 0) return reply_error("unknown mission");
+    }
+    push_request(supervisor_request(request.command), mission);
+    return reply_ok();
   }
 
   // The one place a command leaves: handed to the session now. (With
@@ -163,15 +207,21 @@ struct Daemon::Impl {
     const TimePoint sent = send_command(out.command);
     ++commands_sent;
 
-    compute_us.add(to_us(Clock::now() - start));
-    if (pose != nullptr) latency_us.add(to_us(sent - pose->receive_time));
+    const double compute = to_us(Clock::now() - start);
+    const double latency = pose != nullptr ? to_us(sent - pose->receive_time) : std::nan("");
+    compute_us.add(compute);
+    if (pose != nullptr) latency_us.add(latency);
     if (out.interval_s > 0) jitter_us.add(out.jitter_s * 1e6);
     if (out.control.mode == control::ControlMode::kMission) {
       mission_sum_d2 += out.control.d_m * out.control.d_m;
       mission_max_d = std::max(mission_max_d, out.control.d_m);
       ++mission_ticks;
     }
-    if (out.result == SupervisorResult::kTransition) report_transition();
+    if (out.result == SupervisorResult::kTransition) {
+      report_transition();
+      record_flight_edges();
+    }
+    if (out.airborne) log_row(start, latency, compute);
     if (out.supervisor.request_refused)
       spdlog::warn("request {} refused: {}", to_string(in.request),
                    to_string(out.supervisor.refused_because));
@@ -182,6 +232,29 @@ struct Daemon::Impl {
         (settings.exit_when_landed && out.supervisor.flight_ended))
       exit_now.store(true);
     arm_deadline(start);
+  }
+
+  // Flight log: a file per flight, from take-off to landed (flushed on failsafe).
+  void record_flight_edges() {
+    const SupervisorState to = out.supervisor.state;
+    const bool was_airborne = airborne.load(std::memory_order_relaxed);
+    if (out.airborne && !was_airborne) flight_log.begin_flight(in.now, out.mission);
+    if (!out.airborne && was_airborne) flight_log.end_flight();
+    if (to == SupervisorState::kFailsafe) flight_log.flush();
+  }
+
+  void log_row(TimePoint t, double latency, double compute) {
+    FlightLogRow row;
+    row.record = out.control;
+    row.time = t;
+    set_text(row.state, to_string(out.supervisor.state));
+    row.pose_age_ms = out.pose_age_s * 1e3;
+    row.navdata_age_ms = out.navdata_age_s * 1e3;
+    row.latency_us = latency;
+    row.jitter_us = out.jitter_s * 1e6;
+    row.compute_us = compute;
+    row.battery_pct = out.battery_pct;
+    flight_log.push(row);
   }
 
   void report_transition() {
@@ -228,6 +301,9 @@ struct Daemon::Impl {
     s.ticks = loop->counters().ticks;
     s.poses = poses;
     s.commands_sent = commands_sent;
+    set_text(s.flight_log, flight_log.current_path());
+    s.flight_log_rows = flight_log.rows();
+    s.flight_log_dropped = flight_log.dropped();
     status.store(s);
   }
 
@@ -258,18 +334,28 @@ int Daemon::run() {
     spdlog::error("cannot open the drone or mocap sockets: {}", error.what());
     return kExitUnavailable;
   }
+  try {
+    d.control->start();
+  } catch (const std::exception& error) {
+    spdlog::error("cannot serve the control socket {}: {}", d.settings.control.path, error.what());
+    return kExitUnavailable;
+  }
+  d.publish_status();
   d.arm_deadline(Clock::now());
   auto guard = asio::make_work_guard(d.flight_io);
+  auto service_guard = asio::make_work_guard(d.service_io);
+  std::thread service([&d] { d.service_io.run(); });
   std::thread flight([&d] {
     const std::string granted = apply_realtime(d.settings.realtime);
     set_text(d.realtime, granted);
     spdlog::info("flight thread real-time: {}", granted);
     d.flight_io.run();
   });
-  spdlog::info("quadtrackd {} running: config {}, drone {}:{}, mocap {}, missions {}{}",
+  spdlog::info("quadtrackd {} running: config {}, drone {}:{}, mocap {}, missions {}, socket {}{}",
                d.options.version, d.options.config_path, d.settings.session.host,
                d.settings.session.at_port, d.settings.mocap.subscriptions.front().tracker,
-               d.loop->mission_count(), d.settings.autostart ? ", autostart" : "");
+               d.loop->mission_count(), d.settings.control.path,
+               d.settings.autostart ? ", autostart" : "");
 
   int code = kExitOk;
   TimePoint shutdown_deadline{};
@@ -296,6 +382,12 @@ int Daemon::run() {
     d.flight_io.stop();
   });
   flight.join();
+  asio::post(d.service_io, [&d] {
+    d.control->stop();
+    d.service_io.stop();
+  });
+  service.join();
+  d.flight_log.end_flight();
   const DaemonStatus s = d.status.load();
   spdlog::info(
       "quadtrackd exits ({}): {} ticks, {} poses, {} deadline misses; latency p50/p99/max "

@@ -15,8 +15,8 @@ FlightLoopSettings DaemonSettings::flight_loop() const {
 
 DaemonSettings DaemonSettings::from_config(const config::Config& c) {
   DaemonSettings s;
-  s.socket = c.get_string("daemon.socket", s.socket);
-  if (s.socket.empty()) throw config::ConfigError("daemon.socket", "must not be empty");
+  s.control = ControlSocketSettings::from_config(c);
+  s.flight_log = FlightLogSettings::from_config(c);
   s.autostart = c.get_bool("daemon.autostart", s.autostart);
   s.exit_when_landed = c.get_bool("daemon.exit_when_landed", s.exit_when_landed);
   s.shutdown_timeout_s =
@@ -26,7 +26,6 @@ DaemonSettings DaemonSettings::from_config(const config::Config& c) {
       c.get_int("daemon.realtime.sched_fifo_priority", s.realtime.sched_fifo_priority, 0, 99);
   s.realtime.mlockall = c.get_bool("daemon.realtime.mlockall", s.realtime.mlockall);
   s.realtime.cpu = c.get_int("daemon.realtime.cpu", s.realtime.cpu, -1, 1023);
-  s.flight_dir = c.get_string("logging.flight_dir", s.flight_dir);
 
   s.controller = control::ControllerSettings::from_config(c, "control");
   const auto main_mission = control::MissionSettings::from_config(c, "mission");

@@ -16,6 +16,7 @@
 
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/daemon.hpp"
+#include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack_version.hpp"
 
 namespace {
@@ -129,6 +130,15 @@ int main(int argc, char** argv) {
   } catch (const config::ConfigError& error) {
     std::cerr << "quadtrackd: config error: " << error.what() << "\n";
     return config::kConfigExitCode;
+  }
+  std::string dir_error;
+  if (!daemon::FlightLog::prepare_dir(settings.flight_log, dir_error)) {
+    std::cerr << "quadtrackd: config error: " << dir_error << "\n";
+    return config::kConfigExitCode;
+  }
+  if (!args.record.empty()) {
+    std::cerr << "quadtrackd: --record: the pcap recorder is not in this build yet\n";
+    return kUsageExitCode;
   }
   if (args.check_config) {
     std::cout << "quadtrackd: " << args.config << ": ok\n";

@@ -13,6 +13,8 @@
 #include "quadtrack/control/controller.hpp"
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
+#include "quadtrack/daemon/io/control_socket.hpp"
+#include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack/daemon/supervisor_settings.hpp"
 #include "quadtrack/mocap/client/client_settings.hpp"
 
@@ -35,13 +37,13 @@ struct NamedMission {
 };
 
 struct DaemonSettings {
-  std::string socket = "/run/quadtrack/ctl.sock";
+  ControlSocketSettings control;  // daemon.socket, daemon.control.*
+  FlightLogSettings flight_log;   // logging.*
   bool autostart = false;
   bool exit_when_landed = false;
   double shutdown_timeout_s = 20.0;  // SIGTERM in flight: wait this long for landed
   double deadline_factor = 1.5;      // no pose for this many periods: tick anyway
   RealtimeSettings realtime;
-  std::string flight_dir;  // logging.flight_dir ("" = no flight log)
 
   control::ControllerSettings controller;
   std::vector<NamedMission> missions;  // [0] is `mission` (named after its type)

@@ -4,11 +4,15 @@
 #include <signal.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -77,6 +81,54 @@ double number_after(const std::string& text, const std::string& key) {
   const auto at = text.find(key);
   if (at == std::string::npos) return -1;
   return std::stod(text.substr(at + key.size()));
+}
+
+// The one file in `dir` ending in `suffix` ("" if none or several).
+std::string only_file(const std::string& dir, const std::string& suffix) {
+  std::string found;
+  int count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().string();
+    if (name.size() >= suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      found = name;
+      ++count;
+    }
+  }
+  return count == 1 ? found : "";
+}
+
+struct MissionRms {
+  int rows = 0;
+  double rms_d = 0;
+};
+
+// Reads a flight-log CSV: RMS of column `d` over the rows whose `mode` is mission.
+MissionRms mission_rms(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  const auto columns = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream ss(text);
+    for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
+    return out;
+  };
+  const auto header = columns(line);
+  const auto index = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t mode = index("mode"), d = index("d");
+  MissionRms r;
+  double sum = 0;
+  while (std::getline(in, line)) {
+    const auto row = columns(line);
+    if (row.size() != header.size() || row[mode] != "mission") continue;
+    sum += std::stod(row[d]) * std::stod(row[d]);
+    ++r.rows;
+  }
+  if (r.rows > 0) r.rms_d = std::sqrt(sum / r.rows);
+  return r;
 }
 
 }  // namespace
@@ -162,10 +214,19 @@ TEST_CASE("quadtrackd: autostart flies the square with TPC, lands and exits 0") 
   const auto in_process = run_process(kSim, run_args, 60s);
   REQUIRE(in_process.status.success());
   const double reference = number_after(in_process.out, "\"rms_d_m\":");
+  // RMS d over the mission from the daemon's flight log (the rows in mode "mission").
+  const std::string log = only_file(w.dir, ".csv");
+  REQUIRE_FALSE(log.empty());
+  const MissionRms from_log = mission_rms(log);
   const auto summary = err.find("mission summary:");
   REQUIRE(summary != std::string::npos);
-  const double rms_d = number_after(err.substr(summary), "rms_d_m=");
-  INFO("daemon RMS d " << rms_d << " m, in-process " << reference << " m");
+  const double rms_logged = number_after(err.substr(summary), "rms_d_m=");
+  const double rms_d = from_log.rms_d;
+  INFO("flight log " << log << ": " << from_log.rows << " mission rows, RMS d " << rms_d
+                     << " m (daemon's summary " << rms_logged << "), in-process " << reference
+                     << " m");
+  CHECK(from_log.rows >= 790);  // 8 s at 100 Hz
+  CHECK(rms_logged == Approx(rms_d).margin(1e-3));
   // The daemon flies the same controller against the same plant model, but
   // through the link: PCMD refreshed every 30 ms by the session's stream,
   // 15 Hz navdata, the pose 0-10 ms old. 25 % (+ 2 cm) is the allowance.
