@@ -29,6 +29,12 @@ control:
     init_max_iterations: 50     # [1, 1000]; Newton iterations of the cold start; default 50
     init_gmres_iterations: 40   # [1, 1000]; GMRES iterations per Newton step of the cold start; default 40
     divergence_threshold: 1000  # [1e-9, 1e12]; ||F|| above this is a fault: no command, caller hovers; default 1000
+    convergence:           # not converged -> hover: ||F|| above residual_limit for hold_s is ControlResult kSolverNotConverged (u = 0)
+      enabled: true        # true | false; default true
+      residual_limit: 0.5  # ||F||, [1e-9, 1e6]; clean flights stay below 0.03 (p99); default 0.5
+      hold_s: 0.1          # s, [0, 10]; this long above the limit is the fault; default 0.1
+      clear_limit: 0.25    # ||F||, [0, residual_limit]; the fault clears only at or below this ...; default 0.25
+      clear_s: 0.5         # s, [0, 60]; ... for this long (hysteresis); default 0.5
     feedforward_velocity: false  # true | false; beyond the paper: velocity targets = dw/dt in the vehicle frame (else 0, as the paper); default false
     feedforward_input: false     # true | false; beyond the paper: u_ref = model-inverse steady input of dw/dt (cost (u - u_ref)' R (u - u_ref), each clamped to [-1, 1]; else u_ref = 0, as the paper); default false
     feedforward_target_motion: false  # true | false; beyond the paper: the position target moves along the horizon at the reference's velocity, target(tau) = x_des + tau dw/dt (else it stands still over the horizon, as the paper); default false
@@ -153,6 +159,49 @@ mocap:
   ping_interval_ms: 1000       # ms, [0, 60000]; liveness ping to the server (0 = none)
   stale_ms: 100                # ms, [1, 10000]; a pose older than this is stale
 
+# --- daemon: quadtrackd -----------------------------------------------------
+daemon:
+  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
+  control:
+    max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
+    idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected
+  autostart: false         # true | false; take off once mocap and navdata are healthy, fly `mission`, land
+  exit_when_landed: false  # true | false; exit 0 once landed after a flight
+  shutdown_timeout_ms: 20000  # ms, [100, 600000]; SIGTERM in flight: wait this long for landed, then exit 75
+  deadline_factor: 1.5     # [1.05, 10]; no pose for this many control periods (1/control.rate_hz): tick anyway; a tick later than deadline_factor + 0.5 periods is a deadline miss
+  realtime:                # the flight thread; what was granted is logged and shown in status
+    sched_fifo_priority: 0 # [0, 99]; 0 = normal scheduling, else SCHED_FIFO at this priority (needs CAP_SYS_NICE or LimitRTPRIO)
+    mlockall: false        # true | false; lock all pages in memory (needs LimitMEMLOCK)
+    cpu: -1                # [-1, 1023]; pin the flight thread to this CPU (-1 = any)
+
+# --- supervisor: take-off and missions ---------------------------------------
+supervisor:
+  battery_takeoff_pct: 30  # %, [0, 100], >= failsafe.battery_land_pct; no take-off below
+  takeoff_timeout_ms: 10000  # ms, [100, 120000]; not flying by then: land (clears the take-off bit)
+  land_retry_ms: 5000      # ms, [100, 120000]; the land request repeats this often while airborne
+  mission_start_radius_m: 0.15  # m, [0.01, 100]; a mission starts once within this of its start point (held there until then)
+
+# --- failsafe: what the supervisor does when an input fails -----------------
+failsafe:
+  mocap_stale_ms: 150      # ms, [1, 10000]; an older pose is stale: hover (PCMD flag 0)...
+  mocap_grace_ms: 1000     # ms, [0, 60000]; ...and land if it stays stale this long
+  navdata_stale_ms: 500    # ms, [1, 60000]; older navdata is lost: hover...
+  navdata_grace_ms: 2000   # ms, [0, 60000]; ...and land if it persists
+  geofence_grace_ms: 1000  # ms, [0, 60000]; outside the geofence: hover, then land after this
+  controller_grace_ms: 2000  # ms, [0, 60000]; solver or estimate fault: hover, then land after this
+  battery_land_pct: 25     # %, [0, 100]; below this in flight: land at once
+
+# --- geofence: the box the drone must stay in (world frame) -----------------
+geofence:
+  enabled: true            # true | false
+  min_m: [-3, -3, -0.5]    # m, each [-1000, 1000]; x, y, z lower corner
+  max_m: [3, 3, 3]         # m, each [-1000, 1000], above min_m; upper corner
+
+# --- missions: more named missions for `quadtrackctl mission NAME` -------------
+# `mission` (above) is the default, named after its type; each entry here has
+# the keys of `mission`, e.g.  missions: {small: {type: square, square: {side_m: 0.5}}}
+missions: {}
+
 # --- sim: the simulator's network endpoints (quadtrack-sim serve) ----------
 sim:
   flight:                  # the in-process flight of `quadtrack-sim run`
@@ -177,6 +226,13 @@ sim:
     model_euler_angle_max: 0.2094  # rad, [0.01, 0.52]; limits plant.model was identified at:
     model_control_vz_max: 0.7      # m/s, [0.05, 2]; the plant's gains scale by
     model_control_yaw: 1.745       # rad/s, [0.1, 6.11]; (drone's CONFIG limit / this)
+  faults:                  # faults quadtrack-sim serve injects, timed from the drone's first take-off
+    mocap_blackout:        # the VRPN server sends no reports
+      at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
+      duration_s: 0        # s, [0, 86400]
+    navdata_blackout:      # the fake drone sends no navdata (it still obeys AT commands)
+      at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
+      duration_s: 0        # s, [0, 86400]
   vrpn:                    # the VRPN server publishing the simulated pose (both modes on one port)
     address: 127.0.0.1     # IPv4 to bind, TCP and UDP (0.0.0.0 = every interface)
     port: 3883             # [0, 65535]; TCP listener and UDP request port (0 = ephemeral)
@@ -194,13 +250,6 @@ sim:
     noise_seed: 1          # [0, 2^30]; seed of the noise and dropout generator
     callback_same_source: true  # call back only the address a request came from
     max_links: 256         # [1, 256]; as the reference library
-
-# --- daemon: quadtrackd's operator control socket ---------------------------
-daemon:
-  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
-  control:
-    max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
-    idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected
 
 # --- logging: quadtrackd's log and flight logs ------------------------------
 logging:

@@ -1,0 +1,233 @@
+// The flight loop closed on a virtual clock: the real SessionCore (the AR.Drone
+// link without sockets) against the real FakeDrone (the simulator's drone),
+// with the drone's true pose as the mocap pose, every 10 ms. Nothing here
+// reads a clock, so the flights are exact and fast.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <functional>
+
+#include "quadtrack/ardrone/session/session_core.hpp"
+#include "quadtrack/config/config.hpp"
+#include "quadtrack/control/mission.hpp"
+#include "quadtrack/daemon/flight_loop.hpp"
+#include "quadtrack/sim/fake_drone.hpp"
+#include "quadtrack/sim/flight.hpp"
+
+using namespace quadtrack;
+using namespace quadtrack::daemon;
+using namespace std::chrono_literals;
+
+namespace {
+
+config::Config test_config() {
+  auto c = config::Config::from_file(QUADTRACK_SOURCE_DIR "/config/sim.yaml");
+  c.set("sim.drone.takeoff_s", "1.0");
+  c.set("mission.type", "square");
+  c.set("mission.square.side_m", "0.5");
+  c.set("mission.square.speed_mps", "0.25");
+  c.set("mission.square.altitude_m", "1.3");  // above the take-off height: a hold first
+  return c;
+}
+
+std::unique_ptr<control::Controller> make_controller(const config::Config& c) {
+  const auto mission = control::MissionSettings::from_config(c, "mission");
+  return std::make_unique<control::Controller>(
+      control::ControllerSettings::from_config(c, "control"), control::make_reference(mission));
+}
+
+// SessionCore + FakeDrone + FlightLoop, all on one virtual clock.
+struct World {
+  config::Config cfg = test_config();
+  TimePoint now = TimePoint{} + 1000s;
+  ardrone::SessionCore session{ardrone::SessionSettings::from_config(cfg)};
+  sim::FakeDrone drone{sim::FakeDroneSettings::from_config(cfg), now};
+  std::unique_ptr<FlightLoop> loop;
+  FlightLoopOutput out;
+  ardrone::SessionCommand command;
+  TimePoint command_time = now;
+  TimePoint next_session_tick = now;
+  bool mocap_on = true;
+  bool navdata_on = true;
+  std::uint64_t sequence = 0;
+  std::function<void(const FlightLoopOutput&)> observe;
+
+  explicit World(bool autostart, const SupervisorSettings& sup = SupervisorSettings{}) {
+    FlightLoopSettings s;
+    s.autostart = autostart;
+    std::vector<FlightMission> missions;
+    missions.push_back({"square", make_controller(cfg)});
+    loop = std::make_unique<FlightLoop>(s, sup, std::move(missions), now);
+    session.start(now);
+  }
+
+  void deliver(const ardrone::SessionOutput& o) {
+    if (o.send_trigger) drone.on_navdata_trigger(now);
+    for (const auto& batch : o.datagrams()) drone.on_at_datagram(batch.bytes(), now);
+  }
+
+  // Advances 10 ms: the drone and the session's 30 ms stream, then one loop tick.
+  void step(SupervisorRequest request = SupervisorRequest::kNone, bool shutdown = false) {
+    now += 10ms;
+    const auto navdata = drone.update(now);
+    if (!navdata.empty() && navdata_on) session.on_navdata(navdata, now);
+    if (now >= next_session_tick) {
+      ardrone::SessionOutput o;
+      session.update(now, command, command_time, o);
+      deliver(o);
+      next_session_tick += 30ms;
+    }
+    FlightLoopInput in;
+    in.now = now;
+    in.session = &session.status();
+    in.request = request;
+    in.shutdown = shutdown;
+    in.cause = mocap_on ? TickCause::kPose : TickCause::kDeadline;
+    if (mocap_on) {
+      const auto& x = drone.vehicle().truth().state;
+      in.has_pose = true;
+      in.pose.position = {x(model::kX), x(model::kY), x(model::kZ)};
+      in.pose.yaw = x(model::kPsi);
+      in.pose.receive_time = now;
+      in.pose.sequence = ++sequence;
+    }
+    loop->update(in, out);
+    if (out.flight_request != ardrone::FlightRequest::kNone)
+      session.request(out.flight_request, now);
+    command = out.command;
+    command_time = now;
+    if (observe) observe(out);
+  }
+  // Steps until `done` or `limit`; returns whether it was done.
+  bool run_until(const std::function<bool()>& done, std::chrono::milliseconds limit) {
+    for (auto t = 0ms; t < limit; t += 10ms) {
+      if (done()) return true;
+      step();
+    }
+    return done();
+  }
+  SupervisorState state() const { return out.supervisor.state; }
+  double z() const { return drone.vehicle().truth().state(model::kZ); }
+};
+
+}  // namespace
+
+TEST_CASE("flight loop: autostart takes off, flies the square, lands") {
+  World w(true);
+  double sum_d2 = 0;
+  int mission_ticks = 0, moving_commands = 0;
+  bool started = false;
+  w.observe = [&](const FlightLoopOutput& o) {
+    if (o.supervisor.start_mission) started = true;
+    if (o.supervisor.demand == ControlDemand::kMission) {
+      sum_d2 += o.control.d_m * o.control.d_m;
+      ++mission_ticks;
+    }
+    if (!o.command.hover) ++moving_commands;
+    // Never a motion command unless the supervisor lets the controller fly.
+    if (!o.command.hover)
+      REQUIRE((o.supervisor.demand == ControlDemand::kHold ||
+               o.supervisor.demand == ControlDemand::kMission));
+  };
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kTakingOff; }, 10s));
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));
+  REQUIRE(w.run_until([&] { return started; }, 15s));
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanding; }, 20s));
+  CHECK(w.out.supervisor.reason == TransitionReason::kMissionComplete);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  CHECK(w.z() < 0.05);
+  // The square of side 0.5 m at 0.25 m/s takes 8 s: 800 ticks at 100 Hz.
+  CHECK(mission_ticks >= 790);
+  CHECK(moving_commands > mission_ticks);
+  const double rms_d = std::sqrt(sum_d2 / mission_ticks);
+  // The same mission flown in-process (quadtrack-sim run: controller and plant,
+  // no link), from the start point: the loop, the session and the fake drone
+  // must not make the tracking worse. Both fly the same plant model; what
+  // differs is the link (30 ms PCMD stream, 15 Hz navdata) and the hold before
+  // the start, so 10 % (+ 1 cm) is the allowance.
+  auto cfg = test_config();
+  cfg.set("mission.duration_s", "8");
+  cfg.set("sim.flight.initial_state", "[0, 0, 1.3, 0, 0, 0]");
+  auto reference = sim::FlightSimulator::from_config(cfg).run();
+  INFO("RMS d over the mission: " << rms_d << " m; in-process " << reference.summary.rms_d_m);
+  CHECK(rms_d <= 1.1 * reference.summary.rms_d_m + 0.01);
+  CHECK(w.loop->counters().deadline_misses == 0);
+}
+
+TEST_CASE("flight loop: mocap lost in flight hovers, then lands after the grace period") {
+  SupervisorSettings sup;
+  sup.mocap_grace_s = 1.0;
+  World w(false, sup);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  w.step(SupervisorRequest::kTakeoff);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));
+  w.run_until([] { return false; }, 500ms);
+  CHECK_FALSE(w.out.command.hover);  // holding under the controller
+  w.mocap_on = false;
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFailsafe; }, 1s));
+  CHECK(w.out.supervisor.fault == TransitionReason::kMocapStale);
+  CHECK(w.out.command.hover);
+  CHECK(w.loop->counters().deadline_ticks > 0);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanding; }, 2s));
+  CHECK(w.out.supervisor.reason == TransitionReason::kMocapStale);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  CHECK(w.z() < 0.05);
+}
+
+TEST_CASE("flight loop: navdata lost in flight hovers, then lands") {
+  SupervisorSettings sup;
+  sup.navdata_grace_s = 1.0;
+  World w(false, sup);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  w.step(SupervisorRequest::kTakeoff);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));
+  w.run_until([] { return false; }, 300ms);
+  w.navdata_on = false;
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFailsafe; }, 2s));
+  CHECK(w.out.supervisor.fault == TransitionReason::kNavdataLost);
+  CHECK(w.out.command.hover);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanding; }, 3s));
+  w.navdata_on = true;  // the landing is confirmed by navdata
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 15s));
+  CHECK(w.z() < 0.05);
+}
+
+TEST_CASE("flight loop: shutdown in flight lands and then may exit") {
+  World w(false);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  w.step(SupervisorRequest::kTakeoff);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));
+  w.step(SupervisorRequest::kNone, true);
+  CHECK(w.state() == SupervisorState::kLanding);
+  CHECK_FALSE(w.out.supervisor.may_exit);
+  for (int i = 0; i < 1000 && !w.out.supervisor.may_exit; ++i)
+    w.step(SupervisorRequest::kNone, true);
+  CHECK(w.out.supervisor.may_exit);
+  CHECK(w.z() < 0.05);
+}
+
+TEST_CASE("flight loop: jitter and deadline misses from the tick times") {
+  World w(false);
+  ardrone::SessionStatus status;
+  FlightLoopInput in;
+  in.session = &status;
+  FlightLoopOutput out;
+  TimePoint t = TimePoint{} + 2000s;
+  in.now = t;
+  w.loop->update(in, out);
+  CHECK(out.interval_s == 0);
+  in.now = t + 12ms;
+  w.loop->update(in, out);
+  CHECK(out.interval_s == Approx(0.012));
+  CHECK(out.jitter_s == Approx(0.002));
+  CHECK_FALSE(out.deadline_miss);
+  in.now = t + 12ms + 20ms;  // exactly 2 periods: not a miss
+  w.loop->update(in, out);
+  CHECK_FALSE(out.deadline_miss);
+  in.now = t + 12ms + 20ms + 21ms;
+  w.loop->update(in, out);
+  CHECK(out.deadline_miss);
+  CHECK(w.loop->counters().deadline_misses == 1);
+  CHECK(out.pose_age_s == -1.0);
+  CHECK(out.navdata_age_s == -1.0);
+}
