@@ -26,7 +26,7 @@ TEST_CASE("ramp follows eq. (9) and hover stays put") {
   CHECK(hover.sample(100.0).w_dot.isZero());
 }
 
-TEST_CASE("the paper's square: a = 1.5 m at 0.2 m/s and one segment per side") {
+TEST_CASE("the paper's square: a = 1.5 m at 0.2 m/s - one segment per side") {
   const auto sq = PathReference::square(1.5, 0.2, 1.5, 0, 0, 0, false, 2);
   CHECK(sq.legs_per_lap() == 4);
   CHECK(sq.lap_duration_s() == Approx(30.0));
