@@ -223,8 +223,11 @@ void VrpnCapture::feed_tcp(Link& link, bool forward, const CapturedPacket& packe
     bytes = bytes.subspan(seen);
   } else if (offset > 0) {  // a hole before it: hold until it fills
     ++counters_.tcp_out_of_order;
-    dir.held_bytes += bytes.size();
-    dir.held[packet.tcp_sequence].assign(bytes.begin(), bytes.end());
+    // A retransmitted copy replaces the one held: count its bytes once.
+    std::vector<std::uint8_t>& slot = dir.held[packet.tcp_sequence];
+    dir.held_bytes -= slot.size();
+    slot.assign(bytes.begin(), bytes.end());
+    dir.held_bytes += slot.size();
     if (dir.held_bytes > kMaxHeldBytes) {
       ++counters_.tcp_gaps;
       dir.stopped = true;

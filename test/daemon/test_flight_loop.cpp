@@ -112,7 +112,7 @@ struct World {
 
 }  // namespace
 
-TEST_CASE("flight loop: autostart takes off, flies the square, lands") {
+TEST_CASE("flight loop: autostart takes off - flies the square - lands") {
   World w(true);
   double sum_d2 = 0;
   int mission_ticks = 0, moving_commands = 0;
@@ -154,7 +154,7 @@ TEST_CASE("flight loop: autostart takes off, flies the square, lands") {
   CHECK(w.loop->counters().deadline_misses == 0);
 }
 
-TEST_CASE("flight loop: mocap lost in flight hovers, then lands after the grace period") {
+TEST_CASE("flight loop: mocap lost in flight hovers - then lands after the grace period") {
   SupervisorSettings sup;
   sup.mocap_grace_s = 1.0;
   World w(false, sup);
@@ -174,7 +174,7 @@ TEST_CASE("flight loop: mocap lost in flight hovers, then lands after the grace 
   CHECK(w.z() < 0.05);
 }
 
-TEST_CASE("flight loop: navdata lost in flight hovers, then lands") {
+TEST_CASE("flight loop: navdata lost in flight hovers - then lands") {
   SupervisorSettings sup;
   sup.navdata_grace_s = 1.0;
   World w(false, sup);

@@ -357,7 +357,7 @@ std::chrono::milliseconds hover_time(Bench& b, const SupervisorInput& in) {
 }
 }  // namespace
 
-TEST_CASE("supervisor: mocap stale hovers, then lands after its grace period") {
+TEST_CASE("supervisor: mocap stale hovers - then lands after its grace period") {
   Bench b;
   fly(b);
   auto in = healthy(DroneState::kFlying);
@@ -369,7 +369,7 @@ TEST_CASE("supervisor: mocap stale hovers, then lands after its grace period") {
   CHECK(hovered == 1000ms);  // mocap_grace_s, to the tick
 }
 
-TEST_CASE("supervisor: mocap back within its grace period holds, no landing") {
+TEST_CASE("supervisor: mocap back within its grace period holds - no landing") {
   Bench b;
   fly(b);
   auto in = healthy(DroneState::kFlying);
@@ -407,7 +407,7 @@ TEST_CASE("supervisor: the staleness thresholds are the configured ones") {
   CHECK(c.out.fault == TransitionReason::kNavdataLost);
 }
 
-TEST_CASE("supervisor: navdata lost hovers, then lands if it persists") {
+TEST_CASE("supervisor: navdata lost hovers - then lands if it persists") {
   Bench b;
   fly(b);
   auto in = healthy(DroneState::kFlying);
@@ -418,7 +418,7 @@ TEST_CASE("supervisor: navdata lost hovers, then lands if it persists") {
   CHECK(hovered == 2000ms);
 }
 
-TEST_CASE("supervisor: outside the geofence hovers, then lands") {
+TEST_CASE("supervisor: outside the geofence hovers - then lands") {
   Bench b;
   fly(b);
   auto in = healthy(DroneState::kFlying);
@@ -428,7 +428,7 @@ TEST_CASE("supervisor: outside the geofence hovers, then lands") {
   CHECK(hovered == 500ms);
 }
 
-TEST_CASE("supervisor: a solver fault hovers and recovers; a lasting one lands") {
+TEST_CASE("supervisor: a solver fault hovers and recovers - a lasting one lands") {
   Bench b;
   fly(b);
   auto in = healthy(DroneState::kFlying);
@@ -460,7 +460,7 @@ TEST_CASE("supervisor: the grace period runs from the first fault when faults al
   CHECK(t <= 1500ms);
 }
 
-TEST_CASE("supervisor: low battery lands at once, from flying and from failsafe") {
+TEST_CASE("supervisor: low battery lands at once - from flying and from failsafe") {
   Bench b;
   fly(b);
   auto in = healthy(DroneState::kFlying);
@@ -517,7 +517,7 @@ TEST_CASE("supervisor: a take-off that does not happen times out and lands") {
   CHECK(b.out.state == SupervisorState::kLanded);  // landing saw it on the ground
 }
 
-TEST_CASE("supervisor: autostart waits for health, flies the mission once, lands") {
+TEST_CASE("supervisor: autostart waits for health - flies the mission once - lands") {
   Bench b;
   auto in = healthy(DroneState::kLanded);
   in.autostart = true;
@@ -589,7 +589,7 @@ TEST_CASE("supervisor: a mission is refused unless mocap and navdata are healthy
   CHECK(b.out.demand == ControlDemand::kHold);  // not the mission
 }
 
-TEST_CASE("supervisor: shutdown in flight lands, then may exit; on the ground at once") {
+TEST_CASE("supervisor: shutdown in flight lands - then may exit - on the ground at once") {
   Bench b;
   fly(b);
   auto in = healthy(DroneState::kFlying);
@@ -615,7 +615,7 @@ TEST_CASE("supervisor: shutdown in flight lands, then may exit; on the ground at
   CHECK(c.out.flight_request == FlightRequest::kNone);
 }
 
-TEST_CASE("supervisor: emergency from any state; reset clears it and returns to landed") {
+TEST_CASE("supervisor: emergency from any state - reset clears it and returns to landed") {
   Bench b;
   fly(b);
   auto in = healthy(DroneState::kFlying);

@@ -115,6 +115,37 @@ TEST_CASE("retransmitted overlapping and reordered segments decode as the clean 
   CHECK(same(messy.reports, clean.reports));
 }
 
+TEST_CASE("copies of a held segment retransmitted while its hole is open are held once") {
+  auto clean_packets = load("c_tcp_only_vel_acc.pcap");
+  const Replay clean = replay(clean_packets);
+  REQUIRE(clean.reports.size() == 400);
+  std::vector<std::size_t> data;  // server -> client segments with payload
+  for (std::size_t i = 0; i < clean_packets.size(); ++i)
+    if (clean_packets[i].packet.source.port == 3883 && !clean_packets[i].payload.empty())
+      data.push_back(i);
+  REQUIRE(data.size() > 101);
+  const std::size_t hole = data[100];  // arrives late...
+  const std::size_t held = data[101];  // ...after this one and its copies
+  const std::size_t size = clean_packets[held].payload.size();
+  REQUIRE(size > 0);
+  // More copies than the 1 MiB hold limit of VrpnCapture if each were counted.
+  const std::size_t many = (std::size_t{1} << 20) / size + 2;
+  for (const std::size_t copies : {std::size_t{1}, std::size_t{2}, many}) {
+    INFO(copies << " copies of a " << size << "-byte segment");
+    std::vector<StoredPacket> packets(clean_packets.begin(),
+                                      clean_packets.begin() + static_cast<long>(hole));
+    for (std::size_t c = 0; c < 1 + copies; ++c) packets.push_back(clean_packets[held]);
+    packets.push_back(clean_packets[hole]);
+    for (std::size_t i = hole + 1; i < clean_packets.size(); ++i)
+      if (i != held) packets.push_back(clean_packets[i]);
+    const Replay result = replay(packets);
+    CHECK(result.counters.tcp_gaps == 0);
+    CHECK(result.counters.tcp_out_of_order == 1 + copies);
+    CHECK(result.counters.decoder.rejected.total() == 0);
+    CHECK(same(result.reports, clean.reports));
+  }
+}
+
 TEST_CASE("a segment that never arrives is a gap and the direction stops there") {
   auto packets = load("c_tcp_only_vel_acc.pcap");
   std::size_t dropped = 0, seen = 0;

@@ -21,7 +21,6 @@ constexpr std::size_t kWriteQueueBytes = 16384;  // cookie, descriptions, pings,
 constexpr std::size_t kDatagramBytes = 65536;    // any UDP datagram
 constexpr std::int32_t kLocalNameCapacity = 64;  // our own senders and types
 constexpr milliseconds kTickPeriod{100};         // ping and silence checks
-constexpr double kRateSmoothing = 0.1;           // weight of a new interval in the rate
 
 }  // namespace
 
@@ -268,7 +267,7 @@ void ClientCore::on_cookie() {
   }
   linked_ = true;
   link_start_ = Clock::now();
-  for (auto& sub : subscriptions_) sub->new_link = true;
+  for (auto& sub : subscriptions_) sub->rate.new_link();
   ++counters_.links;
   if (counters_.links > 1) ++counters_.reconnects;
   set_state(LinkState::kLinked);
@@ -480,13 +479,7 @@ void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
       ++counters_.rejected_pose;
       continue;
     }
-    if (!sub.new_link) {
-      const double dt = std::chrono::duration<double>(now - sub.last_receive).count();
-      sub.interval_s =
-          sub.interval_s > 0 ? (1 - kRateSmoothing) * sub.interval_s + kRateSmoothing * dt : dt;
-    }
-    sub.last_receive = now;
-    sub.new_link = false;
+    sub.rate.on_report(now);
     TrackedPose pose;
     pose.position = {world.position.x(), world.position.y(), world.position.z()};
     pose.orientation = {world.orientation.x(), world.orientation.y(), world.orientation.z(),
@@ -496,7 +489,7 @@ void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
     pose.channel = message.channel;
     pose.server_time = message.header.time;
     pose.receive_time = now;
-    pose.rate_hz = sub.interval_s > 0 ? 1.0 / sub.interval_s : 0.0;
+    pose.rate_hz = sub.rate.rate_hz();
     pose.sequence = ++sub.sequence;
     sub.slot.store(pose);
     ++counters_.poses;

@@ -15,6 +15,7 @@
 #include "quadtrack/common/clock.hpp"
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/mocap/client/backoff.hpp"
+#include "quadtrack/mocap/client/report_rate.hpp"
 #include "quadtrack/mocap/client/tcp_write_queue.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 #include "quadtrack/mocap/frames.hpp"
@@ -47,9 +48,7 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   struct SubscriptionState {
     Subscription subscription;
     LatestValue<TrackedPose> slot;
-    TimePoint last_receive{};
-    double interval_s = 0;  // smoothed time between reports
-    bool new_link = true;   // the next interval spans an outage: not a report interval
+    ReportRate rate;  // measured report rate (the first report of a link restarts it)
     std::uint64_t sequence = 0;
   };
 

@@ -187,7 +187,7 @@ TEST_CASE("quadtrackd: a bad config exits 78 with one line naming the key") {
   }
 }
 
-TEST_CASE("quadtrackd: autostart flies the square with TPC, lands and exits 0") {
+TEST_CASE("quadtrackd: autostart flies the square with TPC - lands and exits 0") {
   World w;
   auto sets = kSquare;
   sets.insert(sets.end(), {"daemon.autostart=true", "daemon.exit_when_landed=true"});
@@ -282,12 +282,12 @@ std::string fly_into_fault(const std::vector<std::string>& serve_sets, const cha
 }
 }  // namespace
 
-TEST_CASE("quadtrackd: mocap stopped mid-flight hovers, then lands") {
+TEST_CASE("quadtrackd: mocap stopped mid-flight hovers - then lands") {
   fly_into_fault({"sim.faults.mocap_blackout.at_s=3", "sim.faults.mocap_blackout.duration_s=6"},
                  "flying -> failsafe: mocap_stale", "failsafe -> landing: mocap_stale");
 }
 
-TEST_CASE("quadtrackd: navdata stopped mid-flight hovers, then lands") {
+TEST_CASE("quadtrackd: navdata stopped mid-flight hovers - then lands") {
   fly_into_fault({"sim.faults.navdata_blackout.at_s=3", "sim.faults.navdata_blackout.duration_s=4"},
                  "flying -> failsafe: navdata_lost", "failsafe -> landing: navdata_lost");
 }

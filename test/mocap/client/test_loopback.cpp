@@ -2,6 +2,7 @@
 // connection modes: poses, channels, restart, sensors, several trackers,
 // frame conversion end to end, rates and staleness.
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <thread>
 
 #include "loopback.hpp"
@@ -316,9 +317,10 @@ TEST_CASE("the rate and the staleness of poses are measured") {
   REQUIRE(run_until(io, [&] { return client.counters().poses >= 30; }));
   mocap::TrackedPose pose;
   REQUIRE(client.latest(0, pose));
-  // A loose band around 100 Hz: the rate is a measurement, not a speed test.
-  CHECK(pose.rate_hz > 10);
-  CHECK(pose.rate_hz < 10000);
+  // Over the network the rate is a measurement of this machine, printed only;
+  // the estimator itself is tested on injected timestamps (test_report_rate.cpp).
+  CHECK(pose.rate_hz > 0);
+  std::printf("measured report rate over loopback: %.1f Hz (server at 100 Hz)\n", pose.rate_hz);
   // The io_context is not running here, so `pose` is the newest pose: its
   // status at explicit times is exact.
   const auto fresh = client.status(0, pose.receive_time + std::chrono::milliseconds(10));
