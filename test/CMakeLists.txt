@@ -31,7 +31,8 @@ quadtrack_add_tests(ardrone/session quadtrack_ardrone_session quadtrack_sim_dron
 quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
-quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect)
+quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect quadtrack_mocap_client
+                   quadtrack_sim_mocap quadtrack_ardrone)
 if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect as processes
   add_dependencies(quadtrack-test-daemon-io quadtrackctl quadtrack-inspect)
 endif()

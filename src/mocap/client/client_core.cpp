@@ -1,9 +1,14 @@
 #include "client_core.hpp"
 
+#include <netinet/in.h>
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <time.h>
 
 #include <asio/write.hpp>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 
 #include "quadtrack/mocap/client/wall_time.hpp"
 #include "quadtrack/mocap/vrpn_connection_request.hpp"
@@ -22,6 +27,28 @@ constexpr std::size_t kDatagramBytes = 65536;    // any UDP datagram
 constexpr std::int32_t kLocalNameCapacity = 64;  // our own senders and types
 constexpr milliseconds kTickPeriod{100};         // ping and silence checks
 constexpr double kRateSmoothing = 0.1;           // weight of a new interval in the rate
+constexpr int kMaxDatagramsPerWake = 64;         // then other handlers get their turn
+
+TapEndpoint tap_endpoint(const asio::ip::address& address, std::uint16_t port) {
+  TapEndpoint e;
+  if (address.is_v4()) e.address = address.to_v4().to_uint();
+  e.port = port;
+  return e;
+}
+
+// The kernel's receive timestamp (CLOCK_REALTIME) moved onto the monotonic
+// clock through its age at `read_time`; an implausible age (a wall-clock
+// step) falls back to the read time.
+TimePoint kernel_receive_time(const timespec& stamp, TimePoint read_time) {
+  timespec now{};
+  ::clock_gettime(CLOCK_REALTIME, &now);
+  const std::int64_t age_ns =
+      (static_cast<std::int64_t>(now.tv_sec) - stamp.tv_sec) * 1000000000LL +
+      (now.tv_nsec - stamp.tv_nsec);
+  if (age_ns < 0 || age_ns > 1000000000LL) return read_time;
+  return read_time -
+         std::chrono::duration_cast<Duration>(std::chrono::nanoseconds(age_ns));
+}
 
 }  // namespace
 
@@ -168,6 +195,12 @@ void ClientCore::open_callback_sockets() {
   if (!error) {
     udp_.open(udp::v4(), error);
     if (!error) udp_.bind(udp::endpoint(local_address_, settings_.local_udp_port), error);
+    if (!error) {
+      // Kernel receive timestamps for the latency measurement; without them
+      // (an old kernel) the read time is used.
+      const int on = 1;
+      ::setsockopt(udp_.native_handle(), SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
+    }
   }
   if (!error) request_socket_.open(udp::v4(), error);
   if (error) {
@@ -176,6 +209,7 @@ void ClientCore::open_callback_sockets() {
   }
   tcp_port_.store(acceptor_.local_endpoint(error).port(), std::memory_order_relaxed);
   udp_port_.store(udp_.local_endpoint(error).port(), std::memory_order_relaxed);
+  udp_local_ = tap_endpoint(local_address_, udp_port());
   accept_next();
   receive_udp();
   send_request();
@@ -192,7 +226,16 @@ void ClientCore::send_request() {
   request_socket_.send_to(asio::buffer(request_.data(), size),
                           udp::endpoint(server_address_, settings_.server.port), 0, error);
   // A send error (no route, or a late ICMP) is retried with the next request.
-  if (!error) ++counters_.requests_sent;
+  if (!error) {
+    ++counters_.requests_sent;
+    if (tap != nullptr) {
+      asio::error_code ignored;
+      const auto local = request_socket_.local_endpoint(ignored);
+      tap_record(TapTransport::kUdp, TapDirection::kOut, tap_endpoint(local_address_, local.port()),
+                 tap_endpoint(server_address_, settings_.server.port), Clock::now(),
+                 std::span<const std::uint8_t>(request_.data(), size));
+    }
+  }
   publish_counters();
   schedule_request();
 }
@@ -241,6 +284,10 @@ void ClientCore::established() {
   set_state(LinkState::kHandshake);
   asio::error_code error;
   tcp_.set_option(tcp::no_delay(true), error);
+  const auto local = tcp_.local_endpoint(error);
+  if (!error) tcp_local_ = tap_endpoint(local.address(), local.port());
+  const auto remote = tcp_.remote_endpoint(error);
+  if (!error) tcp_remote_ = tap_endpoint(remote.address(), remote.port());
   const vrpn::Cookie cookie = vrpn::make_cookie(vrpn::LogMode::kNone);
   out_.append(cookie);  // both sides write the cookie without waiting
   flush();
@@ -369,24 +416,27 @@ void ClientCore::read_tcp() {
     drop(DropReason::kProtocol, "stream buffer full");
     return;
   }
-  tcp_.async_read_some(
-      asio::buffer(space.data(), space.size()),
-      [self = shared_from_this(), gen = generation_](asio::error_code error, std::size_t size) {
-        if (!self->current(gen)) return;
-        if (error) {
-          self->drop(DropReason::kClosed, error.message());
-          return;
-        }
-        self->stream_.commit(size);
-        self->counters_.bytes_tcp += size;
-        self->last_receive_ = Clock::now();
-        const std::uint64_t before = self->generation_;
-        self->process_stream();
-        if (self->current(before)) {
-          self->publish_counters();
-          self->read_tcp();
-        }
-      });
+  tcp_.async_read_some(asio::buffer(space.data(), space.size()),
+                       [self = shared_from_this(), gen = generation_, data = space.data()](
+                           asio::error_code error, std::size_t size) {
+                         if (!self->current(gen)) return;
+                         if (error) {
+                           self->drop(DropReason::kClosed, error.message());
+                           return;
+                         }
+                         self->tap_record(TapTransport::kTcp, TapDirection::kIn, self->tcp_remote_,
+                                          self->tcp_local_, Clock::now(),
+                                          std::span<const std::uint8_t>(data, size));
+                         self->stream_.commit(size);
+                         self->counters_.bytes_tcp += size;
+                         self->last_receive_ = Clock::now();
+                         const std::uint64_t before = self->generation_;
+                         self->process_stream();
+                         if (self->current(before)) {
+                           self->publish_counters();
+                           self->read_tcp();
+                         }
+                       });
 }
 
 void ClientCore::process_stream() {
@@ -413,25 +463,61 @@ void ClientCore::process_stream() {
 }
 
 void ClientCore::receive_udp() {
-  udp_.async_receive_from(
-      asio::buffer(datagram_), datagram_source_,
-      [self = shared_from_this(), gen = generation_](asio::error_code error, std::size_t size) {
-        if (!self->current(gen) || error == asio::error::operation_aborted) return;
-        // Other errors (a stray ICMP report) do not end the socket: keep reading.
-        if (!error) self->on_datagram(size);
-        // A socket closed under a completed receive would fail at once, forever.
-        if (self->current(gen) && self->udp_.is_open()) self->receive_udp();
-      });
+  // Wait for readability, then recvmsg() ourselves: the kernel's receive
+  // timestamp comes as ancillary data, which asio's receive does not return.
+  udp_.async_wait(udp::socket::wait_read,
+                  [self = shared_from_this(), gen = generation_](asio::error_code error) {
+                    if (!self->current(gen) || error == asio::error::operation_aborted) return;
+                    if (!error && self->udp_.is_open()) self->read_datagrams(gen);
+                    // A socket closed under a completed wait would fail at once, forever.
+                    if (self->current(gen) && self->udp_.is_open()) self->receive_udp();
+                  });
 }
 
-void ClientCore::on_datagram(std::size_t size) {
+void ClientCore::read_datagrams(std::uint64_t gen) {
+  for (int i = 0; i < kMaxDatagramsPerWake; ++i) {
+    sockaddr_in from{};
+    iovec iov{datagram_.data(), datagram_.size()};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+    msghdr msg{};
+    msg.msg_name = &from;
+    msg.msg_namelen = sizeof from;
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t n = ::recvmsg(udp_.native_handle(), &msg, MSG_DONTWAIT);
+    if (n < 0) {
+      // EAGAIN: drained. Other errors (a stray ICMP report) do not end the socket.
+      if (errno == EAGAIN || errno == EWOULDBLOCK) return;
+      continue;
+    }
+    const TimePoint read_time = Clock::now();
+    TimePoint received = read_time;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+        timespec stamp{};
+        std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+        received = kernel_receive_time(stamp, read_time);
+      }
+    }
+    datagram_source_ =
+        udp::endpoint(asio::ip::address_v4(ntohl(from.sin_addr.s_addr)), ntohs(from.sin_port));
+    on_datagram(static_cast<std::size_t>(n), received);
+    if (!current(gen) || !udp_.is_open()) return;
+  }
+}
+
+void ClientCore::on_datagram(std::size_t size, TimePoint now) {
+  tap_record(TapTransport::kUdp, TapDirection::kIn,
+             tap_endpoint(datagram_source_.address(), datagram_source_.port()), udp_local_, now,
+             std::span<const std::uint8_t>(datagram_.data(), size));
   if (datagram_source_.address() != asio::ip::address(server_address_)) {
     ++counters_.rejected_source;  // only the configured server may feed us poses
     publish_counters();
     return;
   }
   const std::uint64_t gen = generation_;
-  const auto now = Clock::now();
   last_receive_ = now;
   // The reader counts the datagram itself.
   vrpn::DatagramReader reader(decoder_, std::span<const std::uint8_t>(datagram_.data(), size));
@@ -442,6 +528,20 @@ void ClientCore::on_datagram(std::size_t size) {
     if (!current(gen)) return;
   }
   publish_counters();
+}
+
+void ClientCore::tap_record(TapTransport transport, TapDirection direction,
+                            const TapEndpoint& source, const TapEndpoint& destination,
+                            TimePoint time, std::span<const std::uint8_t> bytes) {
+  if (tap == nullptr) return;
+  TapRecord record;
+  record.transport = transport;
+  record.direction = direction;
+  record.source = source;
+  record.destination = destination;
+  record.time = time;
+  record.payload = bytes;
+  tap->on_datagram(record);
 }
 
 void ClientCore::handle(const vrpn::Decoded& message, TimePoint now) {
@@ -540,6 +640,7 @@ bool ClientCore::queue(Write&& write) {
 void ClientCore::flush() {
   const std::span<const std::uint8_t> bytes = out_.begin_write();
   if (bytes.empty()) return;
+  tap_record(TapTransport::kTcp, TapDirection::kOut, tcp_local_, tcp_remote_, Clock::now(), bytes);
   asio::async_write(
       tcp_, asio::buffer(bytes.data(), bytes.size()),
       [self = shared_from_this(), gen = generation_](asio::error_code error, std::size_t) {

@@ -42,6 +42,7 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   std::uint16_t udp_port() const { return udp_port_.load(std::memory_order_relaxed); }
 
   std::function<void(std::size_t, const TrackedPose&)> pose_callback;
+  DatagramTap* tap = nullptr;  // set before start()
 
  private:
   struct SubscriptionState {
@@ -78,7 +79,11 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   void read_tcp();
   void process_stream();
   void receive_udp();
-  void on_datagram(std::size_t size);
+  void read_datagrams(std::uint64_t generation);
+  void on_datagram(std::size_t size, TimePoint received);
+  void tap_record(TapTransport transport, TapDirection direction, const TapEndpoint& source,
+                  const TapEndpoint& destination, TimePoint time,
+                  std::span<const std::uint8_t> bytes);
   void handle(const vrpn::Decoded& message, TimePoint now);
   void on_pos_quat(const vrpn::Decoded& message, TimePoint now);
   void answer_ping(std::string_view sender);
@@ -115,6 +120,9 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   TcpWriteQueue out_;
   std::vector<std::uint8_t> datagram_;
   asio::ip::udp::endpoint datagram_source_;
+  TapEndpoint tcp_local_;  // the TCP link's endpoints, for the tap
+  TapEndpoint tcp_remote_;
+  TapEndpoint udp_local_;  // the UDP report socket
   std::array<std::uint8_t, 32> request_{};
 
   std::vector<std::unique_ptr<SubscriptionState>> subscriptions_;

@@ -70,6 +70,8 @@ void VrpnClient::on_pose(std::function<void(std::size_t, const TrackedPose&)> ca
   core_->pose_callback = std::move(callback);
 }
 
+void VrpnClient::set_tap(DatagramTap* tap) { core_->tap = tap; }
+
 ClientCounters VrpnClient::counters() const { return core_->counters(); }
 LinkState VrpnClient::state() const { return core_->state(); }
 std::uint16_t VrpnClient::tcp_listen_port() const { return core_->tcp_listen_port(); }

@@ -23,6 +23,7 @@
 #include <memory>
 
 #include "quadtrack/common/clock.hpp"
+#include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/mocap/client/client_settings.hpp"
 #include "quadtrack/mocap/vrpn_error.hpp"
 #include "quadtrack/mocap/vrpn_message.hpp"
@@ -124,6 +125,11 @@ class VrpnClient {
   PoseStatus status(std::size_t index, TimePoint now = Clock::now()) const;
   // Called on the io thread for every published pose (set before start()).
   void on_pose(std::function<void(std::size_t index, const TrackedPose&)> callback);
+  // Reports every UDP report datagram in, every TCP payload in and out and
+  // every call-back connection request out, with the real addresses, to
+  // `tap` (on the io thread; nullptr: none). Set before start(); the tap must
+  // outlive the client.
+  void set_tap(DatagramTap* tap);
 
   ClientCounters counters() const;
   LinkState state() const;
