@@ -207,3 +207,10 @@ logging:
   flight_dir: ""           # one flight-log CSV per flight here (flight-YYYYMMDD-HHMMSS-MISSION.csv, UTC); "" = none
   max_flight_log_mb: 200   # MB, [0.001, 1e6]; cap per flight file (rows past it are dropped and counted)
   flight_log_ring_rows: 4096  # [16, 1048576]; rows buffered for the writer thread (a full ring drops rows, counted)
+
+# --- telemetry: live status for PlotJuggler (UDP server, JSON, "timestamp" field)
+telemetry:
+  enabled: false           # true | false; default false
+  address: 127.0.0.1       # IPv4 to send to (loopback or a LAN host running PlotJuggler)
+  port: 9870               # [1, 65535]; PlotJuggler's UDP server port
+  rate_hz: 20              # Hz, [0.1, 1000]; datagrams per second at most
