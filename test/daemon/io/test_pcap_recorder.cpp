@@ -1,3 +1,5 @@
+#include <pcap/pcap.h>
+
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <map>
@@ -51,7 +53,21 @@ struct Read {
   inspect::CapturedPacket packet;
   std::vector<std::uint8_t> bytes;
 };
-std::vector<Read> read_all(const std::string& path, std::uint64_t skipped = 0) {
+// Frames in the file, whatever they hold (libpcap directly).
+std::size_t raw_frames(const std::string& path) {
+  char error[PCAP_ERRBUF_SIZE];
+  pcap_t* pcap = ::pcap_open_offline(path.c_str(), error);
+  REQUIRE(pcap != nullptr);
+  CHECK(::pcap_datalink(pcap) == DLT_LINUX_SLL);
+  std::size_t n = 0;
+  pcap_pkthdr* header = nullptr;
+  const u_char* data = nullptr;
+  while (::pcap_next_ex(pcap, &header, &data) == 1) ++n;
+  ::pcap_close(pcap);
+  return n;
+}
+
+std::vector<Read> read_all(const std::string& path, std::size_t skipped = 0) {
   std::string error;
   auto reader = inspect::PcapReader::open(path, error);
   INFO(error);
@@ -59,7 +75,7 @@ std::vector<Read> read_all(const std::string& path, std::uint64_t skipped = 0) {
   std::vector<Read> out;
   inspect::CapturedPacket p;
   while (reader->next(p)) out.push_back({p, {p.payload.begin(), p.payload.end()}});
-  CHECK(reader->skipped_frames() == skipped);
+  CHECK(raw_frames(path) == out.size() + skipped);
   return out;
 }
 
