@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
@@ -97,6 +98,27 @@ SupervisorRequest supervisor_request(OperatorCommand command) {
 
 }  // namespace
 
+namespace detail {
+template <typename S>
+TimePoint send_now(S& session, const ardrone::SessionCommand& command) {
+  if constexpr (requires { session.send_now(command); }) {
+    return session.send_now(command);
+  } else {
+    session.set_command(command);
+    return Clock::now();
+  }
+}
+template <typename S>
+bool attach_tap(S& owner, DatagramTap* tap) {
+  if constexpr (requires { owner.set_tap(tap); }) {
+    owner.set_tap(tap);
+    return true;
+  } else {
+    return false;
+  }
+}
+}  // namespace detail
+
 struct Daemon::Impl {
   DaemonSettings settings;
   DaemonOptions options;
@@ -167,11 +189,12 @@ struct Daemon::Impl {
     return reply_ok();
   }
 
-  // The one place a command leaves: handed to the session now. (With
-  // Session::send_now this sends the AT datagram at once and returns its time.)
+  // The one place a command leaves: the AT datagram is sent at once and its
+  // send time returned (Session::send_now). A session without send_now (an
+  // older build) takes the setpoint for its 30 ms stream instead: then the
+  // time returned is the hand-over, not the sendto.
   TimePoint send_command(const ardrone::SessionCommand& command) {
-    session->set_command(command);
-    return Clock::now();
+    return detail::send_now(*session, command);
   }
 
   void arm_deadline(TimePoint from) {
@@ -382,6 +405,7 @@ int Daemon::run() {
     d.flight_io.stop();
   });
   flight.join();
+  d.publish_status();  // the final figures (the flight thread has stopped)
   asio::post(d.service_io, [&d] {
     d.control->stop();
     d.service_io.stop();
@@ -391,9 +415,11 @@ int Daemon::run() {
   const DaemonStatus s = d.status.load();
   spdlog::info(
       "quadtrackd exits ({}): {} ticks, {} poses, {} deadline misses; latency p50/p99/max "
-      "{:.0f}/{:.0f}/{:.0f} us, jitter p99 {:.0f} us, compute p99 {:.0f} us",
+      "{:.0f}/{:.0f}/{:.0f} us, jitter p50/p99/max {:.0f}/{:.0f}/{:.0f} us, compute "
+      "p50/p99/max {:.0f}/{:.0f}/{:.0f} us",
       s.state, s.ticks, s.poses, s.deadline_misses, s.latency_us_p50, s.latency_us_p99,
-      s.latency_us_max, s.jitter_us_p99, s.compute_us_p99);
+      s.latency_us_max, s.jitter_us_p50, s.jitter_us_p99, s.jitter_us_max, s.compute_us_p50,
+      s.compute_us_p99, s.compute_us_max);
   return code;
 }
 
