@@ -107,7 +107,7 @@ TEST_CASE("non-finite commands are not recorded as the filter's input") {
   }
 }
 
-TEST_CASE("a Kalman state that overflows is reported not finite, never ok") {
+TEST_CASE("a Kalman state that overflows is reported not finite and never ok") {
   StateEstimator est(kalman(VelocitySource::kMocap));
   tick(est, 0.00, 0.0);
   REQUIRE(tick(est, 0.01, 0.0).status == EstimateStatus::kOk);
