@@ -31,6 +31,7 @@ quadtrack_add_tests(ardrone/session quadtrack_ardrone_session quadtrack_sim_dron
 quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
+quadtrack_add_tests(daemon quadtrack_daemon quadtrack_sim_drone quadtrack_sim_flight)
 quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect)
 if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect as processes
   add_dependencies(quadtrack-test-daemon-io quadtrackctl quadtrack-inspect)
@@ -41,6 +42,12 @@ include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest 
 quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
 if(TARGET quadtrack-test-sim)
   add_dependencies(quadtrack-test-sim quadtrack-sim)
+endif()
+
+# quadtrackd and quadtrack-sim serve as separate processes.
+quadtrack_add_tests(daemon/integration)
+if(TARGET quadtrack-test-daemon-integration)
+  add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrackctl quadtrack-sim)
 endif()
 
 # tools/quadtrack-tune (Python 3 with numpy): one ctest entry per case of test/tune/test_tune.py.

@@ -1,0 +1,66 @@
+#include "quadtrack/daemon/daemon_settings.hpp"
+
+#include "quadtrack/config/config.hpp"
+
+namespace quadtrack::daemon {
+
+FlightLoopSettings DaemonSettings::flight_loop() const {
+  FlightLoopSettings s;
+  s.nominal_period_s = 1.0 / controller.rate_hz;
+  s.deadline_factor = deadline_factor;
+  s.miss_factor = deadline_factor + 0.5;
+  s.autostart = autostart;
+  return s;
+}
+
+DaemonSettings DaemonSettings::from_config(const config::Config& c) {
+  DaemonSettings s;
+  s.control = ControlSocketSettings::from_config(c);
+  s.flight_log = FlightLogSettings::from_config(c);
+  s.autostart = c.get_bool("daemon.autostart", s.autostart);
+  s.exit_when_landed = c.get_bool("daemon.exit_when_landed", s.exit_when_landed);
+  s.shutdown_timeout_s =
+      1e-3 * c.get_double("daemon.shutdown_timeout_ms", s.shutdown_timeout_s * 1e3, 100, 600000);
+  s.deadline_factor = c.get_double("daemon.deadline_factor", s.deadline_factor, 1.05, 10);
+  s.realtime.sched_fifo_priority =
+      c.get_int("daemon.realtime.sched_fifo_priority", s.realtime.sched_fifo_priority, 0, 99);
+  s.realtime.mlockall = c.get_bool("daemon.realtime.mlockall", s.realtime.mlockall);
+  s.realtime.cpu = c.get_int("daemon.realtime.cpu", s.realtime.cpu, -1, 1023);
+
+  s.controller = control::ControllerSettings::from_config(c, "control");
+  const auto main_mission = control::MissionSettings::from_config(c, "mission");
+  s.missions.push_back({control::to_string(main_mission.type), main_mission, "mission"});
+  // The names under `missions` without marking them read (a misspelt key in
+  // a named mission must still be rejected as unknown).
+  std::vector<std::string> names;
+  for (const auto& leaf : c.unread_keys("missions")) {
+    const auto first = leaf.find('.');
+    const auto second = leaf.find('.', first + 1);
+    const std::string name = leaf.substr(
+        first + 1, second == std::string::npos ? std::string::npos : second - first - 1);
+    if (second == std::string::npos)
+      throw config::ConfigError(leaf, "expected a mission section (missions.NAME.type ...)");
+    bool seen = false;
+    for (const auto& n : names) seen = seen || n == name;
+    if (!seen) names.push_back(name);
+  }
+  for (const auto& name : names) {
+    const std::string prefix = "missions." + name;
+    if (name.empty() || name.size() >= 64 || name.find_first_of(" \"\\") != std::string::npos)
+      throw config::ConfigError(prefix,
+                                "a mission name is 1-63 characters without spaces or quotes");
+    for (const auto& m : s.missions)
+      if (m.name == name)
+        throw config::ConfigError(prefix, "the name of the main mission (mission.type)");
+    s.missions.push_back({name, control::MissionSettings::from_config(c, prefix), prefix});
+  }
+  // Build each reference once here, so a bad one (an unreadable CSV) is reported now.
+  for (const auto& m : s.missions) (void)control::make_reference(m.settings, m.prefix);
+
+  s.supervisor = SupervisorSettings::from_config(c);
+  s.session = ardrone::SessionSettings::from_config(c, "drone");
+  s.mocap = mocap::ClientSettings::from_config(c, "mocap");
+  return s;
+}
+
+}  // namespace quadtrack::daemon
