@@ -157,3 +157,66 @@ TEST_CASE("on the ground the TPC does not integrate: take-off starts from a zero
   CHECK(out.result == ControlResult::kOk);
   CHECK(out.tpc.integral(0) == Approx(0.01));  // this tick's 0.01 s only
 }
+
+namespace {
+
+// Any continuation residual counts as unconverged after 5 ticks; clearing
+// takes 1 s at or below 1e-9.
+ControllerSettings strict_convergence() {
+  ControllerSettings settings;
+  settings.convergence.enabled = true;
+  settings.convergence.residual_limit = 1e-9;
+  settings.convergence.hold_s = 0.05;
+  settings.convergence.clear_limit = 1e-9;
+  settings.convergence.clear_s = 1.0;
+  return settings;
+}
+
+// Ticks 0.5 m off the hold target until the controller reports not converged.
+double until_not_converged(Controller& controller) {
+  ControllerOutput out;
+  for (int k = 0; k < 50; ++k) {
+    ControllerInput in = at(k * 0.01);
+    in.pose.x = 0.5;
+    controller.update(in, out);
+    if (out.result == ControlResult::kSolverNotConverged) return k * 0.01;
+  }
+  FAIL("never reported not converged");
+  return 0;
+}
+
+ControlResult result_at(Controller& controller, double t, bool flying = true,
+                        bool has_pose = true) {
+  ControllerInput in = at(t);
+  in.pose.x = 0.5;
+  in.flying = flying;
+  in.has_pose = has_pose;
+  in.has_velocity = has_pose;
+  ControllerOutput out;
+  controller.update(in, out);
+  return out.result;
+}
+
+}  // namespace
+
+TEST_CASE("reset clears a convergence fault") {
+  Controller controller(strict_convergence(), standing_still());
+  const double t = until_not_converged(controller);
+  controller.reset();
+  CHECK(result_at(controller, t + 0.01) == ControlResult::kOk);
+}
+
+TEST_CASE("a convergence fault does not outlive a landing") {
+  Controller controller(strict_convergence(), standing_still());
+  const double t = until_not_converged(controller);
+  CHECK(result_at(controller, t + 0.01, false) == ControlResult::kIdle);
+  CHECK(result_at(controller, t + 0.02) == ControlResult::kOk);
+}
+
+TEST_CASE("a brief estimate fault in the air does not clear a convergence fault") {
+  Controller controller(strict_convergence(), standing_still());
+  const double t = until_not_converged(controller);
+  // No pose for 0.3 s (> pose_timeout_s 0.25 s): an estimate fault.
+  CHECK(result_at(controller, t + 0.3, true, false) == ControlResult::kEstimateFault);
+  CHECK(result_at(controller, t + 0.31) == ControlResult::kSolverNotConverged);
+}
