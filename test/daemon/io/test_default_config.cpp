@@ -9,7 +9,7 @@
 using namespace quadtrack;
 using namespace quadtrack::daemon;
 
-TEST_CASE("default.yaml: the daemon I/O keys are there, read, and equal the built-in defaults") {
+TEST_CASE("default.yaml: the daemon I/O keys are there - read - and equal the built-in defaults") {
   const auto cfg = config::Config::from_file(QUADTRACK_SOURCE_DIR "/config/default.yaml");
   const auto socket = ControlSocketSettings::from_config(cfg);
   const auto log = FlightLogSettings::from_config(cfg);

@@ -44,7 +44,7 @@ TEST_CASE("logging: --log-level values") {
   }
 }
 
-TEST_CASE("logging: journald priority prefixes under systemd, timestamps otherwise") {
+TEST_CASE("logging: journald priority prefixes under systemd - timestamps otherwise") {
   std::ostringstream journal;
   auto j = string_logger(journal, true);
   j->debug("d");

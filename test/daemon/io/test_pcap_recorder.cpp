@@ -81,7 +81,7 @@ std::vector<Read> read_all(const std::string& path, std::size_t skipped = 0) {
 
 }  // namespace
 
-TEST_CASE("pcap_recorder: a synthetic session reads back with the same count, bytes and flows") {
+TEST_CASE("pcap_recorder: a synthetic session reads back with the same count - bytes and flows") {
   test::TempDir dir;
   const std::string path = dir.file("session.pcap");
   std::vector<Sent> sent;
@@ -176,7 +176,7 @@ TEST_CASE("pcap_recorder: a synthetic session reads back with the same count, by
   CHECK(second_at->packet.time_s() - first_at->packet.time_s() == Approx(0.010).margin(2e-6));
 }
 
-TEST_CASE("pcap_recorder: a full ring drops and counts, on_datagram allocates nothing") {
+TEST_CASE("pcap_recorder: a full ring drops and counts - on_datagram allocates nothing") {
   test::TempDir dir;
   daemon::PcapRecorder recorder(dir.file("burst.pcap"), 16);
   std::vector<std::uint8_t> bytes(200, 0xab);
@@ -200,7 +200,7 @@ TEST_CASE("pcap_recorder: an unwritable path is refused with its name") {
                     Catch::Contains("/nonexistent-dir/x.pcap"));
 }
 
-TEST_CASE("pcap_recorder: real VRPN traffic, AT and navdata decode with quadtrack-inspect") {
+TEST_CASE("pcap_recorder: real VRPN traffic - AT and navdata decode with quadtrack-inspect") {
   loopback::quiet_logs();
   const bool tcp_only = GENERATE(false, true);
   INFO((tcp_only ? "tcp-only" : "call-back"));

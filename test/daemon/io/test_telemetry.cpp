@@ -13,7 +13,7 @@ using namespace quadtrack;
 using namespace quadtrack::daemon;
 using namespace std::chrono_literals;
 
-TEST_CASE("telemetry: PlotJuggler JSON datagrams, rate-limited, to the configured address") {
+TEST_CASE("telemetry: PlotJuggler JSON datagrams - rate-limited - to the configured address") {
   asio::io_context io;
   asio::ip::udp::socket receiver(
       io, asio::ip::udp::endpoint(asio::ip::make_address_v4("127.0.0.1"), 0));
@@ -54,7 +54,7 @@ TEST_CASE("telemetry: PlotJuggler JSON datagrams, rate-limited, to the configure
   }
 }
 
-TEST_CASE("telemetry: disabled sends nothing; settings validated with the key") {
+TEST_CASE("telemetry: disabled sends nothing - settings validated with the key") {
   asio::io_context io;
   TelemetrySender off(io, TelemetrySettings{});
   CHECK_FALSE(off.offer(DaemonStatus{}, Clock::now()));

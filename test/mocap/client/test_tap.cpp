@@ -41,7 +41,7 @@ constexpr std::uint32_t kLoopback = 0x7f000001;
 
 }  // namespace
 
-TEST_CASE("client tap: reports, TCP both ways and requests, with the real endpoints") {
+TEST_CASE("client tap: reports - TCP both ways and requests - with the real endpoints") {
   loopback::quiet_logs();
   const bool tcp_only = GENERATE(false, true);
   INFO((tcp_only ? "tcp-only" : "call-back"));
