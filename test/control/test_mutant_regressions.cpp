@@ -123,11 +123,7 @@ TEST_CASE("reset clears a latched solver fault") {
   CHECK(out.mode == ControlMode::kMission);
 }
 
-<<<<<<< HEAD
-TEST_CASE("the yaw shift is clamped to the radian limit - the positions to the metre limit") {
-=======
 TEST_CASE("the yaw shift is clamped to the radian limit and the positions to the metre limit") {
->>>>>>> main
   TpcSettings settings;
   settings.gains = {{{1.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}}};
   settings.max_shift_m = 1.0;
