@@ -204,7 +204,7 @@ TEST_CASE("preview: Controller::update allocates nothing per tick") {
 }
 
 TEST_CASE(
-    "square-best.yaml: centimetre error on the nominal, the lagging and the mismatched plant") {
+    "square-best.yaml: centimetre error on the nominal - the lagging and the mismatched plant") {
   // The targets of the preset (whole-flight RMS d <= 2 cm, max d <= 6 cm, |u| <= 1,
   // no hover, no solver fault) on the plants it was tuned for.
   const std::vector<std::vector<std::string>> plants{

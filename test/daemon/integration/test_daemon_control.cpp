@@ -51,7 +51,7 @@ bool saw(Process& p, const std::string& text, std::chrono::milliseconds limit) {
 }  // namespace
 
 TEST_CASE(
-    "quadtrackd: quadtrackctl takes off, holds, flies a mission, lands; bad requests get errors") {
+    "quadtrackd: quadtrackctl takes off - holds - flies a mission - lands - bad requests get errors") {
   SimServe serve(90, {"sim.drone.takeoff_s=1.0"});
   REQUIRE(serve.read_ports());
   char templ[] = "/tmp/quadtrackd-ctl-XXXXXX";
