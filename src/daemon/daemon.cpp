@@ -98,26 +98,6 @@ SupervisorRequest supervisor_request(OperatorCommand command) {
 
 }  // namespace
 
-namespace detail {
-template <typename S>
-TimePoint send_now(S& session, const ardrone::SessionCommand& command) {
-  if constexpr (requires { session.send_now(command); }) {
-    return session.send_now(command);
-  } else {
-    session.set_command(command);
-    return Clock::now();
-  }
-}
-template <typename S>
-bool attach_tap(S& owner, DatagramTap* tap) {
-  if constexpr (requires { owner.set_tap(tap); }) {
-    owner.set_tap(tap);
-    return true;
-  } else {
-    return false;
-  }
-}
-}  // namespace detail
 
 struct Daemon::Impl {
   DaemonSettings settings;
@@ -190,11 +170,9 @@ struct Daemon::Impl {
   }
 
   // The one place a command leaves: the AT datagram is sent at once and its
-  // send time returned (Session::send_now). A session without send_now (an
-  // older build) takes the setpoint for its 30 ms stream instead: then the
-  // time returned is the hand-over, not the sendto.
+  // send time returned (Session::send_now).
   TimePoint send_command(const ardrone::SessionCommand& command) {
-    return detail::send_now(*session, command);
+    return session->send_now(command);
   }
 
   void arm_deadline(TimePoint from) {
