@@ -98,7 +98,6 @@ SupervisorRequest supervisor_request(OperatorCommand command) {
 
 }  // namespace
 
-
 struct Daemon::Impl {
   DaemonSettings settings;
   DaemonOptions options;
