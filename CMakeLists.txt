@@ -66,8 +66,11 @@ quadtrack_add_library(ardrone/session DEPS quadtrack_ardrone asio spdlog::spdlog
 quadtrack_add_library(mocap DEPS quadtrack_model)
 quadtrack_add_library(mocap/client DEPS quadtrack_mocap asio spdlog::spdlog)
 quadtrack_add_library(sim/flight DEPS quadtrack_control quadtrack_plant)
-quadtrack_add_library(sim/drone DEPS quadtrack_ardrone quadtrack_plant asio spdlog::spdlog)
-quadtrack_add_library(sim/mocap DEPS quadtrack_mocap asio spdlog::spdlog)
+# The simulator's fault injection (sim.faults), shared by the fake drone and the VRPN server.
+quadtrack_add_library(sim/faults DEPS quadtrack_config asio)
+quadtrack_add_library(sim/drone DEPS quadtrack_ardrone quadtrack_plant quadtrack_sim_faults asio
+                      spdlog::spdlog)
+quadtrack_add_library(sim/mocap DEPS quadtrack_mocap quadtrack_sim_faults asio spdlog::spdlog)
 # The daemon's core (supervisor, adapters, flight loop, assembly).
 quadtrack_add_library(daemon DEPS quadtrack_control quadtrack_ardrone_session quadtrack_mocap_client
                       quadtrack_daemon_io

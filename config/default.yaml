@@ -181,6 +181,7 @@ supervisor:
   takeoff_timeout_ms: 10000  # ms, [100, 120000]; not flying by then: land (clears the take-off bit)
   land_retry_ms: 5000      # ms, [100, 120000]; the land request repeats this often while airborne
   mission_start_radius_m: 0.15  # m, [0.01, 100]; a mission starts once within this of its start point (held there until then)
+  resume_mission: false    # true | false; a fault that clears within its grace period resumes the mission it interrupted (its clock ran on); false: hold there (an autostart flight lands)
 
 # --- failsafe: what the supervisor does when an input fails -----------------
 failsafe:
@@ -227,13 +228,69 @@ sim:
     model_euler_angle_max: 0.2094  # rad, [0.01, 0.52]; limits plant.model was identified at:
     model_control_vz_max: 0.7      # m/s, [0.05, 2]; the plant's gains scale by
     model_control_yaw: 1.745       # rad/s, [0.1, 6.11]; (drone's CONFIG limit / this)
-  faults:                  # faults quadtrack-sim serve injects, timed from the drone's first take-off
+  faults:                  # faults quadtrack-sim serve injects; scheduled ones count from the drone's first take-off
+    seed: 1                # [0, 2^30]; every random fault draws from this: same seed, same faults
+    at:                    # the AT link (daemon -> drone), before the fake drone parses it
+      loss_probability: 0        # [0, 1]; each datagram is lost with this probability
+      burst_probability: 0       # [0, 1]; per datagram: chance that a burst of losses starts
+      burst_length: 10           # datagrams, [1, 100000]; consecutive datagrams one burst loses
+      latency_ms: 0              # ms, [0, 10000]; added one-way delay
+      jitter_ms: 0               # ms, [0, latency_ms]; the delay varies uniformly by +- this (order kept)
+      reorder_probability: 0     # [0, 1]; a datagram is held back reorder_ms more, so later ones overtake it
+      reorder_ms: 25             # ms, [0, 10000]
+      duplicate_probability: 0   # [0, 1]; the datagram is delivered twice
+      corrupt_probability: 0     # [0, 1]; corrupt_bytes bytes of it are altered (XOR a non-zero value)
+      corrupt_bytes: 1           # [1, 64]; distinct bytes altered per corrupted datagram
+      at_s: -1                   # s, [-1, 86400]; -1 = from start-up; else from this long after the first take-off...
+      duration_s: 0              # s, [0, 86400]; ...for this long (0 = to the end)
+    navdata:               # the navdata link (drone -> daemon)
+      loss_probability: 0        # [0, 1]; each datagram is lost with this probability
+      burst_probability: 0       # [0, 1]; per datagram: chance that a burst of losses starts
+      burst_length: 10           # datagrams, [1, 100000]; consecutive datagrams one burst loses
+      latency_ms: 0              # ms, [0, 10000]; added one-way delay
+      jitter_ms: 0               # ms, [0, latency_ms]; the delay varies uniformly by +- this (order kept)
+      reorder_probability: 0     # [0, 1]; a datagram is held back reorder_ms more, so later ones overtake it
+      reorder_ms: 25             # ms, [0, 10000]
+      duplicate_probability: 0   # [0, 1]; the datagram is delivered twice
+      corrupt_probability: 0     # [0, 1]; corrupt_bytes bytes of it are altered (XOR a non-zero value)
+      corrupt_bytes: 1           # [1, 64]; distinct bytes altered per corrupted datagram
+      at_s: -1                   # s, [-1, 86400]; -1 = from start-up; else from this long after the first take-off...
+      duration_s: 0              # s, [0, 86400]; ...for this long (0 = to the end)
+    mocap:                 # the VRPN report datagrams (UDP; TCP-only links are not affected)
+      loss_probability: 0        # [0, 1]; each datagram is lost with this probability
+      burst_probability: 0       # [0, 1]; per datagram: chance that a burst of losses starts
+      burst_length: 10           # datagrams, [1, 100000]; consecutive datagrams one burst loses
+      latency_ms: 0              # ms, [0, 10000]; added one-way delay
+      jitter_ms: 0               # ms, [0, latency_ms]; the delay varies uniformly by +- this (order kept)
+      reorder_probability: 0     # [0, 1]; a datagram is held back reorder_ms more, so later ones overtake it
+      reorder_ms: 25             # ms, [0, 10000]
+      duplicate_probability: 0   # [0, 1]; the datagram is delivered twice
+      corrupt_probability: 0     # [0, 1]; corrupt_bytes bytes of it are altered (XOR a non-zero value)
+      corrupt_bytes: 1           # [1, 64]; distinct bytes altered per corrupted datagram
+      at_s: -1                   # s, [-1, 86400]; -1 = from start-up; else from this long after the first take-off...
+      duration_s: 0              # s, [0, 86400]; ...for this long (0 = to the end)
     mocap_blackout:        # the VRPN server sends no reports
       at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
       duration_s: 0        # s, [0, 86400]
     navdata_blackout:      # the fake drone sends no navdata (it still obeys AT commands)
       at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
       duration_s: 0        # s, [0, 86400]
+    reboot:                # the drone's software restarts: silent, then bootstrap with sequences, config and client forgotten
+      at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
+      down_s: 1.0          # s, [0, 60]; hears and sends nothing this long
+      airborne: true       # true: keeps hovering (take-off level held until a REF is heard); false: a power cycle, set down landed
+    wind:                  # the air moves: eq. (3)'s velocity damping acts on the velocity relative to it
+      velocity_m_s: [0, 0] # m/s, each [-20, 20]; mean wind, world x and y
+      gust_m_s: 0          # m/s, [0, 20]; std. dev. of a gust per axis (first-order Gauss-Markov)
+      gust_time_constant_s: 2.0  # s, [0.01, 600]; correlation time of the gust
+    battery_sag:           # the battery reading drops at once
+      at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
+      drop_pct: 0          # %, [0, 100]
+    spoof:                 # forged navdata (emergency, battery 0 %, landed) and mocap (displaced) sent to the daemon
+      at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
+      duration_s: 0        # s, [0, 86400]
+      address: 127.0.0.2   # IPv4 they come from (a local address; the real port numbers)
+      offset_m: [1, 0, 0]  # m, each [-1000, 1000]; added to the forged mocap position (world frame)
   vrpn:                    # the VRPN server publishing the simulated pose (both modes on one port)
     address: 127.0.0.1     # IPv4 to bind, TCP and UDP (0.0.0.0 = every interface)
     port: 3883             # [0, 65535]; TCP listener and UDP request port (0 = ephemeral)

@@ -46,6 +46,9 @@ if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect a
 endif()
 include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
 
+# The simulator's fault injection (pure, virtual time) and the fake drone's faults.
+quadtrack_add_tests(sim/faults quadtrack_sim_faults quadtrack_sim_drone)
+
 # The simulator as a user runs it (needs the quadtrack-sim program).
 quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
 if(TARGET quadtrack-test-sim)

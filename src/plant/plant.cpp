@@ -53,6 +53,18 @@ void Plant::step(const Control& u, double dt) {
   }
 }
 
+State Plant::derivative(const State& x, const Control& u) const {
+  State dx = model_.dynamics(x, u);
+  if (wind_x_ != 0.0 || wind_y_ != 0.0) {
+    // damping * (v - wind), the wind rotated into the vehicle frame.
+    const double c = std::cos(x(model::kPsi)), s = std::sin(x(model::kPsi));
+    const double damping = model_.parameters().velocity_damping;
+    dx(model::kVx) -= damping * (c * wind_x_ + s * wind_y_);
+    dx(model::kVy) -= damping * (-s * wind_x_ + c * wind_y_);
+  }
+  return dx;
+}
+
 void Plant::substep(const Control& commanded, double h) {
   Control delayed = commanded;
   if (!delay_line_.empty()) {
@@ -67,10 +79,10 @@ void Plant::substep(const Control& commanded, double h) {
   } else {
     applied_ = delayed;
   }
-  const State k1 = model_.dynamics(state_, applied_);
-  const State k2 = model_.dynamics(state_ + 0.5 * h * k1, applied_);
-  const State k3 = model_.dynamics(state_ + 0.5 * h * k2, applied_);
-  const State k4 = model_.dynamics(state_ + h * k3, applied_);
+  const State k1 = derivative(state_, applied_);
+  const State k2 = derivative(state_ + 0.5 * h * k1, applied_);
+  const State k3 = derivative(state_ + 0.5 * h * k2, applied_);
+  const State k4 = derivative(state_ + h * k3, applied_);
   state_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   time_ += h;
 }

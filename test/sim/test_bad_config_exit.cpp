@@ -135,6 +135,22 @@ TEST_CASE("serve exits 78 naming the key for wrong types of its own keys") {
                      "x: a key is a map, not a plain name");
 }
 
+TEST_CASE("serve exits 78 naming the sim.faults key for bad fault values") {
+  const std::pair<const char*, const char*> cases[] = {
+      {"sim.faults.at.loss_probability=1.5", "sim.faults.at.loss_probability: "},
+      {"sim.faults.navdata.corrupt_bytes=0", "sim.faults.navdata.corrupt_bytes: "},
+      {"sim.faults.mocap.jitter_ms=5", "sim.faults.mocap.jitter_ms: "},  // above latency_ms 0
+      {"sim.faults.reboot.airborne=yes please", "sim.faults.reboot.airborne: "},
+      {"sim.faults.wind.velocity_m_s=[1, 2, 3]", "sim.faults.wind.velocity_m_s: "},
+      {"sim.faults.spoof.address=drone.local", "sim.faults.spoof.address: "},
+      {"sim.faults.mocap.lossprobability=0.1", "sim.faults.mocap.lossprobability: unknown key"},
+  };
+  for (const auto& [assignment, message] : cases) {
+    INFO(assignment);
+    check_config_error(run_sim(serve_args(kSquare, {"--set", assignment})), kServe, message);
+  }
+}
+
 TEST_CASE("run exits 78 naming each control.nmpc key set out of range") {
   const std::pair<const char*, const char*> cases[] = {
       {"horizon_s", "0.001"},

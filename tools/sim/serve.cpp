@@ -2,6 +2,7 @@
 // runs on one io_context (one thread); each is a few lines below.
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <asio/io_context.hpp>
 #include <asio/signal_set.hpp>
 #include <asio/steady_timer.hpp>
@@ -24,13 +25,85 @@
 namespace quadtrack::sim_tool {
 namespace {
 
+// One JSON object of counters, built field by field (names are identifiers).
+class JsonObject {
+ public:
+  JsonObject& add(const char* name, std::uint64_t value) {
+    return raw(name, std::to_string(value));
+  }
+  JsonObject& add(const char* name, const JsonObject& value) { return raw(name, value.text()); }
+  std::string text() const { return "{" + body_ + "}"; }
+
+ private:
+  JsonObject& raw(const char* name, const std::string& value) {
+    if (!body_.empty()) body_ += ",";
+    body_ += '"';
+    body_ += name;
+    body_ += "\":";
+    body_ += value;
+    return *this;
+  }
+  std::string body_;
+};
+
+JsonObject to_json(const sim::LinkFaultCounters& c) {
+  JsonObject o;
+  o.add("datagrams", c.datagrams)
+      .add("delivered", c.delivered)
+      .add("lost", c.lost)
+      .add("burst_lost", c.burst_lost)
+      .add("bursts", c.bursts)
+      .add("delayed", c.delayed)
+      .add("reordered", c.reordered)
+      .add("duplicated", c.duplicated)
+      .add("corrupted", c.corrupted)
+      .add("overflow", c.overflow);
+  return o;
+}
+
+// The last line on stdout: what the simulator saw and injected, for scripts.
+std::string counters_line(const sim::FakeDroneSnapshot& s, const sim::VrpnServerCounters& v) {
+  const sim::FakeDroneCounters& c = s.counters;
+  JsonObject drone;
+  drone.add("at_datagrams", c.at.datagrams)
+      .add("at_commands", c.at.commands)
+      .add("at_rejected", c.at.rejected_total())
+      .add("sequence_rejected", c.sequence_rejected)
+      .add("navdata_sent", c.navdata_sent)
+      .add("triggers", c.triggers)
+      .add("clients_dropped", c.clients_dropped)
+      .add("takeoff_commands", c.takeoff_commands)
+      .add("land_commands", c.land_commands)
+      .add("emergency_toggles", c.emergency_toggles)
+      .add("ftrim_in_flight", c.ftrim_in_flight)
+      .add("reboots", c.reboots)
+      .add("ignored_while_down", c.ignored_while_down)
+      .add("spoofed_navdata", s.spoofed_navdata);
+  JsonObject vrpn;
+  vrpn.add("links", v.links)
+      .add("cycles", v.cycles)
+      .add("reports_udp", v.reports_udp)
+      .add("reports_tcp", v.reports_tcp)
+      .add("datagrams", v.datagrams)
+      .add("spoofed_datagrams", v.spoofed_datagrams);
+  JsonObject all;
+  all.add("drone", drone)
+      .add("vrpn", vrpn)
+      .add("at_faults", to_json(s.at_faults))
+      .add("navdata_faults", to_json(s.navdata_faults))
+      .add("mocap_faults", to_json(v.udp_faults));
+  return all.text();
+}
+
 constexpr const char* kServeUsage =
-    "usage: quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n";
+    "usage: quadtrack-sim serve --config FILE [--set key=value ...] [--duration S] "
+    "[--truth FILE.csv]\n";
 
 struct ServeOptions {
   std::string config_path;
   std::vector<std::string> assignments;
   std::optional<double> duration_s;  // stop by itself after this long
+  std::string truth_path;            // the vehicle's true state at every update, as CSV
 };
 
 // Returns false (after printing why) on a bad command line.
@@ -42,6 +115,8 @@ bool parse(const std::vector<std::string>& args, ServeOptions& options) {
       options.config_path = args[++i];
     } else if (arg == "--set" && has_value) {
       options.assignments.push_back(args[++i]);
+    } else if (arg == "--truth" && has_value) {
+      options.truth_path = args[++i];
     } else if (arg == "--duration" && has_value) {
       try {
         options.duration_s = std::stod(args[++i]);
@@ -109,9 +184,62 @@ int serve_command(const std::vector<std::string>& args) {
   // Faults (sim.faults), timed from the first take-off; each start and end is logged.
   sim::FaultSchedule faults(fault_settings);
   bool mocap_dark = false, navdata_dark = false;
+  drone->set_link_faults(fault_settings.at, fault_settings.navdata, fault_settings.seed);
+  vrpn->set_udp_faults(fault_settings.mocap, sim::derive_seed(fault_settings.seed, 3));
+  sim::WindModel wind(fault_settings.wind, sim::derive_seed(fault_settings.seed, 4));
+  std::array<double, 2> air{0.0, 0.0};
+  bool spoofing = false;
+  std::FILE* truth_file = nullptr;
+  if (!options.truth_path.empty()) {
+    truth_file = std::fopen(options.truth_path.c_str(), "w");
+    if (truth_file == nullptr) {
+      std::cerr << "quadtrack-sim serve: cannot write " << options.truth_path << "\n";
+      return 73;  // EX_CANTCREAT
+    }
+    std::fprintf(truth_file,
+                 "t_s,since_takeoff_s,mode,x,y,z,psi,vx,vy,battery_pct,wind_x,wind_y\n");
+  }
   drone->set_observer([&](const sim::VehicleTruth& newest) {
+    const double dt = newest.time_s - truth.time_s;
     truth = newest;
     faults.update(newest.time_s, newest.mode != sim::VehicleMode::kLanded);
+    drone->set_link_faults_active(faults.link_active(fault_settings.at),
+                                  faults.link_active(fault_settings.navdata));
+    vrpn->set_udp_faults_active(faults.link_active(fault_settings.mocap));
+    if (faults.reboot_now()) {
+      spdlog::info("fault: the drone reboots ({} s down, {})", fault_settings.reboot.down_s,
+                   fault_settings.reboot.airborne ? "keeps hovering" : "set down landed");
+      drone->reboot(fault_settings.reboot.down_s, fault_settings.reboot.airborne);
+    }
+    if (faults.battery_sag_now()) {
+      spdlog::info("fault: battery sags by {} %", fault_settings.battery_sag.drop_pct);
+      drone->sag_battery(fault_settings.battery_sag.drop_pct);
+    }
+    if (faults.spoof() != spoofing) {
+      spoofing = faults.spoof();
+      const auto from =
+          spoofing ? std::optional<std::string>(fault_settings.spoof.address) : std::nullopt;
+      const auto& o = fault_settings.spoof.offset_m;
+      try {
+        drone->set_spoof(from);
+        vrpn->set_spoof(from, Eigen::Vector3d(o[0], o[1], o[2]));
+        spdlog::info("fault: spoofed navdata and mocap from {} {}", fault_settings.spoof.address,
+                     spoofing ? "start" : "end");
+      } catch (const std::system_error& error) {
+        spdlog::error("fault: cannot send from {}: {}", fault_settings.spoof.address, error.what());
+      }
+    }
+    if (fault_settings.wind.any() && dt > 0) {
+      air = wind.update(dt);
+      drone->set_wind(air[0], air[1]);
+    }
+    if (truth_file != nullptr) {
+      const model::State& x = newest.state;
+      std::fprintf(truth_file, "%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.3f,%.3f\n",
+                   newest.time_s, faults.since_takeoff_s(), sim::to_string(newest.mode),
+                   x(model::kX), x(model::kY), x(model::kZ), x(model::kPsi), x(model::kVx),
+                   x(model::kVy), newest.battery_pct, air[0], air[1]);
+    }
     if (faults.mocap_blackout() != mocap_dark) {
       mocap_dark = faults.mocap_blackout();
       spdlog::info("fault: mocap blackout {}", mocap_dark ? "starts" : "ends");
@@ -150,6 +278,7 @@ int serve_command(const std::vector<std::string>& args) {
   io.run();
   vrpn->stop();
   drone->stop();
+  if (truth_file != nullptr) std::fclose(truth_file);
 
   const sim::FakeDroneSnapshot s = drone->snapshot();
   spdlog::info(
@@ -162,6 +291,8 @@ int serve_command(const std::vector<std::string>& args) {
   spdlog::info(
       "vrpn server: {} links ({} TCP-only), {} report cycles, {} reports over UDP, {} over TCP",
       v.links, v.links_tcp_only, v.cycles, v.reports_udp, v.reports_tcp);
+  std::printf("quadtrack-sim serve: counters %s\n", counters_line(s, v).c_str());
+  std::fflush(stdout);
   return 0;
 }
 

@@ -49,11 +49,19 @@ class Plant {
   Pose measure_pose();
   // Sets the true state directly (the ground or an altitude limit stops the vehicle).
   void set_state(const State& state) { state_ = state; }
+  // Wind: the air moves at (x, y) m/s in the world frame. The velocity damping
+  // of eq. (3) acts on the velocity relative to the air, so an uncommanded
+  // vehicle drifts with the wind.
+  void set_wind(double x_m_s, double y_m_s) {
+    wind_x_ = x_m_s;
+    wind_y_ = y_m_s;
+  }
 
   const PlantSettings& settings() const { return settings_; }
 
  private:
   void substep(const Control& commanded, double h);
+  State derivative(const State& x, const Control& u) const;
 
   PlantSettings settings_;
   model::QuadrotorModel model_;
@@ -62,7 +70,8 @@ class Plant {
   std::vector<Control> delay_line_;  // ring buffer, sized at construction
   std::size_t delay_head_ = 0;
   double time_ = 0.0;
-  double pending_dt_ = 0.0;  // time not yet integrated (dt not a multiple of 1/rate)
+  double pending_dt_ = 0.0;             // time not yet integrated (dt not a multiple of 1/rate)
+  double wind_x_ = 0.0, wind_y_ = 0.0;  // m/s, world frame
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };

@@ -35,6 +35,11 @@ struct FakeDroneCounters {
   std::uint64_t triggers = 0;
   std::uint64_t navdata_sent = 0;
   std::uint64_t clients_dropped = 0;
+  // REF bit 9 edges heard: a take-off or a land asked for (the level turned on / off).
+  std::uint64_t takeoff_commands = 0;
+  std::uint64_t land_commands = 0;
+  std::uint64_t reboots = 0;
+  std::uint64_t ignored_while_down = 0;  // AT datagrams and triggers while rebooting
 };
 
 class FakeDrone {
@@ -53,6 +58,22 @@ class FakeDrone {
   void fail_emergency();
   // The last PCMD accepted had the progressive flag (motion), false for hover.
   bool last_pcmd_progressive() const { return pcmd_progressive_; }
+
+  // Fault injection (sim_faults.hpp). The drone's software restarts at `now`:
+  // silent for down_s, then back in bootstrap with every link state forgotten
+  // (AT and navdata sequence, configuration, ids, the navdata client).
+  // airborne: the vehicle keeps hovering (the take-off level held until a REF
+  // is heard); else it is set down where it is, landed (a power cycle).
+  void reboot(TimePoint now, double down_s, bool airborne);
+  bool rebooting(TimePoint now) const { return now < down_until_; }
+  // The air's velocity (world x, y; m/s), acting on the vehicle from now on.
+  void set_wind(double x_m_s, double y_m_s) { vehicle_.set_wind(x_m_s, y_m_s); }
+  // The battery drops by `pct` at once.
+  void sag_battery(double pct) { vehicle_.sag_battery(pct); }
+  // A navdata packet as a spoofer would forge it from the last one: emergency,
+  // low battery (0 %), landed, numbered ahead of the real stream. Valid until
+  // the next call of update() or spoof_packet().
+  std::span<const std::uint8_t> spoof_packet();
 
   bool streaming() const { return streaming_; }          // a navdata client is registered
   bool session_active() const { return has_sequence_; }  // an AT client is being heard
@@ -108,6 +129,10 @@ class FakeDrone {
   TimePoint stream_start_{};
   TimePoint next_navdata_{};
   std::uint32_t navdata_sequence_ = 0;
+
+  // Reboot.
+  TimePoint down_until_{};
+  bool hold_takeoff_ = false;  // rebooted in the air: fly on until a REF is heard
 };
 
 }  // namespace quadtrack::sim

@@ -12,8 +12,10 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <optional>
 
 #include "quadtrack/sim/fake_drone.hpp"
+#include "quadtrack/sim/faulty_channel.hpp"
 
 namespace quadtrack::sim {
 
@@ -27,6 +29,9 @@ struct FakeDroneSnapshot {
   bool bootstrap = true;
   bool last_pcmd_progressive = false;  // the last PCMD heard asked for motion
   FakeDroneCounters counters;
+  LinkFaultCounters at_faults;        // what the AT link's faults did
+  LinkFaultCounters navdata_faults;   // what the navdata link's faults did
+  std::uint64_t spoofed_navdata = 0;  // packets sent from the spoof address
 };
 
 class FakeDroneEndpoint {
@@ -49,8 +54,21 @@ class FakeDroneEndpoint {
 
   // Called on the io thread after each update (set before start()).
   void set_observer(Observer observer) { observer_ = std::move(observer); }
-  // Fault hook (io thread): while muted no navdata is sent; AT commands still act.
+  // Fault hooks (io thread; sim_faults.hpp). While muted no navdata is sent;
+  // AT commands still act.
   void set_navdata_muted(bool muted) { navdata_muted_ = muted; }
+  // Faults on the AT input and the navdata output (set before start()), and
+  // whether each acts now.
+  void set_link_faults(const LinkFaultSettings& at, const LinkFaultSettings& navdata,
+                       std::uint64_t seed);
+  void set_link_faults_active(bool at, bool navdata);
+  void reboot(double down_s, bool airborne);
+  void set_wind(double x_m_s, double y_m_s);
+  void sag_battery(double pct);
+  // From now on each navdata packet is followed by a forged one from `address`
+  // (the same port number); nullopt stops it. Throws std::system_error if the
+  // address cannot be bound.
+  void set_spoof(const std::optional<std::string>& address);
   FakeDroneSnapshot snapshot() const;
 
  private:
@@ -58,7 +76,9 @@ class FakeDroneEndpoint {
   void receive_navdata();
   void schedule();
   void tick();
+  void send_navdata(std::span<const std::uint8_t> packet);
 
+  asio::io_context& io_;
   FakeDroneEndpointSettings settings_;
   FakeDrone drone_;
   asio::ip::udp::socket at_socket_;
@@ -75,6 +95,10 @@ class FakeDroneEndpoint {
   bool running_ = false;
   bool navdata_muted_ = false;
   Observer observer_;
+  std::optional<FaultyChannel> at_faults_;
+  std::optional<FaultyChannel> navdata_faults_;
+  asio::ip::udp::socket spoof_socket_;
+  std::uint64_t spoofed_ = 0;
 
   mutable std::mutex mutex_;  // guards drone_ against snapshot() from other threads
 };

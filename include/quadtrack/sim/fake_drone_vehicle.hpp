@@ -58,6 +58,11 @@ class FakeVehicle {
   void toggle_emergency();
   // Rescales the plant's gains (keeps the state).
   void set_limits(const FakeDroneLimits& limits);
+  // Faults: the air's velocity (world frame, m/s); the battery drops by `pct`;
+  // set down where it is, landed (a power cycle).
+  void set_wind(double x_m_s, double y_m_s) { plant_.set_wind(x_m_s, y_m_s); }
+  void sag_battery(double pct);
+  void set_down();
 
   const VehicleTruth& truth() const { return truth_; }
   const FakeDroneLimits& limits() const { return limits_; }

@@ -1,10 +1,16 @@
-// Faults the simulator injects on a schedule (config section `sim.faults`),
-// so tests can see what the daemon does when an input fails in flight. Times
-// count from the first take-off (the one moment a test can predict): each
-// fault starts `at_s` after it and lasts `duration_s`.
+// Faults the simulator injects (config section `sim.faults`), so tests can see
+// what the daemon does when an input fails in flight: faults on each link
+// (link_faults.hpp), blackouts, a drone reboot, wind, a battery sag and
+// packets spoofed from another address. Scheduled times count from the first
+// take-off (the one moment a test can predict): a fault starts `at_s` after it.
+// Every random draw comes from `seed`, so a scenario is reproducible.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <string>
+
+#include "quadtrack/sim/link_faults.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -21,11 +27,56 @@ struct FaultWindow {
   }
 };
 
+// The drone restarts its software: for down_s it hears nothing and sends
+// nothing; then it is back in bootstrap with its navdata sequence, AT sequence,
+// configuration and navdata client forgotten.
+struct RebootFault {
+  double at_s = -1.0;   // s after the first take-off; < 0: never
+  double down_s = 1.0;  // s the drone is silent
+  // true: the flight software restarts in the air and the drone keeps hovering
+  // (its take-off level held until a REF says otherwise); false: a power cycle,
+  // the drone is set down where it is, landed.
+  bool airborne = true;
+};
+
+// A disturbance on the plant: the air moves at `velocity_m_s` (world frame)
+// plus a gust, a first-order Gauss-Markov process per axis.
+struct WindFault {
+  std::array<double, 2> velocity_m_s{0.0, 0.0};  // m/s, world x and y
+  double gust_m_s = 0.0;                         // m/s, standard deviation of the gust per axis
+  double gust_time_constant_s = 2.0;             // s, correlation time of the gust
+
+  bool any() const { return velocity_m_s[0] != 0 || velocity_m_s[1] != 0 || gust_m_s > 0; }
+};
+
+// The battery reading drops at once (a cell sagging under load).
+struct BatterySagFault {
+  double at_s = -1.0;     // s after the first take-off; < 0: never
+  double drop_pct = 0.0;  // %, subtracted from the charge
+};
+
+// Navdata and mocap reports sent to the daemon from another address while
+// the window lasts: navdata claiming an empty battery and an emergency, mocap
+// reports displaced by `offset_m`. A daemon that acts on them lands or jumps.
+struct SpoofFault {
+  FaultWindow window;
+  std::string address = "127.0.0.2";  // IPv4 the spoofed datagrams come from (a local address)
+  std::array<double, 3> offset_m{1.0, 0.0, 0.0};  // m, added to the spoofed mocap position
+};
+
 struct SimFaultSettings {
+  std::uint64_t seed = 1;        // every random fault draws from this
+  LinkFaultSettings at;          // AT commands, daemon -> drone
+  LinkFaultSettings navdata;     // navdata, drone -> daemon
+  LinkFaultSettings mocap;       // VRPN report datagrams (UDP), server -> daemon
   FaultWindow mocap_blackout;    // the VRPN server sends no reports
   FaultWindow navdata_blackout;  // the fake drone sends no navdata (it still obeys AT commands)
+  RebootFault reboot;
+  WindFault wind;
+  BatterySagFault battery_sag;
+  SpoofFault spoof;
 
-  // Reads `<prefix>.mocap_blackout.{at_s,duration_s}` and `.navdata_blackout.*`.
+  // Reads `<prefix>.seed`, `<prefix>.at.*`, `.mocap_blackout.*`, ...
   static SimFaultSettings from_config(const config::Config& config,
                                       const std::string& prefix = "sim.faults");
 };
@@ -41,20 +92,53 @@ class FaultSchedule {
       took_off_ = true;
       takeoff_s_ = time_s;
     }
+    previous_s_ = since_takeoff_s_;
     since_takeoff_s_ = took_off_ ? time_s - takeoff_s_ : -1.0;
   }
+  bool took_off() const { return took_off_; }
+  double since_takeoff_s() const { return since_takeoff_s_; }
+
   bool mocap_blackout() const {
     return took_off_ && settings_.mocap_blackout.active(since_takeoff_s_);
   }
   bool navdata_blackout() const {
     return took_off_ && settings_.navdata_blackout.active(since_takeoff_s_);
   }
+  bool spoof() const { return took_off_ && settings_.spoof.window.active(since_takeoff_s_); }
+  bool link_active(const LinkFaultSettings& link) const {
+    if (link.at_s < 0) return true;
+    if (!took_off_ || since_takeoff_s_ < link.at_s) return false;
+    return link.duration_s <= 0 || since_takeoff_s_ < link.at_s + link.duration_s;
+  }
+  // One-shot events: true on the one update that crosses their time.
+  bool reboot_now() const { return crossed(settings_.reboot.at_s); }
+  bool battery_sag_now() const { return crossed(settings_.battery_sag.at_s); }
 
  private:
+  bool crossed(double at_s) const {
+    return took_off_ && at_s >= 0 && since_takeoff_s_ >= at_s && previous_s_ < at_s;
+  }
+
   SimFaultSettings settings_;
   bool took_off_ = false;
   double takeoff_s_ = 0.0;
   double since_takeoff_s_ = -1.0;
+  double previous_s_ = -1.0;
+};
+
+// The wind of a WindFault over time: mean + gust, advanced by dt.
+class WindModel {
+ public:
+  WindModel(const WindFault& settings, std::uint64_t seed);
+  // The air velocity (world x, y; m/s) after another dt seconds.
+  std::array<double, 2> update(double dt);
+
+ private:
+  double normal();
+
+  WindFault settings_;
+  std::uint64_t state_;
+  std::array<double, 2> gust_{0.0, 0.0};
 };
 
 }  // namespace quadtrack::sim

@@ -21,10 +21,12 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "quadtrack/mocap/frames.hpp"
 #include "quadtrack/mocap/vrpn_error.hpp"
+#include "quadtrack/sim/link_faults.hpp"
 #include "quadtrack/sim/vrpn_server_settings.hpp"
 
 namespace quadtrack::sim {
@@ -48,7 +50,9 @@ struct VrpnServerCounters {
   std::uint64_t datagrams = 0;
   std::uint64_t pings_answered = 0;
   std::uint64_t names_learned = 0;  // names a peer described that we registered and described back
-  mocap::vrpn::ErrorCounts rejected;  // what the links' decoders refused
+  std::uint64_t spoofed_datagrams = 0;  // forged reports sent from the spoof address
+  mocap::vrpn::ErrorCounts rejected;    // what the links' decoders refused
+  LinkFaultCounters udp_faults;         // what the faults on the UDP reports did
 };
 
 namespace detail {
@@ -76,6 +80,14 @@ class VrpnServer {
   std::size_t link_count() const;
   // Fault injection: closes every link, as if the server had restarted.
   void drop_links();
+  // Faults on the UDP report datagrams (set before start(); sim_faults.hpp),
+  // and whether they act now. TCP links are not affected.
+  void set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed);
+  void set_udp_faults_active(bool active);
+  // Each report cycle also sends every UDP link a forged report, displaced by
+  // `offset_m` (world frame), from `address` (the server's port number there);
+  // nullopt stops it. Throws std::system_error if the address cannot be bound.
+  void set_spoof(const std::optional<std::string>& address, const Eigen::Vector3d& offset_m);
 
   VrpnServerCounters counters() const;
   const VrpnServerSettings& settings() const;

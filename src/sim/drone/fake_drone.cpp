@@ -73,6 +73,10 @@ bool FakeDrone::accept_sequence(std::uint32_t sequence) {
 }
 
 void FakeDrone::on_at_datagram(std::span<const std::uint8_t> datagram, TimePoint now) {
+  if (rebooting(now)) {
+    ++counters_.ignored_while_down;
+    return;
+  }
   ++counters_.at.datagrams;
   ardrone::AtDatagramReader reader(datagram);
   ardrone::AtCommand command;
@@ -95,7 +99,12 @@ void FakeDrone::handle(const ardrone::AtCommand& command, TimePoint now) {
         ++counters_.emergency_toggles;
       }
       ref_emergency_ = emergency;
-      ref_takeoff_ = (ctrl & ardrone::ref_bits::kTakeoff) != 0;
+      const bool takeoff = (ctrl & ardrone::ref_bits::kTakeoff) != 0;
+      const bool level_before = ref_takeoff_ || hold_takeoff_;
+      if (takeoff && !level_before) ++counters_.takeoff_commands;
+      if (!takeoff && level_before) ++counters_.land_commands;
+      ref_takeoff_ = takeoff;
+      hold_takeoff_ = false;
       return;
     }
     case AtCommandType::kPcmd:
@@ -194,6 +203,10 @@ void FakeDrone::fail_emergency() {
 }
 
 void FakeDrone::on_navdata_trigger(TimePoint now) {
+  if (rebooting(now)) {
+    ++counters_.ignored_while_down;
+    return;
+  }
   ++counters_.triggers;
   if (streaming_) return;
   streaming_ = true;
@@ -213,6 +226,36 @@ void FakeDrone::drop_client() {
     bootstrap_ = true;
     mode_pending_ = false;
   }
+}
+
+void FakeDrone::reboot(TimePoint now, double down_s, bool airborne) {
+  ++counters_.reboots;
+  down_until_ = now + std::chrono::duration_cast<Clock::duration>(duration<double>(down_s));
+  hold_takeoff_ = airborne && (ref_takeoff_ || hold_takeoff_) && vehicle_.airborne();
+  if (!airborne) vehicle_.set_down();
+  streaming_ = false;
+  has_sequence_ = false;
+  last_sequence_ = 0;
+  com_watchdog_ = true;
+  ids_pending_ = false;
+  active_ids_.fill(kDefaultId);
+  ref_takeoff_ = false;
+  ref_emergency_ = false;
+  pcmd_progressive_ = false;
+  ack_ = false;
+  bootstrap_ = true;
+  demo_mode_ = true;
+  mode_pending_ = false;
+  navdata_sequence_ = 0;
+}
+
+std::span<const std::uint8_t> FakeDrone::spoof_packet() {
+  ardrone::NavdataDemo demo = demo_block();
+  demo.ctrl_state = ardrone::make_ctrl_state(CtrlState::kLanded, 0);
+  demo.battery_pct = 0;
+  const std::uint32_t state =
+      (state_word() | sb::kEmergency | sb::kVbatLow) & ~sb::kFlying & ~sb::kNavdataBootstrap;
+  return writer_.demo_packet(state, navdata_sequence_ + 1000, demo);
 }
 
 std::uint32_t FakeDrone::state_word() const {
@@ -281,14 +324,14 @@ std::span<const std::uint8_t> FakeDrone::update(TimePoint now) {
 
   if (!has_sequence_ || now - last_command_ > milliseconds(settings_.watchdog_ms))
     com_watchdog_ = true;  // cleared only by AT*COMWDG
-  if (has_sequence_ || streaming_) {
+  if (!rebooting(now) && (has_sequence_ || streaming_)) {
     TimePoint last_activity = streaming_ ? stream_start_ : last_command_;
     if (has_sequence_) last_activity = std::max(last_activity, last_command_);
     if (now - last_activity > milliseconds(settings_.drop_after_ms)) drop_client();
   }
 
   VehicleInput input;
-  input.takeoff = ref_takeoff_;
+  input.takeoff = ref_takeoff_ || hold_takeoff_;
   // A PCMD is held until the next one or command_hold_ms; then the drone hovers.
   input.progressive = pcmd_progressive_ && has_sequence_ &&
                       now - pcmd_time_ <= milliseconds(settings_.command_hold_ms);

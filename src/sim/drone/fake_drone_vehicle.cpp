@@ -53,6 +53,22 @@ void FakeVehicle::set_limits(const FakeDroneLimits& limits) {
   clamp_altitude();
 }
 
+void FakeVehicle::sag_battery(double pct) {
+  truth_.battery_pct = std::max(0.0, truth_.battery_pct - pct);
+  truth_.low_battery = truth_.battery_pct < settings_.battery_low_pct;
+}
+
+void FakeVehicle::set_down() {
+  model::State x = plant_.state();
+  x(model::kZ) = 0.0;
+  x(model::kVx) = x(model::kVy) = 0.0;
+  plant_.set_state(x);
+  truth_.state = x;
+  truth_.mode = VehicleMode::kLanded;
+  mode_time_s_ = 0.0;
+  fall_speed_ = 0.0;
+}
+
 void FakeVehicle::toggle_emergency() {
   if (truth_.mode != VehicleMode::kEmergency) {
     truth_.mode = VehicleMode::kEmergency;  // motors cut wherever it is

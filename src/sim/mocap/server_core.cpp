@@ -63,7 +63,9 @@ ServerCore::ServerCore(asio::io_context& io, VrpnServerSettings settings)
       request_socket_(io),
       request_buffer_(2048),
       cycle_timer_(io),
-      rng_(settings_.noise_seed) {
+      rng_(settings_.noise_seed),
+      spoof_socket_(io),
+      spoof_buffer_(vrpn::kMaxDatagramSize) {
   if (settings_.trackers.empty()) throw std::invalid_argument("sim.vrpn: no tracker");
   register_names();
   bind();
@@ -123,8 +125,35 @@ void ServerCore::stop() {
   acceptor_.close(ignored);
   request_socket_.close(ignored);
   cycle_timer_.cancel();
+  if (udp_faults_) udp_faults_->stop();
+  spoof_socket_.close(ignored);
   drop_links();
   links_.clear();
+}
+
+void ServerCore::set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed) {
+  if (!faults.any()) return;
+  udp_faults_.emplace(
+      io_, faults, seed,
+      [this](std::span<const std::uint8_t> bytes, std::uint32_t id) { deliver_udp(bytes, id); });
+}
+
+void ServerCore::set_udp_faults_active(bool active) {
+  if (udp_faults_) udp_faults_->set_active(active);
+}
+
+void ServerCore::set_spoof(const std::optional<std::string>& address,
+                           const Eigen::Vector3d& offset_m) {
+  asio::error_code ignored;
+  spoof_socket_.close(ignored);
+  spoof_offset_m_ = offset_m;
+  if (!address) return;
+  const auto host = asio::ip::make_address_v4(*address);
+  spoof_socket_.open(udp::v4());
+  asio::error_code error;
+  spoof_socket_.bind(udp::endpoint(host, port_), error);
+  if (error) spoof_socket_.bind(udp::endpoint(host, 0));
+  spoof_socket_.non_blocking(true);
 }
 
 void ServerCore::set_source(MocapPoseSource source) {
@@ -155,6 +184,7 @@ void ServerCore::drop_links() {
 VrpnServerCounters ServerCore::counters() const {
   VrpnServerCounters counters = counters_;
   counters.rejected = closed_rejected_;
+  if (udp_faults_) counters.udp_faults = udp_faults_->counters();
   for (const auto& link : links_) {
     if (link->closed) continue;
     const auto& by_reason = link->decoder.counters().rejected.by_reason;
@@ -167,6 +197,7 @@ VrpnServerCounters ServerCore::counters() const {
 ServerCore::LinkPtr ServerCore::new_link(bool tcp_only) {
   prune();
   auto link = std::make_shared<ServerLink>(io_, names_, tcp_only);
+  link->id = next_link_id_++;
   links_.push_back(link);
   return link;
 }
@@ -455,6 +486,14 @@ void ServerCore::on_cycle() {
       for (const auto& link : links_) {
         if (link->linked && !link->closed) send_report(link, tracker.sender, report, now);
       }
+      if (spoof_socket_.is_open()) {
+        mocap::WorldPose forged = *pose;
+        forged.position += spoof_offset_m_;
+        const vrpn::PosQuat forged_report = frame_.convert(forged, sensor);
+        for (const auto& link : links_) {
+          if (link->linked && !link->closed) spoof(link, tracker.sender, forged_report, now);
+        }
+      }
     }
   }
   for (const auto& link : links_) {
@@ -491,9 +530,40 @@ void ServerCore::send_report(const LinkPtr& link, std::int32_t sender, const vrp
 void ServerCore::flush_datagram(const LinkPtr& link) {
   if (link->datagram_writer.empty()) return;
   const auto bytes = link->datagram_writer.data();
+  if (udp_faults_) {
+    udp_faults_->send(bytes, link->id);  // delivered now or later by deliver_udp
+  } else {
+    send_udp(link, bytes);
+  }
+  link->datagram_writer.clear();
+}
+
+void ServerCore::deliver_udp(std::span<const std::uint8_t> bytes, std::uint32_t link_id) {
+  for (const auto& link : links_) {
+    if (link->id == link_id && !link->closed && link->udp_out.is_open()) {
+      send_udp(link, bytes);
+      return;
+    }
+  }
+}
+
+void ServerCore::spoof(const LinkPtr& link, std::int32_t sender, const vrpn::PosQuat& report,
+                       const vrpn::TimeValue& time) {
+  asio::error_code error;
+  const auto peer = link->udp_out.remote_endpoint(error);
+  if (error) return;                          // not a UDP link (yet)
+  vrpn::LinkEncoder encoder = link->encoder;  // the link's numbering: the forgery looks current
+  vrpn::MessageWriter writer(spoof_buffer_);
+  if (!encoder.write_pos_quat(writer, vrpn::Channel::kUdp, time, sender, pos_quat_type_, report))
+    return;
+  const auto bytes = writer.data();
+  spoof_socket_.send_to(asio::buffer(bytes.data(), bytes.size()), peer, 0, error);
+  if (!error) ++counters_.spoofed_datagrams;
+}
+
+void ServerCore::send_udp(const LinkPtr& link, std::span<const std::uint8_t> bytes) {
   asio::error_code error;
   link->udp_out.send(asio::buffer(bytes.data(), bytes.size()), 0, error);
-  link->datagram_writer.clear();
   if (!error) {
     ++counters_.datagrams;
   } else if (error != asio::error::would_block) {

@@ -14,6 +14,7 @@
 #include "quadtrack/mocap/vrpn_decoder.hpp"
 #include "quadtrack/mocap/vrpn_encoder.hpp"
 #include "quadtrack/mocap/vrpn_stream.hpp"
+#include "quadtrack/sim/faulty_channel.hpp"
 #include "quadtrack/sim/vrpn_server.hpp"
 #include "quadtrack/sim/vrpn_server_frame.hpp"
 
@@ -25,7 +26,8 @@ struct ServerLink {
   ServerLink(asio::io_context& io, const vrpn::LinkEncoder& names, bool tcp_only_link);
 
   bool tcp_only;
-  bool linked = false;  // the peer's cookie arrived
+  std::uint32_t id = 0;  // names the link to the UDP fault channel
+  bool linked = false;   // the peer's cookie arrived
   bool closed = false;
   asio::ip::tcp::socket tcp;
   asio::ip::udp::socket udp_in;   // the inbound UDP port we announce
@@ -51,6 +53,9 @@ class ServerCore : public std::enable_shared_from_this<ServerCore> {
   std::uint16_t port() const { return port_; }
   std::size_t link_count() const;
   void drop_links();
+  void set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed);
+  void set_udp_faults_active(bool active);
+  void set_spoof(const std::optional<std::string>& address, const Eigen::Vector3d& offset_m);
   VrpnServerCounters counters() const;
   const VrpnServerSettings& settings() const { return settings_; }
 
@@ -88,6 +93,10 @@ class ServerCore : public std::enable_shared_from_this<ServerCore> {
   void send_report(const LinkPtr& link, std::int32_t sender, const vrpn::PosQuat& report,
                    const vrpn::TimeValue& time);
   void flush_datagram(const LinkPtr& link);
+  void send_udp(const LinkPtr& link, std::span<const std::uint8_t> bytes);
+  void deliver_udp(std::span<const std::uint8_t> bytes, std::uint32_t link_id);
+  void spoof(const LinkPtr& link, std::int32_t sender, const vrpn::PosQuat& report,
+             const vrpn::TimeValue& time);
   void flush(const LinkPtr& link);
   template <typename Write>
   bool queue(const LinkPtr& link, Write&& write);
@@ -115,6 +124,12 @@ class ServerCore : public std::enable_shared_from_this<ServerCore> {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+
+  std::uint32_t next_link_id_ = 1;
+  std::optional<FaultyChannel> udp_faults_;
+  asio::ip::udp::socket spoof_socket_;
+  Eigen::Vector3d spoof_offset_m_ = Eigen::Vector3d::Zero();
+  std::vector<std::uint8_t> spoof_buffer_;
 
   VrpnServerCounters counters_;
   vrpn::ErrorCounts closed_rejected_;  // rejections counted by links already closed

@@ -19,6 +19,14 @@ void VrpnServer::stop() { core_->stop(); }
 std::uint16_t VrpnServer::port() const { return core_->port(); }
 std::size_t VrpnServer::link_count() const { return core_->link_count(); }
 void VrpnServer::drop_links() { core_->drop_links(); }
+void VrpnServer::set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed) {
+  core_->set_udp_faults(faults, seed);
+}
+void VrpnServer::set_udp_faults_active(bool active) { core_->set_udp_faults_active(active); }
+void VrpnServer::set_spoof(const std::optional<std::string>& address,
+                           const Eigen::Vector3d& offset_m) {
+  core_->set_spoof(address, offset_m);
+}
 VrpnServerCounters VrpnServer::counters() const { return core_->counters(); }
 const VrpnServerSettings& VrpnServer::settings() const { return core_->settings(); }
 

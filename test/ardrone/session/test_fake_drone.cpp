@@ -3,97 +3,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "quadtrack/ardrone/at_encoder.hpp"
-#include "quadtrack/ardrone/navdata.hpp"
-#include "quadtrack/ardrone/navdata_state.hpp"
-#include "quadtrack/sim/fake_drone.hpp"
+#include "ardrone/session/fake_drone_client.hpp"
 
-namespace {
-
-using namespace std::chrono_literals;
-using quadtrack::TimePoint;
-using quadtrack::ardrone::AtBatch;
-using quadtrack::ardrone::CtrlMode;
-using quadtrack::ardrone::Pcmd;
-using quadtrack::sim::FakeDrone;
-using quadtrack::sim::FakeDroneSettings;
-using quadtrack::sim::VehicleMode;
-namespace sb = quadtrack::ardrone::state_bits;
-namespace ref_bits = quadtrack::ardrone::ref_bits;
-namespace model = quadtrack::model;
-
-// A scripted client: numbers its commands itself and advances the drone's clock.
-struct Client {
-  explicit Client(const FakeDroneSettings& settings = FakeDroneSettings{}) : drone(settings, now) {}
-
-  template <typename Build>
-  void send(Build&& build) {
-    AtBatch batch;
-    build(batch);
-    drone.on_at_datagram(batch.bytes(), now);
-  }
-  void ref(std::uint32_t ctrl) {
-    send([&](AtBatch& b) { b.ref(++seq, ctrl); });
-  }
-  void pcmd(const Pcmd& p) {
-    send([&](AtBatch& b) { b.pcmd(++seq, p); });
-  }
-  void ctrl_ack() {
-    send([&](AtBatch& b) { b.ctrl(++seq, CtrlMode::kAck); });
-  }
-  void config(std::string_view key, std::string_view value) {
-    send([&](AtBatch& b) { b.config(++seq, key, value); });
-  }
-  // Advances by `duration` in 5 ms steps; packets decoded into `last`.
-  void run(std::chrono::milliseconds duration) {
-    const auto end = now + duration;
-    while (now < end) {
-      now += 5ms;
-      const auto packet = drone.update(now);
-      if (!packet.empty()) {
-        ++packets;
-        last_size = packet.size();
-        REQUIRE(quadtrack::ardrone::decode_navdata(packet, last) ==
-                quadtrack::ardrone::NavdataError::kOk);
-      }
-    }
-  }
-  // Commands every 30 ms for `duration` (REF level + PCMD), as a client does.
-  void fly(std::chrono::milliseconds duration, std::uint32_t ref_ctrl, const Pcmd& p) {
-    const auto end = now + duration;
-    while (now < end) {
-      send([&](AtBatch& b) {
-        b.ref(++seq, ref_ctrl);
-        b.pcmd(++seq, p);
-      });
-      run(30ms);
-    }
-  }
-  // Navdata streaming in demo mode, as after a client's start-up.
-  void connect() {
-    drone.on_navdata_trigger(now);
-    config("general:navdata_demo", "TRUE");
-    ctrl_ack();
-  }
-  void take_off() {
-    fly(3000ms, ref_bits::kFly, Pcmd::hover());
-    REQUIRE(drone.vehicle().mode() == VehicleMode::kHovering);
-  }
-  const model::State& state() const { return drone.vehicle().truth().state; }
-
-  quadtrack::TimePoint now = quadtrack::TimePoint{} + 100s;
-  FakeDrone drone;
-  std::uint32_t seq = 0;
-  int packets = 0;
-  std::size_t last_size = 0;
-  quadtrack::ardrone::Navdata last;
-};
-
-Pcmd progressive(float roll, float pitch, float gaz, float yaw) {
-  return Pcmd{quadtrack::ardrone::pcmd_flags::kProgressive, roll, pitch, gaz, yaw};
-}
-
-}  // namespace
+using namespace quadtrack::test;
 
 TEST_CASE("fake drone accepts a first command of any number - then only greater numbers or 1") {
   Client c;
@@ -115,7 +27,8 @@ TEST_CASE("fake drone accepts a first command of any number - then only greater 
   CHECK(c.drone.counters().at.commands == 6);
 }
 
-TEST_CASE("fake drone sets the com watchdog after 50 ms without commands - cleared only by COMWDG") {
+TEST_CASE(
+    "fake drone sets the com watchdog after 50 ms without commands - cleared only by COMWDG") {
   Client c;
   c.drone.on_navdata_trigger(c.now);
   c.fly(300ms, ref_bits::kLand, Pcmd::hover());
@@ -227,7 +140,8 @@ TEST_CASE("fake drone ignores CONFIG without the right CONFIG_IDS once a session
   CHECK(c.drone.session_id() == "5174a001");
 }
 
-TEST_CASE("fake drone reads CONFIG values with a '.' only - and clamps them to the firmware range") {
+TEST_CASE(
+    "fake drone reads CONFIG values with a '.' only - and clamps them to the firmware range") {
   Client c;
   // A comma locale's text (docs/protocols/ardrone.md §2.2).
   c.config("control:euler_angle_max", "5,2");
@@ -257,7 +171,8 @@ TEST_CASE("fake drone toggles emergency on the rising edge of REF bit 8 - not on
   CHECK_FALSE(sb::has(c.drone.state_word(), sb::kEmergency));
 }
 
-TEST_CASE("fake drone takes off to its take-off altitude - then hovers - and clearing bit 9 lands it") {
+TEST_CASE(
+    "fake drone takes off to its take-off altitude - then hovers - and clearing bit 9 lands it") {
   Client c;
   c.fly(1000ms, ref_bits::kFly, Pcmd::hover());
   CHECK(c.drone.vehicle().mode() == VehicleMode::kTakingOff);
