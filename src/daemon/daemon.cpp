@@ -96,6 +96,24 @@ SupervisorRequest supervisor_request(OperatorCommand command) {
   return SupervisorRequest::kNone;
 }
 
+// One line at exit with what each link rejected and lost (tools/scenarios reads it).
+void log_link_counters(const ardrone::SessionStatus& session, const mocap::ClientCounters& m) {
+  const ardrone::SessionCounters& n = session.counters;
+  const auto errors = [&n](ardrone::SessionError e) {
+    return n.errors_by_kind[static_cast<std::size_t>(e)];
+  };
+  spdlog::info(
+      "links: navdata accepted={} rejected={} foreign={} stale={} missing={} reconnects={} "
+      "drone_restarted={} link_lost={} at_datagrams={} at_commands={} send_errors={}; "
+      "mocap poses={} rejected={} rejected_source={} rejected_pose={} udp_lost={} "
+      "udp_out_of_order={} late_reports={} reconnects={}",
+      n.navdata.accepted, n.navdata.rejected_total(), n.navdata_foreign, n.navdata_stale,
+      n.navdata_missing, n.reconnects, errors(ardrone::SessionError::kDroneRestarted),
+      errors(ardrone::SessionError::kLinkLost), n.at_datagrams_sent, n.at_commands_sent,
+      n.send_errors, m.poses, m.rejected.total(), m.rejected_source, m.rejected_pose, m.udp_lost,
+      m.udp_out_of_order, m.late_reports, m.reconnects);
+}
+
 }  // namespace
 
 struct Daemon::Impl {
@@ -397,6 +415,7 @@ int Daemon::run() {
       s.state, s.ticks, s.poses, s.deadline_misses, s.latency_us_p50, s.latency_us_p99,
       s.latency_us_max, s.jitter_us_p50, s.jitter_us_p99, s.jitter_us_max, s.compute_us_p50,
       s.compute_us_p99, s.compute_us_max);
+  log_link_counters(d.session->status(), d.mocap->counters());
   return code;
 }
 

@@ -188,12 +188,15 @@ void Supervisor::enter(SupervisorState next, TransitionReason reason, const Supe
     out.flight_ended = true;
     flew_ = false;
   }
+  if (next == SupervisorState::kFailsafe && state_ != SupervisorState::kFailsafe) {
+    failsafe_since_ = in.now;
+    interrupted_running_ = mission_running_;
+    interrupted_pending_ = mission_pending_;
+  }
   if (next != SupervisorState::kFlying) {
     mission_running_ = false;
     mission_pending_ = false;
   }
-  if (next == SupervisorState::kFailsafe && state_ != SupervisorState::kFailsafe)
-    failsafe_since_ = in.now;
   state_ = next;
   state_since_ = in.now;
 }
@@ -464,8 +467,21 @@ void Supervisor::update_failsafe(const SupervisorInput& in, const Health& h,
     refuse(fault_, out);
 
   if (h.fault == TransitionReason::kNone) {
-    // Recovered within the grace period. An autostart flight (nobody watching)
-    // does not resume its mission: it lands.
+    // Recovered within the grace period: resume the mission if so configured.
+    // Otherwise an autostart flight (nobody watching) lands; an operator's holds.
+    if (settings_.resume_mission && (interrupted_running_ || interrupted_pending_)) {
+      // Navdata back but not yet saying what the drone does (bootstrap after a
+      // reboot): keep hovering, the grace period still running.
+      if (in.drone == DroneState::kUnknown) {
+        if (seconds_since(failsafe_since_, in.now) >= grace_s(fault_))
+          begin_landing(fault_, in, out);
+        return;
+      }
+      enter(SupervisorState::kFlying, TransitionReason::kRecovered, in, out);
+      mission_running_ = interrupted_running_;
+      mission_pending_ = interrupted_pending_;
+      return;
+    }
     if (autostart_flight_) return begin_landing(fault_, in, out);
     hold_here(in);
     enter(SupervisorState::kFlying, TransitionReason::kRecovered, in, out);

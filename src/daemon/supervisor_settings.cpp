@@ -33,6 +33,7 @@ SupervisorSettings SupervisorSettings::from_config(const config::Config& c) {
   s.land_retry_s = ms(c, "supervisor.land_retry_ms", s.land_retry_s, 100, 120000);
   s.mission_start_radius_m =
       c.get_double("supervisor.mission_start_radius_m", s.mission_start_radius_m, 0.01, 100);
+  s.resume_mission = c.get_bool("supervisor.resume_mission", s.resume_mission);
 
   GeofenceSettings& g = s.geofence;
   g.enabled = c.get_bool("geofence.enabled", g.enabled);

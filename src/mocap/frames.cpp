@@ -47,6 +47,7 @@ bool FrameConverter::to_world(const vrpn::Vector3& position, const vrpn::Quatern
   // Eigen's constructor order is (w, x, y, z); VRPN sends (x, y, z, w).
   Eigen::Quaterniond q(quat[3], quat[0], quat[1], quat[2]);
   if (!p.allFinite() || !q.coeffs().allFinite()) return false;
+  if (p.cwiseAbs().maxCoeff() > kMaxAbsPositionM) return false;
   const double norm = q.norm();
   if (!(norm >= 1e-6)) return false;
   q.coeffs() /= norm;

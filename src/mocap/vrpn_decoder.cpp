@@ -43,9 +43,10 @@ void LinkDecoder::reset() {
   peer_udp_ = {};
   udp_sequence_started_ = false;
   udp_expected_seqno_ = 0;
+  late_run_ = 0;
 }
 
-void LinkDecoder::track_udp_sequence(std::uint32_t seqno) {
+bool LinkDecoder::track_udp_sequence(std::uint32_t seqno) {
   if (!udp_sequence_started_) {
     udp_sequence_started_ = true;
   } else {
@@ -53,15 +54,19 @@ void LinkDecoder::track_udp_sequence(std::uint32_t seqno) {
     const auto ahead = static_cast<std::int32_t>(seqno - udp_expected_seqno_);
     if (ahead < 0) {
       ++counters_.udp_out_of_order;
-      return;
+      if (++late_run_ < kResyncAfterLate) return true;
+      ++counters_.udp_resyncs;  // follow the new numbering from here
+    } else {
+      counters_.udp_lost += static_cast<std::uint64_t>(ahead);
     }
-    counters_.udp_lost += static_cast<std::uint64_t>(ahead);
   }
+  late_run_ = 0;
   udp_expected_seqno_ = seqno + 1;
+  return false;
 }
 
 Error LinkDecoder::decode(const RawMessage& message, Channel channel, Decoded& out) {
-  if (channel == Channel::kUdp) track_udp_sequence(message.header.seqno);
+  out.late = channel == Channel::kUdp && track_udp_sequence(message.header.seqno);
   out.channel = channel;
   out.header = message.header;
   out.payload = message.payload;

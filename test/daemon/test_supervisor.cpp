@@ -575,6 +575,77 @@ TEST_CASE("supervisor: autostart flight that recovers from a fault lands") {
   CHECK(b.out.state == SupervisorState::kLanding);
 }
 
+TEST_CASE("supervisor: resume_mission - a brief fault resumes the mission - a lasting one lands") {
+  SupervisorSettings settings = test_settings();
+  settings.resume_mission = true;
+  for (const bool autostart : {true, false}) {
+    INFO((autostart ? "autostart" : "operator"));
+    Bench b;
+    b.supervisor = Supervisor(settings);
+    auto in = healthy(DroneState::kLanded);
+    in.autostart = autostart;
+    if (!autostart) in.request = SupervisorRequest::kMission;
+    b.step(in);
+    in.request = SupervisorRequest::kNone;
+    if (!autostart) {
+      in.request = SupervisorRequest::kTakeoff;
+      b.step(in);
+      in.request = SupervisorRequest::kNone;
+    }
+    b.step(in);
+    in.drone = DroneState::kFlying;
+    b.run(in, 100ms);
+    if (!autostart) {
+      in.request = SupervisorRequest::kMission;
+      b.step(in);
+      in.request = SupervisorRequest::kNone;
+      b.run(in, 100ms);
+    }
+    REQUIRE(b.out.demand == ControlDemand::kMission);
+    auto stale = in;
+    stale.pose_age_s = 0.3;
+    b.run(stale, 500ms);
+    CHECK(b.out.state == SupervisorState::kFailsafe);
+    CHECK(b.out.demand == ControlDemand::kHover);
+    // Navdata says nothing about the drone yet (bootstrap): still hovering.
+    auto unknown = in;
+    unknown.drone = DroneState::kUnknown;
+    b.run(unknown, 100ms);
+    CHECK(b.out.state == SupervisorState::kFailsafe);
+    b.step(in);
+    CHECK(b.out.state == SupervisorState::kFlying);
+    CHECK(b.out.reason == TransitionReason::kRecovered);
+    CHECK(b.out.demand == ControlDemand::kMission);
+    CHECK_FALSE(b.out.start_mission);  // the mission's clock is kept
+    // A fault beyond its grace period lands, as without resume_mission.
+    auto t = 0ms;
+    while (b.out.state != SupervisorState::kLanding && t < 2s) {
+      b.step(stale);
+      t += kTick;
+    }
+    CHECK(b.out.state == SupervisorState::kLanding);
+    CHECK(b.out.reason == TransitionReason::kMocapStale);
+    CHECK(t >= 1s);
+  }
+}
+
+TEST_CASE("supervisor: resume_mission - a hold is not turned into a mission") {
+  SupervisorSettings settings = test_settings();
+  settings.resume_mission = true;
+  Bench b;
+  b.supervisor = Supervisor(settings);
+  fly(b);
+  auto in = healthy(DroneState::kFlying);
+  REQUIRE(b.out.demand == ControlDemand::kHold);
+  auto stale = in;
+  stale.pose_age_s = 0.3;
+  b.run(stale, 300ms);
+  REQUIRE(b.out.state == SupervisorState::kFailsafe);
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.demand == ControlDemand::kHold);
+}
+
 TEST_CASE("supervisor: a mission is refused unless mocap and navdata are healthy") {
   Bench b;
   fly(b);

@@ -309,33 +309,74 @@ TEST_CASE("several messages in one datagram and the last one without its padding
   CHECK(decoder.counters().udp_lost == 99 - 16);  // seqno 0..15, then 99
 }
 
-TEST_CASE("UDP sequence gaps are counted as loss and late datagrams as out of order") {
-  LinkDecoder decoder;
-  describe_server(decoder);
-  std::vector<std::uint8_t> buffer(128);
-  const auto send = [&](std::uint32_t seqno) {
+namespace {
+// One Pos_Quat datagram per call, numbered `seqno`; `late` is what the decoder said.
+struct UdpSender {
+  LinkDecoder& decoder;
+  std::vector<std::uint8_t> buffer = std::vector<std::uint8_t>(128);
+  bool late = false;
+  void operator()(std::uint32_t seqno) {
     MessageWriter writer(buffer);
     REQUIRE(writer.append_uninitialized({0, {}, 1, 4, seqno}, 64).size() == 64);
     std::memcpy(buffer.data() + 24, kE7.data() + 24, 64);
     DatagramReader reader(decoder, writer.data());
     Decoded m;
     CHECK(reader.next(m) == ReadStatus::kMessage);
-  };
-  for (const std::uint32_t s : {10u, 11u, 12u, 15u, 16u}) send(s);  // 13, 14 lost
+    late = m.late;
+  }
+};
+}  // namespace
+
+TEST_CASE("UDP sequence gaps are counted as loss and late datagrams as out of order") {
+  LinkDecoder decoder;
+  describe_server(decoder);
+  UdpSender send{decoder};
+  const bool& late = send.late;
+  for (const std::uint32_t s : {10u, 11u, 12u, 15u, 16u}) {
+    send(s);  // 13, 14 lost
+    CHECK_FALSE(late);
+  }
   CHECK(decoder.counters().udp_lost == 2);
-  send(14);  // late
+  send(14);  // late: decoded, and marked so (the client drops it)
+  CHECK(late);
   CHECK(decoder.counters().udp_out_of_order == 1);
   send(17);
+  CHECK_FALSE(late);
   CHECK(decoder.counters().udp_lost == 2);
+  send(17);  // a duplicate is late too
+  CHECK(late);
   send(0xffffffffu);  // far "behind" (signed distance): out of order, not 4e9 lost
+  CHECK(late);
   CHECK(decoder.counters().udp_lost == 2);
-  CHECK(decoder.counters().udp_out_of_order == 2);
+  CHECK(decoder.counters().udp_out_of_order == 3);
   decoder.reset();  // a new link starts its own count
   describe_server(decoder);
   send(0);
   send(1);
+  CHECK_FALSE(late);
   CHECK(decoder.counters().udp_lost == 2);
-  CHECK(decoder.counters().udp_messages == 10);
+  CHECK(decoder.counters().udp_messages == 11);
+}
+
+TEST_CASE(
+    "UDP numbering that jumps ahead (a restarted peer or a corrupted seqno) is followed again") {
+  LinkDecoder decoder;
+  describe_server(decoder);
+  UdpSender send{decoder};
+  const bool& late = send.late;
+  send(100);
+  send(100 + (1u << 24));  // a corrupted seqno far ahead: taken, the rest now look late
+  CHECK_FALSE(late);
+  std::uint32_t s = 101;
+  for (int i = 1; i < LinkDecoder::kResyncAfterLate; ++i) {
+    send(s++);
+    CHECK(late);
+  }
+  send(s++);  // the run is long enough: the numbering is followed again
+  CHECK_FALSE(late);
+  CHECK(decoder.counters().udp_resyncs == 1);
+  send(s++);
+  CHECK_FALSE(late);
 }
 
 TEST_CASE(

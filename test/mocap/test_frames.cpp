@@ -109,7 +109,11 @@ TEST_CASE("unusable quaternions are refused and unnormalised ones normalised") {
   CHECK_FALSE(converter.to_world({0, 0, 0}, {0, 0, 1e-9, 0}, pose));
   CHECK_FALSE(converter.to_world({0, 0, 0}, {0, 0, std::nan(""), 1}, pose));
   CHECK_FALSE(converter.to_world({INFINITY, 0, 0}, {0, 0, 0, 1}, pose));
+  // A coordinate no tracking volume has: a corrupted exponent, not a position.
+  CHECK_FALSE(converter.to_world({0, 1e300, 0}, {0, 0, 0, 1}, pose));
+  CHECK_FALSE(converter.to_world({0, 0, -2e4}, {0, 0, 0, 1}, pose));
   CHECK(pose.yaw == 42);  // untouched
+  CHECK(converter.to_world({9999, -9999, 0}, {0, 0, 0, 1}, pose));
   const auto q = about(0, 0, 1, 1.0);
   REQUIRE(converter.to_world({0, 0, 0}, {3 * q[0], 3 * q[1], 3 * q[2], 3 * q[3]}, pose));
   CHECK(pose.yaw == Approx(1.0).margin(1e-12));

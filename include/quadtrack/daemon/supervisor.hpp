@@ -184,6 +184,9 @@ class Supervisor {
   control::Target hold_target_ = control::Target::Zero();
   bool mission_pending_ = false;  // fly the mission once at its start point
   bool mission_running_ = false;
+  // The mission a failsafe interrupted (resume_mission): running or on its way to the start.
+  bool interrupted_running_ = false;
+  bool interrupted_pending_ = false;
   bool autostart_used_ = false;    // autostart flies once
   bool autostart_flight_ = false;  // this flight was the autostart's: land when it ends
   bool flew_ = false;              // took off since the last landing

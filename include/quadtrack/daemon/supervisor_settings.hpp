@@ -43,6 +43,10 @@ struct SupervisorSettings {
   // A mission (autostart or operator) begins once the drone is within this
   // distance of the mission's start point; until then it holds there.
   double mission_start_radius_m = 0.15;
+  // A fault that clears within its grace period during a mission: true resumes
+  // the mission (its clock kept running, so the reference has moved on); false
+  // holds where the drone is (an autostart flight lands instead).
+  bool resume_mission = false;
   GeofenceSettings geofence;
 
   // Reads `failsafe.*`, `supervisor.*` and `geofence.*`; throws

@@ -49,9 +49,14 @@ class FrameConverter {
  public:
   explicit FrameConverter(const FrameSettings& settings = {});
 
+  // No tracking volume is this large: a coordinate beyond it is a broken
+  // (corrupted) report, not a position (m).
+  static constexpr double kMaxAbsPositionM = 1e4;
+
   // Converts a tracker position and quaternion (x, y, z, w). Returns false
-  // (and leaves `out` alone) if a number is not finite or the quaternion's
-  // norm is below 1e-6; otherwise the quaternion is normalised first.
+  // (and leaves `out` alone) if a number is not finite, a coordinate exceeds
+  // kMaxAbsPositionM or the quaternion's norm is below 1e-6; otherwise the
+  // quaternion is normalised first.
   bool to_world(const mocap::vrpn::Vector3& position, const mocap::vrpn::Quaternion& quat,
                 WorldPose& out) const;
   bool to_world(const mocap::vrpn::PosQuat& report, WorldPose& out) const {

@@ -53,6 +53,9 @@ struct Decoded {
   std::string_view type;    // the peer's name for header.type ("" for system messages)
   std::span<const std::uint8_t> payload;
   Body body;  // NameDescription for both descriptions; monostate for ping/pong/other/disconnect
+  // UDP only: the seqno is behind the expected one (a late or duplicated
+  // datagram); newer news has already arrived.
+  bool late = false;
 };
 
 struct Counters {
@@ -64,6 +67,7 @@ struct Counters {
   std::uint64_t redescriptions = 0;    // an id described again under another name
   std::uint64_t udp_lost = 0;          // UDP messages missing from seqno gaps
   std::uint64_t udp_out_of_order = 0;  // UDP seqno below the expected one (late or duplicate)
+  std::uint64_t udp_resyncs = 0;       // runs of late seqnos taken as a renumbered peer
   ErrorCounts rejected;                // every rejected message, datagram remainder or cookie
   std::uint64_t kind(MessageKind k) const { return by_kind[static_cast<std::size_t>(k)]; }
 };
@@ -75,6 +79,10 @@ struct DecoderSettings {
 
 class LinkDecoder {
  public:
+  // A run of this many late UDP messages means the numbering moved (the peer
+  // restarted, or a corrupted seqno far ahead was followed): follow it again.
+  static constexpr int kResyncAfterLate = 8;
+
   explicit LinkDecoder(const DecoderSettings& settings = {});
 
   // A new link: forget the peer's names and the UDP sequence (counters stay).
@@ -100,7 +108,7 @@ class LinkDecoder {
   const UdpDescription& peer_udp() const { return peer_udp_; }
 
  private:
-  void track_udp_sequence(std::uint32_t seqno);
+  bool track_udp_sequence(std::uint32_t seqno);  // true: late
   Error decode_system(const RawMessage& message, Decoded& out);
   Error decode_user(const RawMessage& message, Decoded& out);
 
@@ -112,6 +120,7 @@ class LinkDecoder {
   std::array<char, 64> peer_udp_host_{};
   bool udp_sequence_started_ = false;
   std::uint32_t udp_expected_seqno_ = 0;
+  int late_run_ = 0;
 };
 
 enum class ReadStatus : std::uint8_t {

@@ -45,8 +45,7 @@ TimePoint kernel_receive_time(const timespec& stamp, TimePoint read_time) {
       (static_cast<std::int64_t>(now.tv_sec) - stamp.tv_sec) * 1000000000LL +
       (now.tv_nsec - stamp.tv_nsec);
   if (age_ns < 0 || age_ns > 1000000000LL) return read_time;
-  return read_time -
-         std::chrono::duration_cast<Duration>(std::chrono::nanoseconds(age_ns));
+  return read_time - std::chrono::duration_cast<Duration>(std::chrono::nanoseconds(age_ns));
 }
 
 }  // namespace
@@ -566,6 +565,10 @@ void ClientCore::handle(const vrpn::Decoded& message, TimePoint now) {
 }
 
 void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
+  if (message.late) {
+    ++counters_.late_reports;  // an older pose than one already published
+    return;
+  }
   const auto& report = std::get<vrpn::PosQuat>(message.body);
   bool matched = false;
   for (std::size_t i = 0; i < subscriptions_.size(); ++i) {

@@ -184,7 +184,8 @@ TEST_CASE("datagrams from another address than the server's are rejected") {
   client.start();
   REQUIRE(run_until(io, [&] { return client.counters().udp_messages >= 3; }));
 
-  // Well-formed reports in the server's numbering (drone1 = sender 1, Pos_Quat = type 4).
+  // Well-formed reports in the server's numbering (drone1 = sender 1, Pos_Quat = type 4),
+  // numbered ahead of the server's (a lower number would be dropped as late).
   const auto forge = [](double x) {
     std::vector<std::uint8_t> bytes(128);
     vrpn::MessageWriter writer(bytes);
@@ -194,6 +195,7 @@ TEST_CASE("datagrams from another address than the server's are rejected") {
     REQUIRE(
         encoder.write_pos_quat(writer, vrpn::Channel::kUdp, mocap::wall_time_now(), 1, 4, report));
     bytes.resize(writer.size());
+    bytes[20] = 0x10;  // header seqno (big-endian, bytes 20-23): 2^28
     return bytes;
   };
   const asio::ip::udp::endpoint target(kLoop, client.udp_port());

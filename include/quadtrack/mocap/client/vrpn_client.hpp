@@ -86,6 +86,7 @@ struct ClientCounters {
   vrpn::ErrorCounts rejected;         // codec rejections by reason
   std::uint64_t udp_lost = 0;         // UDP messages missing from sequence gaps
   std::uint64_t udp_out_of_order = 0;
+  std::uint64_t late_reports = 0;   // reports of late or duplicated UDP datagrams: dropped
   std::uint64_t requests_sent = 0;  // call-back connection requests
   std::uint64_t links = 0;          // links that completed the cookie exchange
   std::uint64_t reconnects = 0;     // links after the first
