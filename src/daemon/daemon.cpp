@@ -109,7 +109,8 @@ struct Daemon::Impl {
   std::unique_ptr<FlightLoop> loop;
   asio::steady_timer deadline{flight_io};
   Duration deadline_period{};
-  FlightLog flight_log;  // its writer thread does the file I/O
+  TimePoint deadline_at{};  // the armed deadline
+  FlightLog flight_log;     // its writer thread does the file I/O
 
   asio::io_context service_io;
   std::optional<ControlSocket> control;
@@ -175,16 +176,22 @@ struct Daemon::Impl {
   }
 
   void arm_deadline(TimePoint from) {
-    deadline.expires_at(from + deadline_period);
-    deadline.async_wait([this](const asio::error_code& error) {
-      if (!error) tick(TickCause::kDeadline, nullptr);
+    deadline_at = from + deadline_period;
+    deadline.expires_at(deadline_at);
+    deadline.async_wait([this, at = deadline_at](const asio::error_code& error) {
+      // A timer re-armed after it had expired still runs its old handler: skip that.
+      if (!error && at == deadline_at) tick(TickCause::kDeadline, nullptr);
     });
   }
 
   void tick(TickCause cause, const mocap::TrackedPose* pose) {
     const TimePoint start = Clock::now();
     session_status = session->status();
-    in.now = start;
+    // The tick's time is the pose's receive time (or the deadline itself), not
+    // when this handler ran, so a replay of the --record capture computes the
+    // same commands (quadtrack-replay); `started` keeps the real timing figures.
+    in.now = pose != nullptr ? pose->receive_time : deadline_at;
+    in.started = start;
     in.cause = cause;
     in.has_pose = pose != nullptr;
     if (pose != nullptr) {
@@ -221,7 +228,7 @@ struct Daemon::Impl {
       report_transition();
       record_flight_edges();
     }
-    if (out.airborne) log_row(start, latency, compute);
+    if (out.airborne) log_row(in.now, latency, compute);
     if (out.supervisor.request_refused)
       spdlog::warn("request {} refused: {}", to_string(in.request),
                    to_string(out.supervisor.refused_because));
@@ -231,7 +238,7 @@ struct Daemon::Impl {
     if ((in.shutdown && out.supervisor.may_exit) ||
         (settings.exit_when_landed && out.supervisor.flight_ended))
       exit_now.store(true);
-    arm_deadline(start);
+    arm_deadline(in.now);
   }
 
   // Flight log: a file per flight, from take-off to landed (flushed on failsafe).

@@ -44,18 +44,25 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   ++counters_.ticks;
   ++(in.cause == TickCause::kPose ? counters_.pose_ticks : counters_.deadline_ticks);
 
+  const TimePoint started = in.started == TimePoint{} ? in.now : in.started;
   out.interval_s = 0;
   out.jitter_s = 0;
   out.deadline_miss = false;
   if (has_last_tick_) {
-    out.interval_s = seconds_since(last_tick_, in.now);
+    out.interval_s = seconds_since(last_tick_, started);
     out.jitter_s = std::abs(out.interval_s - settings_.nominal_period_s);
     out.deadline_miss = out.interval_s > settings_.miss_factor * settings_.nominal_period_s;
     if (out.deadline_miss) ++counters_.deadline_misses;
   }
   has_last_tick_ = true;
-  last_tick_ = in.now;
+  last_tick_ = started;
 
+  if (in.has_pose && !has_pose_) {
+    // The controllers' clock starts here, afresh (see the constructor).
+    origin_ = in.pose.receive_time;
+    for (auto& m : missions_) m.controller->reset();
+    last_navdata_time_ = TimePoint{};  // the navdata at hand is new to them
+  }
   if (in.has_pose) {
     last_pose_ = in.pose;
     has_pose_ = true;

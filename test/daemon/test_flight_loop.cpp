@@ -231,3 +231,67 @@ TEST_CASE("flight loop: jitter and deadline misses from the tick times") {
   CHECK(out.pose_age_s == -1.0);
   CHECK(out.navdata_age_s == -1.0);
 }
+
+TEST_CASE("flight loop: timing figures from when ticks started - control from their time") {
+  World w(false);
+  ardrone::SessionStatus status;
+  FlightLoopInput in;
+  in.session = &status;
+  FlightLoopOutput out;
+  const TimePoint t = TimePoint{} + 2000s;
+  in.now = t;
+  in.started = t + 1ms;
+  w.loop->update(in, out);
+  in.now = t + 10ms;            // a pose's receive time, say
+  in.started = t + 1ms + 25ms;  // the handler ran late: a miss by the clock, not by `now`
+  w.loop->update(in, out);
+  CHECK(out.interval_s == Approx(0.025));
+  CHECK(out.jitter_s == Approx(0.015));
+  CHECK(out.deadline_miss);
+  CHECK(out.control.t == Approx(seconds_since(w.loop->origin(), t + 10ms)));
+}
+
+TEST_CASE("flight loop: the controllers' clock starts at the first pose - nothing earlier counts") {
+  // Two loops fed the same poses and navdata from the first pose on; before
+  // it, one has another origin and more (deadline) ticks at other times. From
+  // the first pose on they must compute bit for bit the same - what lets a
+  // replay of a capture reproduce the daemon's commands.
+  World a(true), b(true);
+  {
+    std::vector<FlightMission> missions;
+    missions.push_back({"square", make_controller(a.cfg)});
+    FlightLoopSettings s;
+    s.autostart = true;
+    a.loop = std::make_unique<FlightLoop>(s, SupervisorSettings{}, std::move(missions),
+                                          a.now - 123456789ns);
+  }
+  a.mocap_on = b.mocap_on = false;
+  for (int i = 0; i < 150; ++i) {
+    a.step();
+    b.step();
+    FlightLoopInput extra;  // a deadline tick between two of b's
+    extra.now = a.now + 3ms;
+    extra.cause = TickCause::kDeadline;
+    extra.session = &a.session.status();
+    FlightLoopOutput ignored;
+    a.loop->update(extra, ignored);
+  }
+  REQUIRE(a.state() == SupervisorState::kLanded);
+  REQUIRE(b.state() == SupervisorState::kLanded);
+  a.mocap_on = b.mocap_on = true;
+  int compared = 0, moving = 0;
+  for (int i = 0; i < 600; ++i) {
+    a.step();
+    b.step();
+    INFO("tick " << i);
+    REQUIRE(a.out.control.t == b.out.control.t);
+    REQUIRE(a.out.command.hover == b.out.command.hover);
+    for (int k = 0; k < 4; ++k) REQUIRE(a.out.command.u(k) == b.out.command.u(k));
+    for (int k = 0; k < 6; ++k) REQUIRE(a.out.control.x(k) == b.out.control.x(k));
+    ++compared;
+    if (!a.out.command.hover) ++moving;
+  }
+  CHECK(compared == 600);
+  CHECK(moving > 100);  // it flew under the controller, not only hovered
+  CHECK(a.state() == SupervisorState::kFlying);
+}

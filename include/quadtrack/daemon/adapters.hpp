@@ -1,8 +1,8 @@
 // The seams between the I/O components and the control law, one pure function
 // each: mocap pose -> estimator pose, navdata -> estimator velocity and drone
 // state, controller + supervisor -> the session's command. Time crosses every
-// seam the same way: seconds on quadtrack::Clock since one origin (the
-// daemon's start, or the first packet of a replayed capture).
+// seam the same way: seconds on quadtrack::Clock since one origin (the flight
+// loop's: its first pose, in the daemon and in a replay alike).
 #pragma once
 
 #include "quadtrack/ardrone/navdata.hpp"

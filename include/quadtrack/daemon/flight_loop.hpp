@@ -44,7 +44,10 @@ struct FlightMission {
 enum class TickCause : std::uint8_t { kPose, kDeadline };
 
 struct FlightLoopInput {
-  TimePoint now{};  // this tick (a pose tick: the pose's receive time or later)
+  TimePoint now{};  // this tick (the daemon: a pose's receive time, or the deadline)
+  // When the tick really began, for the timing figures only (interval, jitter,
+  // deadline misses); TimePoint{}: `now` (a replay, a test).
+  TimePoint started{};
   TickCause cause = TickCause::kPose;
   bool has_pose = false;  // a new pose for this tick
   mocap::TrackedPose pose;
@@ -82,7 +85,10 @@ struct FlightLoopCounters {
 class FlightLoop {
  public:
   // `missions` must not be empty; index 0 is the default (`mission`). Time 0
-  // of the controllers is `origin`.
+  // of the controllers is `origin` until the first pose, then that pose's
+  // receive time: at the first pose every controller starts afresh (before
+  // it they can only idle), so what they compute depends on nothing earlier
+  // and a replay of a capture that holds that pose computes the same.
   FlightLoop(const FlightLoopSettings& settings, const SupervisorSettings& supervisor,
              std::vector<FlightMission> missions, TimePoint origin);
 

@@ -45,8 +45,7 @@ TimePoint kernel_receive_time(const timespec& stamp, TimePoint read_time) {
       (static_cast<std::int64_t>(now.tv_sec) - stamp.tv_sec) * 1000000000LL +
       (now.tv_nsec - stamp.tv_nsec);
   if (age_ns < 0 || age_ns > 1000000000LL) return read_time;
-  return read_time -
-         std::chrono::duration_cast<Duration>(std::chrono::nanoseconds(age_ns));
+  return read_time - std::chrono::duration_cast<Duration>(std::chrono::nanoseconds(age_ns));
 }
 
 }  // namespace
@@ -423,14 +422,16 @@ void ClientCore::read_tcp() {
                            self->drop(DropReason::kClosed, error.message());
                            return;
                          }
+                         // One time for the tap and the poses: a replay sees what we saw.
+                         const TimePoint now = Clock::now();
                          self->tap_record(TapTransport::kTcp, TapDirection::kIn, self->tcp_remote_,
-                                          self->tcp_local_, Clock::now(),
+                                          self->tcp_local_, now,
                                           std::span<const std::uint8_t>(data, size));
                          self->stream_.commit(size);
                          self->counters_.bytes_tcp += size;
-                         self->last_receive_ = Clock::now();
+                         self->last_receive_ = now;
                          const std::uint64_t before = self->generation_;
-                         self->process_stream();
+                         self->process_stream(now);
                          if (self->current(before)) {
                            self->publish_counters();
                            self->read_tcp();
@@ -438,9 +439,8 @@ void ClientCore::read_tcp() {
                        });
 }
 
-void ClientCore::process_stream() {
+void ClientCore::process_stream(TimePoint now) {
   const std::uint64_t gen = generation_;
-  const auto now = Clock::now();
   for (vrpn::Decoded message;;) {
     switch (stream_.next(message)) {
       case vrpn::ReadStatus::kMessage:

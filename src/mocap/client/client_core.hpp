@@ -76,7 +76,7 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
 
   // Input.
   void read_tcp();
-  void process_stream();
+  void process_stream(TimePoint now);  // `now`: when the bytes were read
   void receive_udp();
   void read_datagrams(std::uint64_t generation);
   void on_datagram(std::size_t size, TimePoint received);
