@@ -73,6 +73,10 @@ quadtrack_add_library(daemon DEPS quadtrack_control quadtrack_ardrone_session qu
                       quadtrack_daemon_io
                       quadtrack_config)
 quadtrack_add_library(inspect DEPS quadtrack_ardrone quadtrack_mocap PkgConfig::PCAP)
+# quadtrack-replay's library: a capture through the daemon's flight loop; and
+# the daemon on a virtual clock (virtual_flight) for its tests and benchmark.
+quadtrack_add_library(replay DEPS quadtrack_daemon quadtrack_inspect quadtrack_sim_drone
+                      quadtrack_sim_mocap asio)
 # quadtrackd's I/O parts: control socket and protocol, status, flight log, pcap, telemetry...
 quadtrack_add_library(daemon/io DEPS quadtrack_control asio spdlog::spdlog nlohmann_json::nlohmann_json
                       PkgConfig::PCAP PkgConfig::SYSTEMD)
@@ -90,6 +94,7 @@ endfunction()
 quadtrack_add_tool(quadtrack-sim sim quadtrack_sim_flight quadtrack_sim_drone quadtrack_sim_mocap
                    spdlog::spdlog)
 quadtrack_add_tool(quadtrack-inspect inspect quadtrack_inspect)
+quadtrack_add_tool(quadtrack-replay replay quadtrack_replay nlohmann_json::nlohmann_json)
 quadtrack_add_tool(quadtrackctl quadtrackctl quadtrack_daemon_io)
 # quadtrackd, with the version `git describe` gives at build time.
 add_custom_target(quadtrack_version

@@ -80,3 +80,9 @@ if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
 else()
   message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
 endif()
+
+# quadtrack-replay: the library against the daemon on a virtual clock, and the program.
+quadtrack_add_tests(replay quadtrack_replay PkgConfig::PCAP)
+if(TARGET quadtrack-test-replay)
+  add_dependencies(quadtrack-test-replay quadtrack-replay)
+endif()

@@ -138,14 +138,8 @@ struct Daemon::Impl {
 
   Impl(DaemonSettings s, DaemonOptions o)
       : settings(std::move(s)), options(std::move(o)), flight_log(settings.flight_log) {
-    std::vector<FlightMission> missions;
-    for (const auto& m : settings.missions)
-      missions.push_back(
-          {m.name, std::make_unique<control::Controller>(
-                       settings.controller, control::make_reference(m.settings, m.prefix))});
-    const FlightLoopSettings fl = settings.flight_loop();
-    deadline_period = from_seconds(fl.deadline_factor * fl.nominal_period_s);
-    loop = std::make_unique<FlightLoop>(fl, settings.supervisor, std::move(missions), start_time);
+    deadline_period = settings.flight_loop().deadline_period();
+    loop = make_flight_loop(settings, start_time);
     session.emplace(flight_io, settings.session);
     mocap.emplace(flight_io, settings.mocap);
     mocap->on_pose([this](std::size_t index, const mocap::TrackedPose& pose) {

@@ -4,6 +4,16 @@
 
 namespace quadtrack::daemon {
 
+std::unique_ptr<FlightLoop> make_flight_loop(const DaemonSettings& settings, TimePoint origin) {
+  std::vector<FlightMission> missions;
+  for (const auto& m : settings.missions)
+    missions.push_back(
+        {m.name, std::make_unique<control::Controller>(
+                     settings.controller, control::make_reference(m.settings, m.prefix))});
+  return std::make_unique<FlightLoop>(settings.flight_loop(), settings.supervisor,
+                                      std::move(missions), origin);
+}
+
 FlightLoopSettings DaemonSettings::flight_loop() const {
   FlightLoopSettings s;
   s.nominal_period_s = 1.0 / controller.rate_hz;

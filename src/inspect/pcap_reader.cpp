@@ -27,7 +27,8 @@ struct PcapReader::Handle {
 
 std::unique_ptr<PcapReader> PcapReader::open(const std::string& path, std::string& error) {
   char errbuf[PCAP_ERRBUF_SIZE] = {};
-  pcap_t* pcap = pcap_open_offline(path.c_str(), errbuf);
+  pcap_t* pcap =
+      pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO, errbuf);
   if (pcap == nullptr) {
     error = errbuf;
     return nullptr;
@@ -44,7 +45,10 @@ PcapReader::~PcapReader() = default;
 bool PcapReader::next(CapturedPacket& packet) {
   pcap_pkthdr* header = nullptr;
   const u_char* data = nullptr;
-  while (pcap_next_ex(handle_->pcap, &header, &data) == 1) {
+  for (;;) {
+    const int status = pcap_next_ex(handle_->pcap, &header, &data);
+    if (status == PCAP_ERROR) error_ = pcap_geterr(handle_->pcap);
+    if (status != 1) return false;  // PCAP_ERROR_BREAK: the end of the file
     ++frame_;
     std::size_t length = header->caplen;
     std::size_t offset = 0;
@@ -52,9 +56,11 @@ bool PcapReader::next(CapturedPacket& packet) {
     switch (link_type_) {
       case DLT_EN10MB:
         offset = 14;
-        ipv4 = length >= 14 && be16(data + 12) == 0x0800;
+        if (length >= 18 && be16(data + 12) == 0x8100) offset = 18;  // one 802.1Q tag
+        ipv4 = length >= offset && be16(data + offset - 2) == 0x0800;
         break;
       case DLT_NULL:  // 4-byte address family in host order; 2 is AF_INET
+      case DLT_LOOP:  // the same in network order
         offset = 4;
         ipv4 = length >= 4 && (data[0] == 2 || data[3] == 2);
         break;
@@ -62,7 +68,14 @@ bool PcapReader::next(CapturedPacket& packet) {
         offset = 16;
         ipv4 = length >= 16 && be16(data + 14) == 0x0800;
         break;
+      case DLT_LINUX_SLL2:  // protocol first, 20-byte header
+        offset = 20;
+        ipv4 = length >= 20 && be16(data) == 0x0800;
+        break;
       case DLT_RAW:
+#ifdef DLT_IPV4
+      case DLT_IPV4:
+#endif
         offset = 0;
         ipv4 = length >= 1 && (data[0] >> 4) == 4;
         break;
@@ -85,7 +98,8 @@ bool PcapReader::next(CapturedPacket& packet) {
     const std::size_t l4_length = ip_total - ip_header;
     packet.frame = frame_;
     packet.ts_sec = header->ts.tv_sec;
-    packet.ts_usec = header->ts.tv_usec;
+    packet.ts_nsec = header->ts.tv_usec;  // nanoseconds: the file was opened so
+    packet.ts_usec = packet.ts_nsec / 1000;
     packet.source.ipv4 = be32(ip + 12);
     packet.destination.ipv4 = be32(ip + 16);
     if (protocol == 17 && l4_length >= 8) {
@@ -114,7 +128,6 @@ bool PcapReader::next(CapturedPacket& packet) {
       return true;
     }
   }
-  return false;
 }
 
 }  // namespace quadtrack::inspect

@@ -6,6 +6,7 @@
 // plant.*) belong to the simulator and are not looked at.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,10 @@ struct DaemonSettings {
   // the first bad key (unknown keys included) - the caller exits 78.
   static DaemonSettings from_config(const config::Config& config);
 };
+
+// The daemon's flight loop: one controller per mission (all built here), as
+// quadtrackd runs it; quadtrack-replay builds the same.
+std::unique_ptr<FlightLoop> make_flight_loop(const DaemonSettings& settings, TimePoint origin);
 
 // The sections quadtrackd owns (for reject_unknown).
 inline constexpr const char* kDaemonSections[] = {"daemon",   "logging", "supervisor", "failsafe",

@@ -32,6 +32,9 @@ struct FlightLoopSettings {
   // missed its deadline: the deadline tick itself came half a period late.
   double miss_factor = 2.0;
   bool autostart = false;
+
+  // No pose for this long after a tick: the deadline tick (deadline_factor periods).
+  Duration deadline_period() const { return from_seconds(deadline_factor * nominal_period_s); }
 };
 
 // One named mission: its own controller (all built at start-up, so switching

@@ -1,5 +1,8 @@
-// Reads UDP and TCP packets from a pcap file (libpcap), for quadtrack-inspect
-// and the capture tests. Link layers: Ethernet, BSD loopback, Linux cooked, raw IP.
+// Reads UDP and TCP packets from a pcap file (libpcap), for quadtrack-inspect,
+// quadtrack-replay and the capture tests. Link layers: Ethernet (with one VLAN
+// tag), BSD and OpenBSD loopback, Linux cooked v1 and v2, raw IP. Timestamps
+// keep nanoseconds where the file has them (microsecond files read as whole
+// microseconds).
 #pragma once
 
 #include <cstdint>
@@ -27,7 +30,8 @@ inline constexpr std::uint8_t kFin = 0x01, kSyn = 0x02, kRst = 0x04, kPsh = 0x08
 struct CapturedPacket {
   std::uint64_t frame = 0;  // 1-based, as Wireshark numbers frames
   std::int64_t ts_sec = 0;
-  std::int64_t ts_usec = 0;
+  std::int64_t ts_usec = 0;  // ts_nsec / 1000
+  std::int64_t ts_nsec = 0;  // 0 .. 999 999 999
   Transport transport = Transport::kUdp;
   Endpoint source;
   Endpoint destination;
@@ -35,7 +39,7 @@ struct CapturedPacket {
   std::uint8_t tcp_flags = 0;
   std::span<const std::uint8_t> payload;  // valid until the next call to next()
   double time_s() const {
-    return static_cast<double>(ts_sec) + 1e-6 * static_cast<double>(ts_usec);
+    return static_cast<double>(ts_sec) + 1e-9 * static_cast<double>(ts_nsec);
   }
 };
 
@@ -47,8 +51,13 @@ class PcapReader {
   PcapReader(const PcapReader&) = delete;
   PcapReader& operator=(const PcapReader&) = delete;
 
-  // The next UDP or TCP packet over IPv4; other frames are skipped.
+  // The next UDP or TCP packet over IPv4; other frames are skipped. False at
+  // the end of the file, or on a read error (then error() says what).
   bool next(CapturedPacket& packet);
+  // "" after a clean end; else libpcap's reason (a truncated file, ...).
+  const std::string& error() const { return error_; }
+  std::uint64_t frames() const { return frame_; }  // frames read so far, skipped ones too
+  int link_type() const { return link_type_; }     // DLT_*
 
  private:
   PcapReader() = default;
@@ -56,6 +65,7 @@ class PcapReader {
   std::unique_ptr<Handle> handle_;
   int link_type_ = 0;
   std::uint64_t frame_ = 0;
+  std::string error_;
 };
 
 }  // namespace quadtrack::inspect
