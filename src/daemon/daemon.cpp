@@ -24,6 +24,7 @@
 #include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/control/mission.hpp"
+#include "quadtrack/daemon/adapters.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
 #include "quadtrack/daemon/io/control_protocol.hpp"
 #include "quadtrack/daemon/io/control_socket.hpp"
@@ -37,6 +38,14 @@ namespace quadtrack::daemon {
 namespace {
 
 double to_us(Duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
+
+// On the ground with no mocap pose for this long, the deadline ticks slow down
+// to kIdleDeadline: nothing can take off without fresh mocap (the supervisor
+// requires it), so the failsafes have nothing to guard, and a daemon left
+// running without a simulator or mocap system should not spin at 66 Hz. The
+// first pose ticks at once again (poses do not wait for the deadline).
+constexpr double kIdleAfterNoPoseS = 1.0;
+constexpr Duration kIdleDeadline = std::chrono::milliseconds(100);
 
 // An operator request on its way from the service thread to the flight thread.
 struct RequestSlot {
@@ -109,7 +118,8 @@ struct Daemon::Impl {
   std::unique_ptr<FlightLoop> loop;
   asio::steady_timer deadline{flight_io};
   Duration deadline_period{};
-  FlightLog flight_log;  // its writer thread does the file I/O
+  bool idle_wait = false;  // the deadline armed last is the slow idle one
+  FlightLog flight_log;    // its writer thread does the file I/O
 
   asio::io_context service_io;
   std::optional<ControlSocket> control;
@@ -174,8 +184,18 @@ struct Daemon::Impl {
     return session->send_now(command);
   }
 
+  // On the ground (supervisor and drone), without a pose for kIdleAfterNoPoseS.
+  bool idle() const {
+    const DroneState drone = drone_state(session_status.has_navdata, session_status.navdata);
+    const bool drone_down = drone == DroneState::kUnknown || drone == DroneState::kLanded ||
+                            drone == DroneState::kEmergency;
+    return !out.airborne && drone_down &&
+           (out.pose_age_s < 0 || out.pose_age_s > kIdleAfterNoPoseS);
+  }
+
   void arm_deadline(TimePoint from) {
-    deadline.expires_at(from + deadline_period);
+    idle_wait = idle();
+    deadline.expires_at(from + (idle_wait ? kIdleDeadline : deadline_period));
     deadline.async_wait([this](const asio::error_code& error) {
       if (!error) tick(TickCause::kDeadline, nullptr);
     });
@@ -201,6 +221,7 @@ struct Daemon::Impl {
       in.mission = r.mission;
     }
     in.shutdown = shutdown.load(std::memory_order_relaxed);
+    in.after_idle_wait = idle_wait;
 
     loop->update(in, out);
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
@@ -211,7 +232,7 @@ struct Daemon::Impl {
     const double latency = pose != nullptr ? to_us(sent - pose->receive_time) : std::nan("");
     compute_us.add(compute);
     if (pose != nullptr) latency_us.add(latency);
-    if (out.interval_s > 0) jitter_us.add(out.jitter_s * 1e6);
+    if (out.interval_s > 0 && !in.after_idle_wait) jitter_us.add(out.jitter_s * 1e6);
     if (out.control.mode == control::ControlMode::kMission) {
       mission_sum_d2 += out.control.d_m * out.control.d_m;
       mission_max_d = std::max(mission_max_d, out.control.d_m);

@@ -50,7 +50,8 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   if (has_last_tick_) {
     out.interval_s = seconds_since(last_tick_, in.now);
     out.jitter_s = std::abs(out.interval_s - settings_.nominal_period_s);
-    out.deadline_miss = out.interval_s > settings_.miss_factor * settings_.nominal_period_s;
+    out.deadline_miss =
+        !in.after_idle_wait && out.interval_s > settings_.miss_factor * settings_.nominal_period_s;
     if (out.deadline_miss) ++counters_.deadline_misses;
   }
   has_last_tick_ = true;

@@ -209,6 +209,11 @@ void StateEstimator::add_pose_kalman(const PoseMeasurement& pose, bool after_gap
 
 void StateEstimator::add_velocity_kalman(const VelocityMeasurement& velocity) {
   if (settings_.velocity_source == VelocitySource::kMocap || !kalman_.initialized()) return;
+  // Long after the filter's last measurement its state is stale anyway (the
+  // pose is older than pose_timeout_s); predicting over the whole gap would
+  // stall this tick. Not fused; the next pose after a gap restarts the filter.
+  if (velocity.t_s - kalman_.time() > std::max(settings_.pose_timeout_s, settings_.max_dt_s))
+    return;
   // A velocity older than the filter's time is fused at that time (at most a tick apart).
   kalman_.predict_to(velocity.t_s, commands_, settings_.latency_compensation_s);
   kalman_.correct_velocity(velocity.vx_V, velocity.vy_V);
@@ -239,8 +244,13 @@ EstimateStatus StateEstimator::estimate(double t_s, Estimate& out) const {
 
   if (settings_.type == EstimatorType::kKalman) {
     // The filter's state, predicted to t_s and on over the latency compensated.
+    // Never further than pose_timeout_s past the filter's time: beyond that the
+    // estimate is stale (the pose is at least that old), and an unbounded
+    // horizon would cost one Euler step per 5 ms since the last measurement
+    // on every tick (a daemon left without mocap spent ever more CPU on it).
     out.x = kalman_.state();
-    predict(model_, commands_, latency, kalman_.time(), t_s + latency, out.x);
+    const double until = std::min(t_s, kalman_.time() + settings_.pose_timeout_s);
+    predict(model_, commands_, latency, kalman_.time(), until + latency, out.x);
     const bool navdata_used = settings_.velocity_source != VelocitySource::kMocap && navdata_fresh;
     out.velocity_from_navdata = navdata_used;
     const bool velocity_ok = settings_.velocity_source == VelocitySource::kNavdata

@@ -228,6 +228,14 @@ TEST_CASE("flight loop: jitter and deadline misses from the tick times") {
   w.loop->update(in, out);
   CHECK(out.deadline_miss);
   CHECK(w.loop->counters().deadline_misses == 1);
+  // After the daemon's slow idle deadline (on the ground without mocap) a
+  // long interval is expected, not a miss.
+  in.now += 100ms;
+  in.after_idle_wait = true;
+  w.loop->update(in, out);
+  CHECK(out.interval_s == Approx(0.1));
+  CHECK_FALSE(out.deadline_miss);
+  CHECK(w.loop->counters().deadline_misses == 1);
   CHECK(out.pose_age_s == -1.0);
   CHECK(out.navdata_age_s == -1.0);
 }

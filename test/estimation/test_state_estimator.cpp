@@ -361,3 +361,38 @@ TEST_CASE("the Kalman filter fuses navdata velocity and restarts after a gap") {
   in.t_s = in.pose.t_s = 0.71;
   CHECK(est.update(in, e) == EstimateStatus::kOk);
 }
+
+TEST_CASE("the Kalman estimate long after the last pose is bounded - stale and held") {
+  // Without mocap for an hour the daemon still asks for an estimate on every
+  // deadline tick: the prediction stops pose_timeout_s after the filter's
+  // last measurement (it is stale from there on), so each call costs the same.
+  EstimatorSettings s = mocap_only(EstimatorType::kKalman);
+  s.velocity_source = VelocitySource::kAuto;
+  StateEstimator est(s);
+  model::Control u = model::Control::Zero();
+  u(model::kUf) = 0.5;
+  Estimate e;
+  for (int k = 0; k <= 100; ++k) {  // 1 s of poses moving forward, u_f = 0.5 sent
+    EstimatorInput in;
+    in.t_s = k * 0.01;
+    in.has_pose = true;
+    in.pose = {in.t_s, 0.002 * k * k * 0.01, 0, 1, 0};
+    in.u = u;
+    est.update(in, e);
+  }
+  Estimate soon, hour;
+  CHECK(estimate(est, 1.0 + s.pose_timeout_s + 0.5, soon) == EstimateStatus::kPoseStale);
+  CHECK(estimate(est, 3601.0, hour) == EstimateStatus::kPoseStale);
+  CHECK(hour.pose_age_s == Approx(3600.0));
+  CHECK(hour.x.allFinite());
+  CHECK(hour.x.isApprox(soon.x));
+  // A navdata velocity an hour later is not fused (the filter is stale; the
+  // next pose restarts it), so the held estimate does not move either.
+  EstimatorInput late;
+  late.t_s = 3601.0;
+  late.has_velocity = true;
+  late.velocity = {3601.0, 1.0, 1.0};
+  est.update(late, e);
+  CHECK(e.status == EstimateStatus::kPoseStale);
+  CHECK(e.x.isApprox(soon.x));
+}

@@ -52,6 +52,9 @@ struct FlightLoopInput {
   SupervisorRequest request = SupervisorRequest::kNone;
   int mission = -1;  // kMission: index into the missions (-1: the current one)
   bool shutdown = false;
+  // The previous tick armed the daemon's slow idle deadline (on the ground,
+  // no mocap): the interval since then is not a deadline miss.
+  bool after_idle_wait = false;
 };
 
 struct FlightLoopOutput {
