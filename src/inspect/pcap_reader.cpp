@@ -27,7 +27,11 @@ struct PcapReader::Handle {
 
 std::unique_ptr<PcapReader> PcapReader::open(const std::string& path, std::string& error) {
   char errbuf[PCAP_ERRBUF_SIZE] = {};
-  pcap_t* pcap = pcap_open_offline(path.c_str(), errbuf);
+  // Nanosecond precision: libpcap scales a microsecond file up (exactly) and
+  // hands a nanosecond file's stamps through untouched (the default would
+  // round them to microseconds).
+  pcap_t* pcap =
+      pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO, errbuf);
   if (pcap == nullptr) {
     error = errbuf;
     return nullptr;
@@ -85,7 +89,7 @@ bool PcapReader::next(CapturedPacket& packet) {
     const std::size_t l4_length = ip_total - ip_header;
     packet.frame = frame_;
     packet.ts_sec = header->ts.tv_sec;
-    packet.ts_usec = header->ts.tv_usec;
+    packet.ts_nsec = header->ts.tv_usec;  // nanoseconds at this precision
     packet.source.ipv4 = be32(ip + 12);
     packet.destination.ipv4 = be32(ip + 16);
     if (protocol == 17 && l4_length >= 8) {

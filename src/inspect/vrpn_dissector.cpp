@@ -118,7 +118,7 @@ class VrpnDissector final : public Dissector {
     std::string line;
     append(line, "#", std::to_string(event.packet->frame), " ",
            time_text(static_cast<std::uint32_t>(event.packet->ts_sec),
-                     static_cast<std::uint32_t>(event.packet->ts_usec)),
+                     static_cast<std::uint32_t>(event.packet->ts_nsec / 1000)),
            event.channel == vrpn::Channel::kUdp ? " VRPN/UDP " : " VRPN/TCP ",
            event.source.to_string(), "->", event.destination.to_string(), " ");
     const std::string link = std::to_string(event.link);

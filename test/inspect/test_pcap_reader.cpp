@@ -1,4 +1,13 @@
+#include <pcap/pcap.h>
+#include <unistd.h>
+
+#include <array>
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "quadtrack/inspect/pcap_reader.hpp"
 
@@ -6,8 +15,7 @@ using namespace quadtrack::inspect;
 
 TEST_CASE("pcap reader walks the VRPN capture's UDP and TCP packets") {
   std::string error;
-  auto reader =
-      PcapReader::open(QUADTRACK_DATA_DIR "/vrpn/a_full_session_udp.pcap", error);
+  auto reader = PcapReader::open(QUADTRACK_DATA_DIR "/vrpn/a_full_session_udp.pcap", error);
   REQUIRE(reader);
   CapturedPacket packet;
   int udp = 0, tcp = 0, syn = 0;
@@ -29,4 +37,77 @@ TEST_CASE("pcap reader reports a missing file") {
   std::string error;
   CHECK_FALSE(PcapReader::open("/nonexistent.pcap", error));
   CHECK_FALSE(error.empty());
+}
+
+namespace {
+
+// A pcap of one UDP datagram per timestamp (Linux cooked frames), written by
+// libpcap itself at the given precision; `fraction` is in that precision's unit.
+void write_udp_pcap(const std::string& path, int precision,
+                    const std::vector<std::pair<long, long>>& stamps) {
+  pcap_t* pcap =
+      pcap_open_dead_with_tstamp_precision(DLT_LINUX_SLL, 65535, static_cast<u_int>(precision));
+  REQUIRE(pcap != nullptr);
+  pcap_dumper_t* dumper = pcap_dump_open(pcap, path.c_str());
+  REQUIRE(dumper != nullptr);
+  std::array<std::uint8_t, 16 + 20 + 8 + 4> frame{};
+  frame[14] = 0x08;  // SLL protocol: IPv4
+  std::uint8_t* ip = frame.data() + 16;
+  ip[0] = 0x45;
+  ip[3] = 20 + 8 + 4;  // total length
+  ip[8] = 64;
+  ip[9] = 17;  // UDP
+  ip[12] = ip[16] = 127;
+  ip[15] = ip[19] = 1;
+  std::uint8_t* udp = ip + 20;
+  udp[0] = 0x15, udp[1] = 0xb4;  // 5556
+  udp[2] = 0x15, udp[3] = 0xb3;
+  udp[5] = 8 + 4;
+  for (const auto& [sec, fraction] : stamps) {
+    pcap_pkthdr header{};
+    header.ts.tv_sec = sec;
+    header.ts.tv_usec = fraction;
+    header.caplen = header.len = static_cast<bpf_u_int32>(frame.size());
+    pcap_dump(reinterpret_cast<u_char*>(dumper), &header, frame.data());
+  }
+  pcap_dump_close(dumper);
+  pcap_close(pcap);
+}
+
+std::vector<std::pair<std::int64_t, std::int64_t>> read_stamps(const std::string& path) {
+  std::string error;
+  auto reader = PcapReader::open(path, error);
+  INFO(error);
+  REQUIRE(reader);
+  std::vector<std::pair<std::int64_t, std::int64_t>> out;
+  CapturedPacket packet;
+  while (reader->next(packet)) {
+    CHECK(packet.destination.port == 5555);
+    CHECK(packet.payload.size() == 4);
+    out.emplace_back(packet.ts_sec, packet.ts_nsec);
+  }
+  return out;
+}
+
+std::string temp_path(const char* name) {
+  return (std::filesystem::temp_directory_path() /
+          (std::string("quadtrack-pcap-") + std::to_string(::getpid()) + "-" + name))
+      .string();
+}
+
+}  // namespace
+
+TEST_CASE("pcap reader keeps nanosecond timestamps - and reads microsecond files exactly") {
+  const std::string nano = temp_path("nano.pcap");
+  write_udp_pcap(nano, PCAP_TSTAMP_PRECISION_NANO,
+                 {{1700000000, 123456789}, {1700000000, 123456790}, {1700000001, 999999999}});
+  CHECK(read_stamps(nano) ==
+        std::vector<std::pair<std::int64_t, std::int64_t>>{
+            {1700000000, 123456789}, {1700000000, 123456790}, {1700000001, 999999999}});
+  const std::string micro = temp_path("micro.pcap");
+  write_udp_pcap(micro, PCAP_TSTAMP_PRECISION_MICRO, {{1700000000, 123456}, {1700000002, 999999}});
+  CHECK(read_stamps(micro) == std::vector<std::pair<std::int64_t, std::int64_t>>{
+                                  {1700000000, 123456000}, {1700000002, 999999000}});
+  std::remove(nano.c_str());
+  std::remove(micro.c_str());
 }

@@ -1,5 +1,6 @@
 // Reads UDP and TCP packets from a pcap file (libpcap), for quadtrack-inspect
-// and the capture tests. Link layers: Ethernet, BSD loopback, Linux cooked, raw IP.
+// and the capture tests. Link layers: Ethernet, BSD loopback, Linux cooked, raw IP;
+// microsecond and nanosecond timestamp files.
 #pragma once
 
 #include <cstdint>
@@ -26,8 +27,10 @@ inline constexpr std::uint8_t kFin = 0x01, kSyn = 0x02, kRst = 0x04, kPsh = 0x08
 
 struct CapturedPacket {
   std::uint64_t frame = 0;  // 1-based, as Wireshark numbers frames
+  // Capture time. Nanosecond pcaps (quadtrackd --record) keep every digit;
+  // microsecond ones read as whole microseconds (ts_nsec a multiple of 1000).
   std::int64_t ts_sec = 0;
-  std::int64_t ts_usec = 0;
+  std::int64_t ts_nsec = 0;
   Transport transport = Transport::kUdp;
   Endpoint source;
   Endpoint destination;
@@ -35,7 +38,7 @@ struct CapturedPacket {
   std::uint8_t tcp_flags = 0;
   std::span<const std::uint8_t> payload;  // valid until the next call to next()
   double time_s() const {
-    return static_cast<double>(ts_sec) + 1e-6 * static_cast<double>(ts_usec);
+    return static_cast<double>(ts_sec) + 1e-9 * static_cast<double>(ts_nsec);
   }
 };
 

@@ -79,7 +79,9 @@ std::uint32_t initial_sequence(const TapEndpoint& s, const TapEndpoint& d) {
 
 struct PcapRecorder::Impl {
   Impl(const std::string& file, std::size_t ring_records) : path(file), ring(ring_records) {
-    pcap = ::pcap_open_dead(DLT_LINUX_SLL, 65535);
+    // Nanosecond timestamps: each frame's time is the daemon's own receive
+    // (or send) time to the nanosecond, so a replay sees what the loop saw.
+    pcap = ::pcap_open_dead_with_tstamp_precision(DLT_LINUX_SLL, 65535, PCAP_TSTAMP_PRECISION_NANO);
     if (pcap == nullptr) throw PcapRecorderError("--record " + path + ": pcap_open_dead failed");
     dumper = ::pcap_dump_open(pcap, path.c_str());
     if (dumper == nullptr) {
@@ -233,9 +235,9 @@ struct PcapRecorder::Impl {
     pcap_pkthdr header{};
     const auto wall = wall_origin + std::chrono::duration_cast<std::chrono::system_clock::duration>(
                                         s.time - steady_origin);
-    const auto us = std::chrono::duration_cast<std::chrono::microseconds>(wall.time_since_epoch());
-    header.ts.tv_sec = static_cast<time_t>(us.count() / 1000000);
-    header.ts.tv_usec = static_cast<suseconds_t>(us.count() % 1000000);
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wall.time_since_epoch());
+    header.ts.tv_sec = static_cast<time_t>(ns.count() / 1000000000);
+    header.ts.tv_usec = static_cast<suseconds_t>(ns.count() % 1000000000);  // ns in a nano pcap
     header.caplen = static_cast<bpf_u_int32>(captured);
     header.len = static_cast<bpf_u_int32>(kSllBytes + ip_total);
     ::pcap_dump(reinterpret_cast<u_char*>(dumper), &header, frame.data());

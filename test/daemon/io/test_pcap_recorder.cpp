@@ -270,3 +270,36 @@ TEST_CASE("pcap_recorder: real VRPN traffic - AT and navdata decode with quadtra
   CHECK(navdata_lines == kNavdata);
   if (!tcp_only) CHECK(datagrams > 0);
 }
+
+TEST_CASE("pcap_recorder: nanosecond pcap - the receive times kept to the nanosecond") {
+  test::TempDir dir;
+  const std::string path = dir.file("nano.pcap");
+  const TimePoint t0 = Clock::now();
+  // Offsets that a microsecond pcap would round away.
+  const std::vector<std::chrono::nanoseconds> offsets = {0ns,    1ns,          999ns,
+                                                         1001ns, 10'000'007ns, 2'000'000'003ns};
+  {
+    daemon::PcapRecorder recorder(path);
+    std::vector<Sent> log;
+    for (const auto offset : offsets)
+      tap(recorder, log, TapTransport::kUdp, TapDirection::kIn, {kLoopback, 1000},
+          {kLoopback, 2000}, text_bytes("x"), t0 + offset);
+    REQUIRE(recorder.drain(10s));
+  }
+  // The file says nanoseconds (libpcap's magic 0xa1b23c4d, native byte order).
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  REQUIRE(f != nullptr);
+  std::uint32_t magic = 0;
+  CHECK(std::fread(&magic, sizeof magic, 1, f) == 1);
+  std::fclose(f);
+  CHECK(magic == 0xa1b23c4du);
+  const auto packets = read_all(path);
+  REQUIRE(packets.size() == offsets.size());
+  const auto ns = [](const inspect::CapturedPacket& p) {
+    return p.ts_sec * 1'000'000'000LL + p.ts_nsec;
+  };
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    INFO("frame " << i);
+    CHECK(ns(packets[i].packet) - ns(packets[0].packet) == offsets[i].count());
+  }
+}
