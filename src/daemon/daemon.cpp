@@ -110,6 +110,7 @@ struct Daemon::Impl {
   asio::steady_timer deadline{flight_io};
   Duration deadline_period{};
   TimePoint deadline_at{};  // the armed deadline
+  bool idle_wait = false;   // the deadline armed last is the slow idle one
   FlightLog flight_log;     // its writer thread does the file I/O
 
   asio::io_context service_io;
@@ -170,7 +171,8 @@ struct Daemon::Impl {
   }
 
   void arm_deadline(TimePoint from) {
-    deadline_at = from + deadline_period;
+    idle_wait = idle_deadline(out, session_status);
+    deadline_at = from + (idle_wait ? kIdleDeadline : deadline_period);
     deadline.expires_at(deadline_at);
     deadline.async_wait([this, at = deadline_at](const asio::error_code& error) {
       // A timer re-armed after it had expired still runs its old handler: skip that.
@@ -202,6 +204,7 @@ struct Daemon::Impl {
       in.mission = r.mission;
     }
     in.shutdown = shutdown.load(std::memory_order_relaxed);
+    in.after_idle_wait = idle_wait;
 
     loop->update(in, out);
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
@@ -212,7 +215,7 @@ struct Daemon::Impl {
     const double latency = pose != nullptr ? to_us(sent - pose->receive_time) : std::nan("");
     compute_us.add(compute);
     if (pose != nullptr) latency_us.add(latency);
-    if (out.interval_s > 0) jitter_us.add(out.jitter_s * 1e6);
+    if (out.interval_s > 0 && !in.after_idle_wait) jitter_us.add(out.jitter_s * 1e6);
     if (out.control.mode == control::ControlMode::kMission) {
       mission_sum_d2 += out.control.d_m * out.control.d_m;
       mission_max_d = std::max(mission_max_d, out.control.d_m);

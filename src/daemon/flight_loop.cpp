@@ -22,6 +22,13 @@ bool flies(ControlDemand demand) {
 
 }  // namespace
 
+bool idle_deadline(const FlightLoopOutput& out, const ardrone::SessionStatus& session) {
+  const DroneState drone = drone_state(session.has_navdata, session.navdata);
+  const bool drone_down = drone == DroneState::kUnknown || drone == DroneState::kLanded ||
+                          drone == DroneState::kEmergency;
+  return !out.airborne && drone_down && (out.pose_age_s < 0 || out.pose_age_s > kIdleAfterNoPoseS);
+}
+
 FlightLoop::FlightLoop(const FlightLoopSettings& settings, const SupervisorSettings& supervisor,
                        std::vector<FlightMission> missions, TimePoint origin)
     : settings_(settings),
@@ -51,7 +58,8 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   if (has_last_tick_) {
     out.interval_s = seconds_since(last_tick_, started);
     out.jitter_s = std::abs(out.interval_s - settings_.nominal_period_s);
-    out.deadline_miss = out.interval_s > settings_.miss_factor * settings_.nominal_period_s;
+    out.deadline_miss =
+        !in.after_idle_wait && out.interval_s > settings_.miss_factor * settings_.nominal_period_s;
     if (out.deadline_miss) ++counters_.deadline_misses;
   }
   has_last_tick_ = true;

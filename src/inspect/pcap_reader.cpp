@@ -27,6 +27,9 @@ struct PcapReader::Handle {
 
 std::unique_ptr<PcapReader> PcapReader::open(const std::string& path, std::string& error) {
   char errbuf[PCAP_ERRBUF_SIZE] = {};
+  // Nanosecond precision: libpcap scales a microsecond file up (exactly) and
+  // hands a nanosecond file's stamps through untouched (the default would
+  // round them to microseconds).
   pcap_t* pcap =
       pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO, errbuf);
   if (pcap == nullptr) {
@@ -98,8 +101,7 @@ bool PcapReader::next(CapturedPacket& packet) {
     const std::size_t l4_length = ip_total - ip_header;
     packet.frame = frame_;
     packet.ts_sec = header->ts.tv_sec;
-    packet.ts_nsec = header->ts.tv_usec;  // nanoseconds: the file was opened so
-    packet.ts_usec = packet.ts_nsec / 1000;
+    packet.ts_nsec = header->ts.tv_usec;  // nanoseconds at this precision
     packet.source.ipv4 = be32(ip + 12);
     packet.destination.ipv4 = be32(ip + 16);
     if (protocol == 17 && l4_length >= 8) {

@@ -126,6 +126,7 @@ struct Replayer::Impl {
 
   // The flight loop's deadline timer.
   bool deadline_armed = false;
+  bool idle_wait = false;  // the deadline armed is the slow idle one
   TimePoint deadline{};
 
   // Poses of the packet at hand not ticked yet (a frame may hold several).
@@ -347,13 +348,16 @@ struct Replayer::Impl {
     in.request = daemon::SupervisorRequest::kNone;
     in.mission = -1;
     in.shutdown = false;
+    in.after_idle_wait = idle_wait;
     loop->update(in, out);
     // Session::request, then Session::send_now: the command is the session's
     // latest; it sends at once if the drone flies under command.
     session.request(out.flight_request);
     session.set_command(out.command, now);
+    // Daemon::Impl::arm_deadline, with the session as the tick began.
+    idle_wait = daemon::idle_deadline(out, session.status());
     deadline_armed = true;
-    deadline = now + deadline_period;
+    deadline = now + (idle_wait ? daemon::kIdleDeadline : deadline_period);
     ++counters.ticks;
     ++(pose != nullptr ? counters.pose_ticks : counters.deadline_ticks);
     if (out.airborne) ++counters.airborne_ticks;

@@ -204,7 +204,9 @@ class VirtualDaemon {
     in_.has_pose = pose != nullptr;
     if (pose != nullptr) in_.pose = *pose;
     in_.session = &session_.status();
+    in_.after_idle_wait = idle_wait_;
     loop_->update(in_, out_);
+    const bool idle = daemon::idle_deadline(out_, session_.status());
     ++result_.ticks;
     ++(pose != nullptr ? result_.pose_ticks : result_.deadline_ticks);
     if (out_.control.mode == control::ControlMode::kMission) ++result_.mission_ticks;
@@ -217,10 +219,13 @@ class VirtualDaemon {
       ++result_.sends;
     }
     busy_until_ = send;
+    idle_wait_ = idle;
     arm_deadline(now);
   }
 
-  void arm_deadline(TimePoint from) { deadline_ = from + deadline_period_; }
+  void arm_deadline(TimePoint from) {
+    deadline_ = from + (idle_wait_ ? daemon::kIdleDeadline : deadline_period_);
+  }
 
   // Session::tick, and its datagrams sent.
   void session_tick(TimePoint t) {
@@ -266,6 +271,7 @@ class VirtualDaemon {
   daemon::FlightLoopOutput out_;
   ardrone::SessionOutput out_session_;
   bool flew_ = false;
+  bool idle_wait_ = false;
   VirtualFlightResult result_;
 };
 

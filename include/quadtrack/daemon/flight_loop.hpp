@@ -37,6 +37,15 @@ struct FlightLoopSettings {
   Duration deadline_period() const { return from_seconds(deadline_factor * nominal_period_s); }
 };
 
+// On the ground with no mocap pose for kIdleAfterNoPoseS, the daemon's
+// deadline ticks slow down to kIdleDeadline: nothing can take off without
+// fresh mocap (the supervisor requires it), so the failsafes have nothing to
+// guard, and a daemon left running without a simulator or mocap system should
+// not spin at 66 Hz. The first pose ticks at once again (poses do not wait for
+// the deadline). Here, not in the daemon, so that a replay arms the same.
+inline constexpr double kIdleAfterNoPoseS = 1.0;
+inline constexpr Duration kIdleDeadline = std::chrono::milliseconds(100);
+
 // One named mission: its own controller (all built at start-up, so switching
 // missions in flight allocates nothing).
 struct FlightMission {
@@ -58,6 +67,9 @@ struct FlightLoopInput {
   SupervisorRequest request = SupervisorRequest::kNone;
   int mission = -1;  // kMission: index into the missions (-1: the current one)
   bool shutdown = false;
+  // The previous tick armed the daemon's slow idle deadline (on the ground,
+  // no mocap): the interval since then is not a deadline miss.
+  bool after_idle_wait = false;
 };
 
 struct FlightLoopOutput {
@@ -84,6 +96,11 @@ struct FlightLoopCounters {
   std::uint64_t transitions = 0;
   std::uint64_t refused_requests = 0;
 };
+
+// After the tick `out`, with the session as it was at its start: is the
+// next deadline the slow idle one (on the ground, supervisor and drone, no
+// pose for kIdleAfterNoPoseS)?
+bool idle_deadline(const FlightLoopOutput& out, const ardrone::SessionStatus& session);
 
 class FlightLoop {
  public:

@@ -29,9 +29,10 @@ inline constexpr std::uint8_t kFin = 0x01, kSyn = 0x02, kRst = 0x04, kPsh = 0x08
 
 struct CapturedPacket {
   std::uint64_t frame = 0;  // 1-based, as Wireshark numbers frames
+  // Capture time. Nanosecond pcaps (quadtrackd --record) keep every digit;
+  // microsecond ones read as whole microseconds (ts_nsec a multiple of 1000).
   std::int64_t ts_sec = 0;
-  std::int64_t ts_usec = 0;  // ts_nsec / 1000
-  std::int64_t ts_nsec = 0;  // 0 .. 999 999 999
+  std::int64_t ts_nsec = 0;
   Transport transport = Transport::kUdp;
   Endpoint source;
   Endpoint destination;
