@@ -55,7 +55,8 @@ endif()
 # quadtrackd and quadtrack-sim serve as separate processes.
 quadtrack_add_tests(daemon/integration)
 if(TARGET quadtrack-test-daemon-integration)
-  add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrackctl quadtrack-sim)
+  add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrackctl quadtrack-sim
+                   quadtrack-inspect)
 endif()
 
 # tools/quadtrack-tune (Python 3 with numpy): one ctest entry per case of test/tune/test_tune.py.

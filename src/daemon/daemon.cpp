@@ -30,6 +30,7 @@
 #include "quadtrack/daemon/io/control_socket.hpp"
 #include "quadtrack/daemon/io/daemon_status.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
+#include "quadtrack/daemon/io/pcap_recorder.hpp"
 #include "quadtrack/daemon/io/timing_stats.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 
@@ -113,6 +114,8 @@ struct Daemon::Impl {
   TimePoint start_time = Clock::now();
 
   asio::io_context flight_io;
+  // --record: declared before the socket owners that report to it, so it outlives them.
+  std::unique_ptr<PcapRecorder> recorder;
   std::optional<ardrone::Session> session;
   std::optional<mocap::VrpnClient> mocap;
   std::unique_ptr<FlightLoop> loop;
@@ -158,6 +161,11 @@ struct Daemon::Impl {
     loop = std::make_unique<FlightLoop>(fl, settings.supervisor, std::move(missions), start_time);
     session.emplace(flight_io, settings.session);
     mocap.emplace(flight_io, settings.mocap);
+    if (!options.record_path.empty()) {
+      recorder = std::make_unique<PcapRecorder>(options.record_path);  // throws, naming the file
+      session->set_tap(recorder.get());
+      mocap->set_tap(recorder.get());
+    }
     mocap->on_pose([this](std::size_t index, const mocap::TrackedPose& pose) {
       if (index == 0) tick(TickCause::kPose, &pose);
     });
@@ -329,6 +337,13 @@ struct Daemon::Impl {
     s.ticks = loop->counters().ticks;
     s.poses = poses;
     s.commands_sent = commands_sent;
+    s.at_datagrams = session_status.counters.at_datagrams_sent;
+    s.send_errors = session_status.counters.send_errors;
+    s.mocap_datagrams = mocap->counters().datagrams;
+    if (recorder) {
+      s.pcap_records = recorder->records();
+      s.pcap_dropped = recorder->dropped();
+    }
     set_text(s.flight_log, flight_log.current_path());
     s.flight_log_rows = flight_log.rows();
     s.flight_log_dropped = flight_log.dropped();
@@ -410,7 +425,12 @@ int Daemon::run() {
     d.flight_io.stop();
   });
   flight.join();
-  d.publish_status();  // the final figures (the flight thread has stopped)
+  // The final figures (the flight thread has stopped): the session's counters
+  // include its last REF + hover PCMD, and the pcap holds every datagram.
+  d.session_status = d.session->status();
+  if (d.recorder && !d.recorder->drain(std::chrono::seconds(5)))
+    spdlog::warn("--record {}: the writer did not catch up within 5 s", d.recorder->path());
+  d.publish_status();
   asio::post(d.service_io, [&d] {
     d.control->stop();
     d.service_io.stop();
@@ -425,6 +445,11 @@ int Daemon::run() {
       s.state, s.ticks, s.poses, s.deadline_misses, s.latency_us_p50, s.latency_us_p99,
       s.latency_us_max, s.jitter_us_p50, s.jitter_us_p99, s.jitter_us_max, s.compute_us_p50,
       s.compute_us_p99, s.compute_us_max);
+  spdlog::info("datagrams: at_datagrams={} send_errors={} mocap_datagrams={}{}", s.at_datagrams,
+               s.send_errors, s.mocap_datagrams,
+               d.recorder ? fmt::format(" pcap_records={} pcap_dropped={} pcap={}", s.pcap_records,
+                                        s.pcap_dropped, d.recorder->path())
+                          : std::string());
   return code;
 }
 

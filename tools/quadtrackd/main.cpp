@@ -17,6 +17,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/daemon.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
+#include "quadtrack/daemon/io/pcap_recorder.hpp"
 #include "quadtrack_version.hpp"
 
 namespace {
@@ -136,10 +137,6 @@ int main(int argc, char** argv) {
     std::cerr << "quadtrackd: config error: " << dir_error << "\n";
     return config::kConfigExitCode;
   }
-  if (!args.record.empty()) {
-    std::cerr << "quadtrackd: --record: the pcap recorder is not in this build yet\n";
-    return kUsageExitCode;
-  }
   if (args.check_config) {
     std::cout << "quadtrackd: " << args.config << ": ok\n";
     return 0;
@@ -150,6 +147,9 @@ int main(int argc, char** argv) {
   } catch (const config::ConfigError& error) {
     std::cerr << "quadtrackd: config error: " << error.what() << "\n";
     return config::kConfigExitCode;
+  } catch (const daemon::PcapRecorderError& error) {
+    std::cerr << "quadtrackd: " << error.what() << "\n";
+    return daemon::kExitCantCreate;
   } catch (const std::exception& error) {
     spdlog::error("quadtrackd: {}", error.what());
     return daemon::kExitSoftware;

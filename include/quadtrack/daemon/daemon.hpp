@@ -20,6 +20,7 @@ struct DaemonOptions {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitUnavailable = 69;      // EX_UNAVAILABLE: a socket could not be bound
 inline constexpr int kExitSoftware = 70;         // EX_SOFTWARE
+inline constexpr int kExitCantCreate = 73;       // EX_CANTCREAT: the --record file
 inline constexpr int kExitShutdownTimeout = 75;  // EX_TEMPFAIL: still airborne at the deadline
 
 class Daemon {

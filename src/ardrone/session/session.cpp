@@ -61,6 +61,7 @@ void Session::stop() {
   asio::error_code ignored;
   at_socket_.close(ignored);
   navdata_socket_.close(ignored);
+  publish(last_compute_time_s_);  // the counters include the last datagram
 }
 
 void Session::set_command(const SessionCommand& command) {

@@ -53,6 +53,9 @@ std::string to_json(const DaemonStatus& s) {
   j["ticks"] = s.ticks;
   j["poses"] = s.poses;
   j["commands_sent"] = s.commands_sent;
+  j["at_datagrams"] = s.at_datagrams;
+  j["send_errors"] = s.send_errors;
+  j["mocap_datagrams"] = s.mocap_datagrams;
   j["flight_log_rows"] = s.flight_log_rows;
   j["flight_log_dropped"] = s.flight_log_dropped;
   j["pcap_records"] = s.pcap_records;

@@ -17,8 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "support/process.hpp"
-#include "support/sim_serve.hpp"
+#include "daemon_fixture.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::test;
@@ -26,62 +25,11 @@ using namespace std::chrono_literals;
 
 namespace {
 
-const std::string kDaemon = QUADTRACK_BINARY_DIR "/quadtrackd";
-const std::string kSim = QUADTRACK_BINARY_DIR "/quadtrack-sim";
-const std::string kSimConfig = QUADTRACK_SOURCE_DIR "/config/sim.yaml";
-
 // The square of the autostart test: side 0.5 m at 0.25 m/s (8 s), at 1.3 m
 // (above the 1 m take-off height, so the daemon holds at the start point first).
 const std::vector<std::string> kSquare = {"mission.type=square", "mission.square.side_m=0.5",
                                           "mission.square.speed_mps=0.25",
                                           "mission.square.altitude_m=1.3"};
-
-std::string unique_dir() {
-  char templ[] = "/tmp/quadtrackd-test-XXXXXX";
-  const char* dir = ::mkdtemp(templ);
-  REQUIRE(dir != nullptr);
-  return dir;
-}
-
-// Serve (fake drone + VRPN at 100 Hz, 1 s take-off) and the daemon's --set list for it.
-struct World {
-  SimServe serve;
-  std::string dir = unique_dir();
-  explicit World(const std::vector<std::string>& serve_sets = {}, double duration_s = 90)
-      : serve(duration_s, with_takeoff(serve_sets)) {
-    REQUIRE(serve.read_ports());
-  }
-  static std::vector<std::string> with_takeoff(std::vector<std::string> sets) {
-    sets.insert(sets.begin(), "sim.drone.takeoff_s=1.0");
-    return sets;
-  }
-  std::vector<std::string> daemon_args(const std::vector<std::string>& sets) const {
-    std::vector<std::string> args = {"--config", kSimConfig};
-    std::vector<std::string> all = serve.client_sets();
-    all.push_back("daemon.socket=" + dir + "/ctl.sock");
-    all.push_back("logging.flight_dir=" + dir);
-    all.insert(all.end(), sets.begin(), sets.end());
-    for (const auto& s : all) {
-      args.push_back("--set");
-      args.push_back(s);
-    }
-    return args;
-  }
-};
-
-// Waits for a stderr line containing `text`.
-bool saw(Process& p, const std::string& text, std::chrono::milliseconds limit) {
-  return p
-      .wait_for_line([&](const std::string& line) { return line.find(text) != std::string::npos; },
-                     limit, true)
-      .has_value();
-}
-
-double number_after(const std::string& text, const std::string& key) {
-  const auto at = text.find(key);
-  if (at == std::string::npos) return -1;
-  return std::stod(text.substr(at + key.size()));
-}
 
 // The one file in `dir` ending in `suffix` ("" if none or several).
 std::string only_file(const std::string& dir, const std::string& suffix) {

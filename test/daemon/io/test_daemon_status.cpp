@@ -28,6 +28,8 @@ TEST_CASE("daemon_status: to_json carries the fields of status --json") {
   s.compute_us_p99 = 90;
   s.deadline_misses = 3;
   s.ticks = 6000;
+  s.at_datagrams = 501;
+  s.mocap_datagrams = 800;
 
   const auto j = nlohmann::json::parse(to_json(s));
   for (const char* key : {"state", "mission", "d_m", "battery_pct", "pose_age_ms", "navdata_age_ms",
@@ -50,6 +52,9 @@ TEST_CASE("daemon_status: to_json carries the fields of status --json") {
   CHECK(j["compute_us_p99"] == Approx(90));
   CHECK(j["deadline_misses"] == 3);
   CHECK(j["ticks"] == 6000);
+  CHECK(j["at_datagrams"] == 501);  // what --record's pcap holds, for comparison
+  CHECK(j["mocap_datagrams"] == 800);
+  CHECK(j["send_errors"] == 0);
 }
 
 TEST_CASE("daemon_status: unterminated text - bad bytes and NaN still give valid JSON") {

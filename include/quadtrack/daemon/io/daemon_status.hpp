@@ -37,6 +37,9 @@ struct DaemonStatus {
   std::uint64_t ticks = 0;               // control-loop ticks
   std::uint64_t poses = 0;               // mocap poses received
   std::uint64_t commands_sent = 0;       // AT command datagrams sent by the loop
+  std::uint64_t at_datagrams = 0;        // AT datagrams the session sent (loop and keep-alive)
+  std::uint64_t send_errors = 0;         // datagrams the session's sockets refused
+  std::uint64_t mocap_datagrams = 0;     // VRPN UDP datagrams read from the server
   std::uint64_t flight_log_rows = 0;     // rows written to the flight log
   std::uint64_t flight_log_dropped = 0;  // rows dropped (writer behind, or size cap)
   std::uint64_t pcap_records = 0;        // datagrams written by --record

@@ -3,7 +3,9 @@
 // never allocates; drops are counted), and a writer thread that writes them
 // as a standard pcap (libpcap, Linux cooked frames "SLL" with synthesized
 // IPv4 + UDP/TCP headers carrying the real addresses and ports, receive
-// timestamps) that Wireshark, tcpdump and quadtrack-inspect open.
+// timestamps to the nanosecond: a nanosecond pcap, so that a replay sees each
+// datagram at the time the daemon saw it) that Wireshark, tcpdump and
+// quadtrack-inspect open.
 //
 // TCP: payloads become segments with per-flow sequence numbers (the
 // producer numbers them, so a dropped segment leaves a hole the reader sees
@@ -14,10 +16,11 @@
 // is truncated (caplen < len, as a snap length would; Wireshark shows such
 // frames, quadtrack-inspect's reader skips them).
 //
-// Wiring (daemon-core): construct at start-up with the --record path (throws
-// PcapRecorderError naming the file), hand it to VrpnClient::set_tap and
-// Session::set_tap before start(); on_datagram is called on the flight
-// thread only (one producer). The destructor drains, flushes and closes.
+// quadtrackd constructs it at start-up with the --record path (throws
+// PcapRecorderError naming the file: exit 73) and hands it to
+// VrpnClient::set_tap and Session::set_tap before start(); on_datagram is
+// called on the flight thread only (one producer). The destructor drains,
+// flushes and closes.
 #pragma once
 
 #include <chrono>
