@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <sstream>
+#include <utility>
 
 #include "quadtrack/daemon/supervisor.hpp"
 
@@ -428,19 +429,26 @@ TEST_CASE("supervisor: outside the geofence hovers - then lands") {
   CHECK(hovered == 500ms);
 }
 
-TEST_CASE("supervisor: a solver fault hovers and recovers - a lasting one lands") {
-  Bench b;
-  fly(b);
-  auto in = healthy(DroneState::kFlying);
-  in.controller = ControllerVerdict::kSolverFault;
-  b.step(in);
-  CHECK(b.out.demand == ControlDemand::kHover);
-  CHECK(b.out.fault == TransitionReason::kSolverFault);
-  b.step(healthy(DroneState::kFlying));
-  CHECK(b.out.demand == ControlDemand::kHold);
-  const auto hovered = hover_time(b, in);
-  CHECK(hovered == 1500ms);
-  CHECK(b.out.reason == TransitionReason::kSolverFault);
+TEST_CASE("supervisor: each controller fault hovers and recovers - a lasting one lands") {
+  const std::pair<ControllerVerdict, TransitionReason> faults[] = {
+      {ControllerVerdict::kSolverFault, TransitionReason::kSolverFault},
+      {ControllerVerdict::kNotConverged, TransitionReason::kSolverNotConverged},
+      {ControllerVerdict::kEstimateFault, TransitionReason::kEstimateFault}};
+  for (const auto& [verdict, reason] : faults) {
+    INFO("controller verdict " << static_cast<int>(verdict));
+    Bench b;
+    fly(b);
+    auto in = healthy(DroneState::kFlying);
+    in.controller = verdict;
+    b.step(in);
+    CHECK(b.out.demand == ControlDemand::kHover);
+    CHECK(b.out.fault == reason);
+    b.step(healthy(DroneState::kFlying));
+    CHECK(b.out.demand == ControlDemand::kHold);
+    const auto hovered = hover_time(b, in);
+    CHECK(hovered == 1500ms);
+    CHECK(b.out.reason == reason);
+  }
 }
 
 TEST_CASE("supervisor: the grace period runs from the first fault when faults alternate") {
