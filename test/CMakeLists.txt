@@ -58,7 +58,8 @@ endif()
 # quadtrackd and quadtrack-sim serve as separate processes.
 quadtrack_add_tests(daemon/integration)
 if(TARGET quadtrack-test-daemon-integration)
-  add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrackctl quadtrack-sim)
+  add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrackctl quadtrack-sim
+                   quadtrack-inspect)
 endif()
 
 # tools/quadtrack-tune (Python 3 with numpy): one ctest entry per case of test/tune/test_tune.py.
@@ -82,4 +83,10 @@ if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
   endforeach()
 else()
   message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
+endif()
+
+# quadtrack-replay: the library against the daemon on a virtual clock, and the program.
+quadtrack_add_tests(replay quadtrack_replay PkgConfig::PCAP)
+if(TARGET quadtrack-test-replay)
+  add_dependencies(quadtrack-test-replay quadtrack-replay)
 endif()

@@ -29,6 +29,7 @@
 #include "quadtrack/daemon/io/control_socket.hpp"
 #include "quadtrack/daemon/io/daemon_status.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
+#include "quadtrack/daemon/io/pcap_recorder.hpp"
 #include "quadtrack/daemon/io/timing_stats.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 
@@ -122,12 +123,16 @@ struct Daemon::Impl {
   TimePoint start_time = Clock::now();
 
   asio::io_context flight_io;
+  // --record: declared before the socket owners that report to it, so it outlives them.
+  std::unique_ptr<PcapRecorder> recorder;
   std::optional<ardrone::Session> session;
   std::optional<mocap::VrpnClient> mocap;
   std::unique_ptr<FlightLoop> loop;
   asio::steady_timer deadline{flight_io};
   Duration deadline_period{};
-  FlightLog flight_log;  // its writer thread does the file I/O
+  TimePoint deadline_at{};  // the armed deadline
+  bool idle_wait = false;   // the deadline armed last is the slow idle one
+  FlightLog flight_log;     // its writer thread does the file I/O
 
   asio::io_context service_io;
   std::optional<ControlSocket> control;
@@ -155,16 +160,15 @@ struct Daemon::Impl {
 
   Impl(DaemonSettings s, DaemonOptions o)
       : settings(std::move(s)), options(std::move(o)), flight_log(settings.flight_log) {
-    std::vector<FlightMission> missions;
-    for (const auto& m : settings.missions)
-      missions.push_back(
-          {m.name, std::make_unique<control::Controller>(
-                       settings.controller, control::make_reference(m.settings, m.prefix))});
-    const FlightLoopSettings fl = settings.flight_loop();
-    deadline_period = from_seconds(fl.deadline_factor * fl.nominal_period_s);
-    loop = std::make_unique<FlightLoop>(fl, settings.supervisor, std::move(missions), start_time);
+    deadline_period = settings.flight_loop().deadline_period();
+    loop = make_flight_loop(settings, start_time);
     session.emplace(flight_io, settings.session);
     mocap.emplace(flight_io, settings.mocap);
+    if (!options.record_path.empty()) {
+      recorder = std::make_unique<PcapRecorder>(options.record_path);  // throws, naming the file
+      session->set_tap(recorder.get());
+      mocap->set_tap(recorder.get());
+    }
     mocap->on_pose([this](std::size_t index, const mocap::TrackedPose& pose) {
       if (index == 0) tick(TickCause::kPose, &pose);
     });
@@ -193,16 +197,23 @@ struct Daemon::Impl {
   }
 
   void arm_deadline(TimePoint from) {
-    deadline.expires_at(from + deadline_period);
-    deadline.async_wait([this](const asio::error_code& error) {
-      if (!error) tick(TickCause::kDeadline, nullptr);
+    idle_wait = idle_deadline(out, session_status);
+    deadline_at = from + (idle_wait ? kIdleDeadline : deadline_period);
+    deadline.expires_at(deadline_at);
+    deadline.async_wait([this, at = deadline_at](const asio::error_code& error) {
+      // A timer re-armed after it had expired still runs its old handler: skip that.
+      if (!error && at == deadline_at) tick(TickCause::kDeadline, nullptr);
     });
   }
 
   void tick(TickCause cause, const mocap::TrackedPose* pose) {
     const TimePoint start = Clock::now();
     session_status = session->status();
-    in.now = start;
+    // The tick's time is the pose's receive time (or the deadline itself), not
+    // when this handler ran, so a replay of the --record capture computes the
+    // same commands (quadtrack-replay); `started` keeps the real timing figures.
+    in.now = pose != nullptr ? pose->receive_time : deadline_at;
+    in.started = start;
     in.cause = cause;
     in.has_pose = pose != nullptr;
     if (pose != nullptr) {
@@ -219,6 +230,7 @@ struct Daemon::Impl {
       in.mission = r.mission;
     }
     in.shutdown = shutdown.load(std::memory_order_relaxed);
+    in.after_idle_wait = idle_wait;
 
     loop->update(in, out);
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
@@ -229,7 +241,7 @@ struct Daemon::Impl {
     const double latency = pose != nullptr ? to_us(sent - pose->receive_time) : std::nan("");
     compute_us.add(compute);
     if (pose != nullptr) latency_us.add(latency);
-    if (out.interval_s > 0) jitter_us.add(out.jitter_s * 1e6);
+    if (out.interval_s > 0 && !in.after_idle_wait) jitter_us.add(out.jitter_s * 1e6);
     if (out.control.mode == control::ControlMode::kMission) {
       mission_sum_d2 += out.control.d_m * out.control.d_m;
       mission_max_d = std::max(mission_max_d, out.control.d_m);
@@ -239,7 +251,7 @@ struct Daemon::Impl {
       report_transition();
       record_flight_edges();
     }
-    if (out.airborne) log_row(start, latency, compute);
+    if (out.airborne) log_row(in.now, latency, compute);
     if (out.supervisor.request_refused)
       spdlog::warn("request {} refused: {}", to_string(in.request),
                    to_string(out.supervisor.refused_because));
@@ -249,7 +261,7 @@ struct Daemon::Impl {
     if ((in.shutdown && out.supervisor.may_exit) ||
         (settings.exit_when_landed && out.supervisor.flight_ended))
       exit_now.store(true);
-    arm_deadline(start);
+    arm_deadline(in.now);
   }
 
   // Flight log: a file per flight, from take-off to landed (flushed on failsafe).
@@ -319,6 +331,13 @@ struct Daemon::Impl {
     s.ticks = loop->counters().ticks;
     s.poses = poses;
     s.commands_sent = commands_sent;
+    s.at_datagrams = session_status.counters.at_datagrams_sent;
+    s.send_errors = session_status.counters.send_errors;
+    s.mocap_datagrams = mocap->counters().datagrams;
+    if (recorder) {
+      s.pcap_records = recorder->records();
+      s.pcap_dropped = recorder->dropped();
+    }
     set_text(s.flight_log, flight_log.current_path());
     s.flight_log_rows = flight_log.rows();
     s.flight_log_dropped = flight_log.dropped();
@@ -400,7 +419,12 @@ int Daemon::run() {
     d.flight_io.stop();
   });
   flight.join();
-  d.publish_status();  // the final figures (the flight thread has stopped)
+  // The final figures (the flight thread has stopped): the session's counters
+  // include its last REF + hover PCMD, and the pcap holds every datagram.
+  d.session_status = d.session->status();
+  if (d.recorder && !d.recorder->drain(std::chrono::seconds(5)))
+    spdlog::warn("--record {}: the writer did not catch up within 5 s", d.recorder->path());
+  d.publish_status();
   asio::post(d.service_io, [&d] {
     d.control->stop();
     d.service_io.stop();
@@ -415,6 +439,11 @@ int Daemon::run() {
       s.state, s.ticks, s.poses, s.deadline_misses, s.latency_us_p50, s.latency_us_p99,
       s.latency_us_max, s.jitter_us_p50, s.jitter_us_p99, s.jitter_us_max, s.compute_us_p50,
       s.compute_us_p99, s.compute_us_max);
+  spdlog::info("datagrams: at_datagrams={} send_errors={} mocap_datagrams={}{}", s.at_datagrams,
+               s.send_errors, s.mocap_datagrams,
+               d.recorder ? fmt::format(" pcap_records={} pcap_dropped={} pcap={}", s.pcap_records,
+                                        s.pcap_dropped, d.recorder->path())
+                          : std::string());
   log_link_counters(d.session->status(), d.mocap->counters());
   return code;
 }

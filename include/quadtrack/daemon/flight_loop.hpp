@@ -32,7 +32,19 @@ struct FlightLoopSettings {
   // missed its deadline: the deadline tick itself came half a period late.
   double miss_factor = 2.0;
   bool autostart = false;
+
+  // No pose for this long after a tick: the deadline tick (deadline_factor periods).
+  Duration deadline_period() const { return from_seconds(deadline_factor * nominal_period_s); }
 };
+
+// On the ground with no mocap pose for kIdleAfterNoPoseS, the daemon's
+// deadline ticks slow down to kIdleDeadline: nothing can take off without
+// fresh mocap (the supervisor requires it), so the failsafes have nothing to
+// guard, and a daemon left running without a simulator or mocap system should
+// not spin at 66 Hz. The first pose ticks at once again (poses do not wait for
+// the deadline). Here, not in the daemon, so that a replay arms the same.
+inline constexpr double kIdleAfterNoPoseS = 1.0;
+inline constexpr Duration kIdleDeadline = std::chrono::milliseconds(100);
 
 // One named mission: its own controller (all built at start-up, so switching
 // missions in flight allocates nothing).
@@ -44,7 +56,10 @@ struct FlightMission {
 enum class TickCause : std::uint8_t { kPose, kDeadline };
 
 struct FlightLoopInput {
-  TimePoint now{};  // this tick (a pose tick: the pose's receive time or later)
+  TimePoint now{};  // this tick (the daemon: a pose's receive time, or the deadline)
+  // When the tick really began, for the timing figures only (interval, jitter,
+  // deadline misses); TimePoint{}: `now` (a replay, a test).
+  TimePoint started{};
   TickCause cause = TickCause::kPose;
   bool has_pose = false;  // a new pose for this tick
   mocap::TrackedPose pose;
@@ -52,6 +67,9 @@ struct FlightLoopInput {
   SupervisorRequest request = SupervisorRequest::kNone;
   int mission = -1;  // kMission: index into the missions (-1: the current one)
   bool shutdown = false;
+  // The previous tick armed the daemon's slow idle deadline (on the ground,
+  // no mocap): the interval since then is not a deadline miss.
+  bool after_idle_wait = false;
 };
 
 struct FlightLoopOutput {
@@ -79,10 +97,18 @@ struct FlightLoopCounters {
   std::uint64_t refused_requests = 0;
 };
 
+// After the tick `out`, with the session as it was at its start: is the
+// next deadline the slow idle one (on the ground, supervisor and drone, no
+// pose for kIdleAfterNoPoseS)?
+bool idle_deadline(const FlightLoopOutput& out, const ardrone::SessionStatus& session);
+
 class FlightLoop {
  public:
   // `missions` must not be empty; index 0 is the default (`mission`). Time 0
-  // of the controllers is `origin`.
+  // of the controllers is `origin` until the first pose, then that pose's
+  // receive time: at the first pose every controller starts afresh (before
+  // it they can only idle), so what they compute depends on nothing earlier
+  // and a replay of a capture that holds that pose computes the same.
   FlightLoop(const FlightLoopSettings& settings, const SupervisorSettings& supervisor,
              std::vector<FlightMission> missions, TimePoint origin);
 
