@@ -169,6 +169,7 @@ daemon:
   autostart: false         # true | false; take off once mocap and navdata are healthy, fly `mission`, land
   exit_when_landed: false  # true | false; exit 0 once landed after a flight
   shutdown_timeout_ms: 20000  # ms, [100, 600000]; SIGTERM in flight: wait this long for landed, then exit 75
+  warn_mocap_attempts: 5   # [1, 100000]; warn when the mocap server is still unreachable after this many attempts (call-back requests, connects) since the last link; again every 10 s
   deadline_factor: 1.5     # [1.05, 10]; no pose for this many control periods (1/control.rate_hz): tick anyway; a tick later than deadline_factor + 0.5 periods is a deadline miss
   realtime:                # the flight thread; what was granted is logged and shown in status
     sched_fifo_priority: 0 # [0, 99]; 0 = normal scheduling, else SCHED_FIFO at this priority (needs CAP_SYS_NICE or LimitRTPRIO)
@@ -259,7 +260,7 @@ logging:
   flight_log_ring_rows: 4096  # [16, 1048576]; rows buffered for the writer thread (a full ring drops rows, counted)
 
 # --- telemetry: live status for PlotJuggler (UDP server, JSON, "timestamp" field)
-telemetry:
+telemetry:                 # sent by quadtrackd's service thread from the status snapshot (never the flight thread)
   enabled: false           # true | false; default false
   address: 127.0.0.1       # IPv4 to send to (loopback or a LAN host running PlotJuggler)
   port: 9870               # [1, 65535]; PlotJuggler's UDP server port

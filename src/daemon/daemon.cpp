@@ -31,7 +31,10 @@
 #include "quadtrack/daemon/io/daemon_status.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack/daemon/io/pcap_recorder.hpp"
+#include "quadtrack/daemon/io/systemd_notify.hpp"
+#include "quadtrack/daemon/io/telemetry.hpp"
 #include "quadtrack/daemon/io/timing_stats.hpp"
+#include "quadtrack/daemon/mocap_watch.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 
 namespace quadtrack::daemon {
@@ -47,6 +50,13 @@ double to_us(Duration d) { return std::chrono::duration<double, std::micro>(d).c
 // first pose ticks at once again (poses do not wait for the deadline).
 constexpr double kIdleAfterNoPoseS = 1.0;
 constexpr Duration kIdleDeadline = std::chrono::milliseconds(100);
+
+// The flight thread publishes its status this often (and at each transition);
+// faster when telemetry asks for more.
+constexpr Duration kStatusPeriod = std::chrono::milliseconds(100);
+// The service thread's housekeeping: watchdog, STATUS=, mocap warnings.
+constexpr Duration kServicePeriod = std::chrono::milliseconds(100);
+constexpr Duration kStatusLinePeriod = std::chrono::seconds(1);  // STATUS= at most this often
 
 // An operator request on its way from the service thread to the flight thread.
 struct RequestSlot {
@@ -121,12 +131,22 @@ struct Daemon::Impl {
   std::unique_ptr<FlightLoop> loop;
   asio::steady_timer deadline{flight_io};
   Duration deadline_period{};
+  Duration idle_deadline = kIdleDeadline;
+  Duration status_period = kStatusPeriod;
   TimePoint deadline_at{};  // the armed deadline
   bool idle_wait = false;   // the deadline armed last is the slow idle one
   FlightLog flight_log;     // its writer thread does the file I/O
 
   asio::io_context service_io;
   std::optional<ControlSocket> control;
+  // Service thread (READY=1 and STOPPING=1 come from main, before and after it).
+  SystemdNotifier notifier;
+  std::optional<TelemetrySender> telemetry;
+  MocapWatch mocap_watch;
+  asio::steady_timer service_timer{service_io};
+  Duration service_period = kServicePeriod;
+  TimePoint next_watchdog{}, next_status_line{};
+  char status_state[sizeof(DaemonStatus::state)] = {};  // in the last STATUS= line
 
   // Flight thread only.
   ardrone::SessionStatus session_status;
@@ -138,6 +158,7 @@ struct Daemon::Impl {
   std::uint64_t poses = 0;
   double mission_sum_d2 = 0, mission_max_d = 0;  // over the ticks flown on the mission
   std::uint64_t mission_ticks = 0;
+  TimePoint last_publish{};
   char reason[96] = {};
   char realtime[96] = {};
 
@@ -148,9 +169,16 @@ struct Daemon::Impl {
   std::atomic<bool> shutdown{false};
   std::atomic<bool> exit_now{false};
   std::atomic<bool> airborne{false};
+  std::atomic<std::uint64_t> progress{0};  // flight-loop ticks, for the systemd watchdog
 
   Impl(DaemonSettings s, DaemonOptions o)
-      : settings(std::move(s)), options(std::move(o)), flight_log(settings.flight_log) {
+      : settings(std::move(s)),
+        options(std::move(o)),
+        flight_log(settings.flight_log),
+        mocap_watch(settings.mocap,
+                    MocapWatchSettings{std::chrono::seconds(2),
+                                       static_cast<std::uint64_t>(settings.warn_mocap_attempts),
+                                       std::chrono::seconds(10)}) {
     std::vector<FlightMission> missions;
     for (const auto& m : settings.missions)
       missions.push_back(
@@ -171,6 +199,69 @@ struct Daemon::Impl {
     });
     control.emplace(service_io, settings.control,
                     [this](const OperatorRequest& request) { return handle(request); });
+    telemetry.emplace(service_io, settings.telemetry);
+    if (settings.telemetry.enabled)
+      status_period = std::clamp<Duration>(from_seconds(1.0 / settings.telemetry.rate_hz),
+                                           std::chrono::milliseconds(10), kStatusPeriod);
+    const Duration watchdog = notifier.watchdog_interval();
+    if (watchdog > Duration::zero()) {
+      // Progress (ticks) must show within each watchdog interval, idle or not.
+      idle_deadline = std::min<Duration>(kIdleDeadline, watchdog / 2);
+      service_period = std::min<Duration>(kServicePeriod, watchdog / 2);
+    }
+  }
+
+  // --- service thread: watchdog, STATUS=, telemetry, mocap warnings ---------
+  void start_service() {
+    telemetry->start([this] { return status.load(); });
+    const TimePoint now = Clock::now();
+    next_watchdog = now;
+    next_status_line = now;
+    schedule_service(now);
+  }
+
+  void schedule_service(TimePoint from) {
+    service_timer.expires_at(from + service_period);
+    service_timer.async_wait([this](const asio::error_code& error) {
+      if (!error) service_tick();
+    });
+  }
+
+  void service_tick() {
+    const TimePoint now = Clock::now();
+    const Duration watchdog = notifier.watchdog_interval();
+    if (watchdog > Duration::zero() && now >= next_watchdog) {
+      // Only while the control loop moves: a stuck flight thread gets restarted.
+      notifier.watchdog_if_progress(progress.load(std::memory_order_relaxed));
+      next_watchdog = now + watchdog;
+    }
+    const DaemonStatus s = status.load();
+    if (notifier.enabled() &&
+        (now >= next_status_line || std::strncmp(s.state, status_state, sizeof s.state) != 0)) {
+      char line[256];
+      format_summary(s, line, sizeof line);
+      notifier.status(line);
+      std::memcpy(status_state, s.state, sizeof s.state);
+      next_status_line = now + kStatusLinePeriod;
+    }
+    watch_mocap(now);
+    schedule_service(now);
+  }
+
+  void watch_mocap(TimePoint now) {
+    const mocap::PoseStatus pose = mocap->status(0, now);
+    const mocap::IgnoredTrackers ignored = mocap->ignored_trackers();
+    MocapWatchInput w;
+    w.now = now;
+    w.state = mocap->state();
+    w.has_pose = pose.valid;
+    w.pose_age_s = pose.age_s;
+    w.attempts = connection_attempts(mocap->counters());
+    w.ignored = &ignored;
+    std::string no_report, unreachable;
+    mocap_watch.update(w, no_report, unreachable);
+    if (!no_report.empty()) spdlog::warn("{}", no_report);
+    if (!unreachable.empty()) spdlog::warn("{}", unreachable);
   }
 
   // Service thread: one request from the control socket. Flight requests are
@@ -204,7 +295,7 @@ struct Daemon::Impl {
 
   void arm_deadline(TimePoint from) {
     idle_wait = idle();
-    deadline_at = from + (idle_wait ? kIdleDeadline : deadline_period);
+    deadline_at = from + (idle_wait ? idle_deadline : deadline_period);
     deadline.expires_at(deadline_at);
     deadline.async_wait([this, at = deadline_at](const asio::error_code& error) {
       // A timer re-armed after it had expired still runs its old handler: skip that.
@@ -261,8 +352,11 @@ struct Daemon::Impl {
     if (out.supervisor.request_refused)
       spdlog::warn("request {} refused: {}", to_string(in.request),
                    to_string(out.supervisor.refused_because));
-    if (loop->counters().ticks % 10 == 1 || out.result == SupervisorResult::kTransition)
+    progress.store(loop->counters().ticks, std::memory_order_relaxed);
+    if (start - last_publish >= status_period || out.result == SupervisorResult::kTransition) {
       publish_status();
+      last_publish = start;
+    }
     airborne.store(out.airborne, std::memory_order_relaxed);
     if ((in.shutdown && out.supervisor.may_exit) ||
         (settings.exit_when_landed && out.supervisor.flight_ended))
@@ -385,6 +479,7 @@ int Daemon::run() {
   }
   d.publish_status();
   d.arm_deadline(Clock::now());
+  d.start_service();
   auto guard = asio::make_work_guard(d.flight_io);
   auto service_guard = asio::make_work_guard(d.service_io);
   std::thread service([&d] { d.service_io.run(); });
@@ -399,6 +494,8 @@ int Daemon::run() {
                d.settings.session.at_port, d.settings.mocap.subscriptions.front().tracker,
                d.loop->mission_count(), d.settings.control.path,
                d.settings.autostart ? ", autostart" : "");
+  // Config valid, sockets bound, threads running.
+  d.notifier.ready();
 
   int code = kExitOk;
   TimePoint shutdown_deadline{};
@@ -407,6 +504,7 @@ int Daemon::run() {
     const int sig = sigtimedwait(&signals, nullptr, &wait);
     if ((sig == SIGTERM || sig == SIGINT) && !d.shutdown.load()) {
       d.shutdown.store(true);
+      d.notifier.stopping();
       shutdown_deadline = Clock::now() + from_seconds(d.settings.shutdown_timeout_s);
       spdlog::info("{}: {}", sig == SIGTERM ? "SIGTERM" : "SIGINT",
                    d.airborne.load() ? "landing before exit" : "exiting");
@@ -418,6 +516,7 @@ int Daemon::run() {
       break;
     }
   }
+  if (!d.shutdown.load()) d.notifier.stopping();  // exit_when_landed, or the shutdown timeout
   asio::post(d.flight_io, [&d] {
     d.deadline.cancel();
     d.mocap->stop();
@@ -432,6 +531,8 @@ int Daemon::run() {
     spdlog::warn("--record {}: the writer did not catch up within 5 s", d.recorder->path());
   d.publish_status();
   asio::post(d.service_io, [&d] {
+    d.service_timer.cancel();
+    d.telemetry->stop();
     d.control->stop();
     d.service_io.stop();
   });

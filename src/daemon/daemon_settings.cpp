@@ -26,6 +26,8 @@ DaemonSettings DaemonSettings::from_config(const config::Config& c) {
       c.get_int("daemon.realtime.sched_fifo_priority", s.realtime.sched_fifo_priority, 0, 99);
   s.realtime.mlockall = c.get_bool("daemon.realtime.mlockall", s.realtime.mlockall);
   s.realtime.cpu = c.get_int("daemon.realtime.cpu", s.realtime.cpu, -1, 1023);
+  s.telemetry = TelemetrySettings::from_config(c);
+  s.warn_mocap_attempts = c.get_int("daemon.warn_mocap_attempts", s.warn_mocap_attempts, 1, 100000);
 
   s.controller = control::ControllerSettings::from_config(c, "control");
   const auto main_mission = control::MissionSettings::from_config(c, "mission");

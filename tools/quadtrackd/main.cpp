@@ -2,7 +2,6 @@
 // the layered config (validated at once: exit 78 with one line naming the
 // key), logging, then daemon::Daemon runs until a signal or the end of the flight.
 #include <fcntl.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -17,6 +16,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/daemon.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
+#include "quadtrack/daemon/io/logging.hpp"
 #include "quadtrack/daemon/io/pcap_recorder.hpp"
 #include "quadtrack_version.hpp"
 
@@ -37,7 +37,7 @@ struct Args {
   std::vector<std::string> sets;
   bool check_config = false;
   bool version = false;
-  std::string log_level = "info";
+  spdlog::level::level_enum log_level = spdlog::level::info;
   std::string record;
 };
 
@@ -63,11 +63,10 @@ bool parse(int argc, char** argv, Args& args) {
     } else if (a == "--version") {
       args.version = true;
     } else if (a == "--log-level") {
-      if (!value(args.log_level)) return false;
-      if (args.log_level != "trace" && args.log_level != "debug" && args.log_level != "info" &&
-          args.log_level != "warn" && args.log_level != "error") {
-        std::cerr << "quadtrackd: --log-level '" << args.log_level
-                  << "' is not one of trace, debug, info, warn, error\n";
+      std::string level, error;
+      if (!value(level)) return false;
+      if (!daemon::parse_log_level(level, args.log_level, error)) {
+        std::cerr << "quadtrackd: " << error << "\n";
         return false;
       }
     } else if (a == "--record") {
@@ -106,6 +105,47 @@ void check_readable(const std::string& path) {
     throw config::ConfigError("config", "cannot read file '" + path + "': " + std::strerror(error));
 }
 
+// One line on stderr before the logger runs (or instead of it): under
+// systemd with the journald priority prefix, as the logger's lines carry.
+void error_line(bool journal, const std::string& text) {
+  std::cerr << (journal ? "<3>" : "") << "quadtrackd: " << text << "\n";
+}
+
+int run(const Args& args, bool journal) {
+  daemon::DaemonSettings settings;
+  try {
+    check_readable(args.config);
+    const config::Config config = config::load_layered(args.config, args.sets);
+    settings = daemon::DaemonSettings::from_config(config);
+    for (const char* section : daemon::kDaemonSections) config.reject_unknown({section});
+  } catch (const config::ConfigError& error) {
+    error_line(journal, std::string("config error: ") + error.what());
+    return config::kConfigExitCode;
+  }
+  std::string dir_error;
+  if (!daemon::FlightLog::prepare_dir(settings.flight_log, dir_error)) {
+    error_line(journal, "config error: " + dir_error);
+    return config::kConfigExitCode;
+  }
+  if (args.check_config) {
+    std::cout << "quadtrackd: " << args.config << ": ok\n";
+    return 0;
+  }
+  try {
+    daemon::Daemon d(std::move(settings), {args.record, QUADTRACK_VERSION, args.config});
+    return d.run();
+  } catch (const config::ConfigError& error) {
+    error_line(journal, std::string("config error: ") + error.what());
+    return config::kConfigExitCode;
+  } catch (const daemon::PcapRecorderError& error) {
+    error_line(journal, error.what());
+    return daemon::kExitCantCreate;
+  } catch (const std::exception& error) {
+    spdlog::error("quadtrackd: {}", error.what());
+    return daemon::kExitSoftware;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,40 +158,13 @@ int main(int argc, char** argv) {
     std::cout << "quadtrackd " << QUADTRACK_VERSION << "\n";
     return 0;
   }
-  auto logger = spdlog::stderr_color_mt("quadtrackd");
-  spdlog::set_default_logger(logger);
-  spdlog::set_level(spdlog::level::from_str(args.log_level));
-
-  daemon::DaemonSettings settings;
-  try {
-    check_readable(args.config);
-    const config::Config config = config::load_layered(args.config, args.sets);
-    settings = daemon::DaemonSettings::from_config(config);
-    for (const char* section : daemon::kDaemonSections) config.reject_unknown({section});
-  } catch (const config::ConfigError& error) {
-    std::cerr << "quadtrackd: config error: " << error.what() << "\n";
-    return config::kConfigExitCode;
-  }
-  std::string dir_error;
-  if (!daemon::FlightLog::prepare_dir(settings.flight_log, dir_error)) {
-    std::cerr << "quadtrackd: config error: " << dir_error << "\n";
-    return config::kConfigExitCode;
-  }
-  if (args.check_config) {
-    std::cout << "quadtrackd: " << args.config << ": ok\n";
-    return 0;
-  }
-  try {
-    daemon::Daemon d(std::move(settings), {args.record, QUADTRACK_VERSION, args.config});
-    return d.run();
-  } catch (const config::ConfigError& error) {
-    std::cerr << "quadtrackd: config error: " << error.what() << "\n";
-    return config::kConfigExitCode;
-  } catch (const daemon::PcapRecorderError& error) {
-    std::cerr << "quadtrackd: " << error.what() << "\n";
-    return daemon::kExitCantCreate;
-  } catch (const std::exception& error) {
-    spdlog::error("quadtrackd: {}", error.what());
-    return daemon::kExitSoftware;
-  }
+  // Asynchronous (the flight thread never waits on stderr); under systemd
+  // (JOURNAL_STREAM) each line carries its journald priority "<N>".
+  daemon::LoggingOptions logging;
+  logging.level = args.log_level;
+  logging.journal = daemon::journal_from_environment();
+  daemon::setup_logging(logging);
+  const int code = run(args, logging.journal);
+  daemon::shutdown_logging();
+  return code;
 }

@@ -1,6 +1,7 @@
 // Everything quadtrackd reads from its configuration, validated at once:
 // `daemon.*`, `logging.*`, the supervisor (`supervisor.*`, `failsafe.*`,
-// `geofence.*`), the missions (`mission`, `missions.<name>`), the controller
+// `geofence.*`), telemetry (`telemetry.*`), the missions (`mission`, `missions.<name>`), the
+// controller
 // (`control.*`, `model.*`), the drone link (`drone.*`) and mocap (`mocap.*`).
 // Unknown keys under those sections are rejected; other sections (sim.*,
 // plant.*) belong to the simulator and are not looked at.
@@ -15,6 +16,7 @@
 #include "quadtrack/daemon/flight_loop.hpp"
 #include "quadtrack/daemon/io/control_socket.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
+#include "quadtrack/daemon/io/telemetry.hpp"
 #include "quadtrack/daemon/supervisor_settings.hpp"
 #include "quadtrack/mocap/client/client_settings.hpp"
 
@@ -44,6 +46,8 @@ struct DaemonSettings {
   double shutdown_timeout_s = 20.0;  // SIGTERM in flight: wait this long for landed
   double deadline_factor = 1.5;      // no pose for this many periods: tick anyway
   RealtimeSettings realtime;
+  TelemetrySettings telemetry;  // telemetry.*
+  int warn_mocap_attempts = 5;  // daemon.warn_mocap_attempts
 
   control::ControllerSettings controller;
   std::vector<NamedMission> missions;  // [0] is `mission` (named after its type)
@@ -61,6 +65,6 @@ struct DaemonSettings {
 // The sections quadtrackd owns (for reject_unknown).
 inline constexpr const char* kDaemonSections[] = {"daemon",   "logging", "supervisor", "failsafe",
                                                   "geofence", "mission", "missions",   "control",
-                                                  "model",    "drone",   "mocap"};
+                                                  "model",    "drone",   "mocap",      "telemetry"};
 
 }  // namespace quadtrack::daemon

@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <time.h>
 
+#include <algorithm>
 #include <asio/write.hpp>
 #include <cerrno>
 #include <cmath>
@@ -313,6 +314,8 @@ void ClientCore::on_cookie() {
   }
   linked_ = true;
   link_start_ = Clock::now();
+  ignored_ = IgnoredTrackers{};  // this server's names from now on
+  ignored_slot_.store(ignored_);
   for (auto& sub : subscriptions_) sub->rate.new_link();
   ++counters_.links;
   if (counters_.links > 1) ++counters_.reconnects;
@@ -595,7 +598,28 @@ void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
     ++counters_.poses;
     if (pose_callback) pose_callback(i, pose);
   }
-  if (!matched) ++counters_.reports_ignored;
+  if (!matched) {
+    ++counters_.reports_ignored;
+    note_ignored(message.sender, report.sensor);
+  }
+}
+
+void ClientCore::note_ignored(std::string_view sender, std::int32_t sensor) {
+  const std::size_t n = std::min(sender.size(), IgnoredTrackers::kNameBytes - 1);
+  for (std::size_t i = 0; i < ignored_.count; ++i) {
+    const IgnoredTrackers::Entry& e = ignored_.entries[i];
+    if (e.sensor == sensor && std::strlen(e.name) == n && sender.compare(0, n, e.name) == 0) return;
+  }
+  if (ignored_.count == IgnoredTrackers::kMax) {
+    if (ignored_.more) return;
+    ignored_.more = true;
+  } else {
+    IgnoredTrackers::Entry& e = ignored_.entries[ignored_.count++];
+    std::memcpy(e.name, sender.data(), n);
+    e.name[n] = '\0';
+    e.sensor = sensor;
+  }
+  ignored_slot_.store(ignored_);  // only when the list changes: a few times per link
 }
 
 void ClientCore::answer_ping(std::string_view sender) {

@@ -38,6 +38,7 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   std::size_t subscription_count() const { return subscriptions_.size(); }
   bool latest(std::size_t index, TrackedPose& out) const;
   ClientCounters counters() const;
+  IgnoredTrackers ignored_trackers() const { return ignored_slot_.load(); }
   LinkState state() const { return state_.load(std::memory_order_acquire); }
   std::uint16_t tcp_listen_port() const { return tcp_port_.load(std::memory_order_relaxed); }
   std::uint16_t udp_port() const { return udp_port_.load(std::memory_order_relaxed); }
@@ -86,6 +87,7 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   void handle(const vrpn::Decoded& message, TimePoint now);
   void on_pos_quat(const vrpn::Decoded& message, TimePoint now);
   void answer_ping(std::string_view sender);
+  void note_ignored(std::string_view sender, std::int32_t sensor);
 
   // Output.
   template <typename Write>
@@ -127,6 +129,8 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   std::vector<std::unique_ptr<SubscriptionState>> subscriptions_;
   ClientCounters counters_;  // io thread's own; published to counters_slot_
   LatestValue<ClientCounters> counters_slot_;
+  IgnoredTrackers ignored_;  // io thread's own; published to ignored_slot_ when it changes
+  LatestValue<IgnoredTrackers> ignored_slot_;
   std::atomic<LinkState> state_{LinkState::kStopped};
   std::atomic<std::uint16_t> tcp_port_{0};
   std::atomic<std::uint16_t> udp_port_{0};

@@ -73,6 +73,7 @@ void VrpnClient::on_pose(std::function<void(std::size_t, const TrackedPose&)> ca
 void VrpnClient::set_tap(DatagramTap* tap) { core_->tap = tap; }
 
 ClientCounters VrpnClient::counters() const { return core_->counters(); }
+IgnoredTrackers VrpnClient::ignored_trackers() const { return core_->ignored_trackers(); }
 LinkState VrpnClient::state() const { return core_->state(); }
 std::uint16_t VrpnClient::tcp_listen_port() const { return core_->tcp_listen_port(); }
 std::uint16_t VrpnClient::udp_port() const { return core_->udp_port(); }

@@ -1,50 +1,16 @@
-#include <poll.h>
 #include <stdlib.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
-#include <cstring>
-#include <optional>
 #include <string>
 
 #include "control_test_support.hpp"
 #include "quadtrack/daemon/io/systemd_notify.hpp"
+#include "support/datagram_listener.hpp"
 
 using namespace quadtrack;
 using namespace std::chrono_literals;
 
-namespace {
-
-// A NOTIFY_SOCKET as systemd provides it: a datagram socket bound to a path.
-class NotifyListener {
- public:
-  explicit NotifyListener(const std::string& path) : path_(path) {
-    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_un address{};
-    address.sun_family = AF_UNIX;
-    std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
-    bound_ = ::bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
-  }
-  ~NotifyListener() { ::close(fd_); }
-  bool bound() const { return bound_; }
-  std::optional<std::string> next(std::chrono::milliseconds timeout = 5s) {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return std::nullopt;
-    char buffer[1024];
-    const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
-    if (n < 0) return std::nullopt;
-    return std::string(buffer, static_cast<std::size_t>(n));
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-  bool bound_ = false;
-};
-
-}  // namespace
+using NotifyListener = quadtrack::test::DatagramListener;
 
 TEST_CASE("systemd_notify: messages reach NOTIFY_SOCKET") {
   test::TempDir dir;

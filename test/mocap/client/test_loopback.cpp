@@ -3,6 +3,7 @@
 // frame conversion end to end, rates and staleness.
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <set>
 #include <thread>
 
 #include "loopback.hpp"
@@ -236,6 +237,15 @@ TEST_CASE("a 3-sensor tracker: each sensor is selected on its own") {
   REQUIRE(single.latest(0, pose));
   check_pose(pose, 2.0, -1.0, 0.5, 0.1);
   CHECK(single.counters().reports_ignored >= 10);
+  // What it ignored is listed by name and sensor (for the daemon's warning).
+  const mocap::IgnoredTrackers ignored = single.ignored_trackers();
+  REQUIRE(ignored.count == 2);
+  CHECK_FALSE(ignored.more);
+  std::set<std::pair<std::string, std::int32_t>> seen;
+  for (std::size_t i = 0; i < ignored.count; ++i)
+    seen.emplace(ignored.entries[i].name, ignored.entries[i].sensor);
+  CHECK(seen == std::set<std::pair<std::string, std::int32_t>>{{"drone1", 0}, {"drone1", 2}});
+  CHECK(client.ignored_trackers().count == 0);
 }
 
 TEST_CASE("two trackers on one server - read by one client") {

@@ -4,7 +4,7 @@
 // connected to the journal) each line starts with the journald priority
 // prefix "<N>" (sd-daemon(3)) and carries no timestamp (journald adds one).
 //
-// Wiring (daemon-core): in main, parse --log-level with parse_log_level()
+// In quadtrackd's main: parse --log-level with parse_log_level()
 // (a bad value: print the error, exit 64), then setup_logging() before any
 // other component logs; shutdown_logging() at exit flushes. On the flight
 // thread use RateLimitedWarning for anything that can repeat every tick.

@@ -4,11 +4,11 @@
 // a one-line health summary, STOPPING=1 at shutdown. Without NOTIFY_SOCKET
 // (not started by systemd) every call does nothing.
 //
-// Wiring (daemon-core): main or the service thread (never the flight thread:
-// sd_notify is a syscall and may allocate). ready() after start-up;
-// every watchdog_interval() (half of WatchdogSec) call
-// watchdog_if_progress(status.ticks) and status(summary line of
-// format_summary()); stopping() when the shutdown begins.
+// In quadtrackd: main sends ready() once the sockets are bound and the
+// threads run, and stopping() when the shutdown begins; the service thread
+// (never the flight thread: sd_notify is a syscall) calls
+// watchdog_if_progress(flight-loop ticks) every watchdog_interval() (half of
+// WatchdogSec) and status(format_summary()) every second or on a new state.
 #pragma once
 
 #include <chrono>

@@ -4,7 +4,7 @@
 // Rate-limited (telemetry.rate_hz), formatted into a preallocated buffer,
 // sent non-blocking (a full socket buffer drops the datagram, counted).
 //
-// Wiring (daemon-core): on the service thread,
+// In quadtrackd, on the service thread (from the status the flight thread publishes),
 //   TelemetrySender telemetry(service_io, TelemetrySettings::from_config(cfg));
 //   telemetry.start([&] { return status_slot.load(); });   // no-op if disabled
 // offer() is the rate-limited step start() runs on its timer (tests call it).

@@ -101,6 +101,21 @@ struct ClientCounters {
   std::uint64_t drop(DropReason reason) const { return drops[static_cast<std::size_t>(reason)]; }
 };
 
+// The (tracker, sensor) pairs the server reported on the current link that
+// no subscription reads, the first kMax of them: what to name in a warning
+// when the configured tracker never reports (a misspelt name, a wrong sensor).
+struct IgnoredTrackers {
+  static constexpr std::size_t kMax = 8;
+  static constexpr std::size_t kNameBytes = 48;  // longer names are cut (and NUL-terminated)
+  struct Entry {
+    char name[kNameBytes] = {};
+    std::int32_t sensor = 0;
+  };
+  std::array<Entry, kMax> entries{};
+  std::size_t count = 0;
+  bool more = false;  // further pairs were seen that do not fit
+};
+
 namespace detail {
 class ClientCore;
 }
@@ -132,6 +147,7 @@ class VrpnClient {
   void set_tap(DatagramTap* tap);
 
   ClientCounters counters() const;
+  IgnoredTrackers ignored_trackers() const;  // any thread; emptied when a link starts
   LinkState state() const;
   // Local ports of the current attempt (0 if none): the call-back listener and
   // the UDP report socket.
