@@ -24,7 +24,6 @@
 #include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/control/mission.hpp"
-#include "quadtrack/daemon/adapters.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
 #include "quadtrack/daemon/io/control_protocol.hpp"
 #include "quadtrack/daemon/io/control_socket.hpp"
@@ -42,14 +41,6 @@ namespace quadtrack::daemon {
 namespace {
 
 double to_us(Duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
-
-// On the ground with no mocap pose for this long, the deadline ticks slow down
-// to kIdleDeadline: nothing can take off without fresh mocap (the supervisor
-// requires it), so the failsafes have nothing to guard, and a daemon left
-// running without a simulator or mocap system should not spin at 66 Hz. The
-// first pose ticks at once again (poses do not wait for the deadline).
-constexpr double kIdleAfterNoPoseS = 1.0;
-constexpr Duration kIdleDeadline = std::chrono::milliseconds(100);
 
 // The flight thread publishes its status this often (and at each transition);
 // faster when telemetry asks for more.
@@ -131,7 +122,7 @@ struct Daemon::Impl {
   std::unique_ptr<FlightLoop> loop;
   asio::steady_timer deadline{flight_io};
   Duration deadline_period{};
-  Duration idle_deadline = kIdleDeadline;
+  Duration idle_period = kIdleDeadline;  // shorter under a short systemd watchdog
   Duration status_period = kStatusPeriod;
   TimePoint deadline_at{};  // the armed deadline
   bool idle_wait = false;   // the deadline armed last is the slow idle one
@@ -179,14 +170,8 @@ struct Daemon::Impl {
                     MocapWatchSettings{std::chrono::seconds(2),
                                        static_cast<std::uint64_t>(settings.warn_mocap_attempts),
                                        std::chrono::seconds(10)}) {
-    std::vector<FlightMission> missions;
-    for (const auto& m : settings.missions)
-      missions.push_back(
-          {m.name, std::make_unique<control::Controller>(
-                       settings.controller, control::make_reference(m.settings, m.prefix))});
-    const FlightLoopSettings fl = settings.flight_loop();
-    deadline_period = from_seconds(fl.deadline_factor * fl.nominal_period_s);
-    loop = std::make_unique<FlightLoop>(fl, settings.supervisor, std::move(missions), start_time);
+    deadline_period = settings.flight_loop().deadline_period();
+    loop = make_flight_loop(settings, start_time);
     session.emplace(flight_io, settings.session);
     mocap.emplace(flight_io, settings.mocap);
     if (!options.record_path.empty()) {
@@ -206,7 +191,7 @@ struct Daemon::Impl {
     const Duration watchdog = notifier.watchdog_interval();
     if (watchdog > Duration::zero()) {
       // Progress (ticks) must show within each watchdog interval, idle or not.
-      idle_deadline = std::min<Duration>(kIdleDeadline, watchdog / 2);
+      idle_period = std::min<Duration>(kIdleDeadline, watchdog / 2);
       service_period = std::min<Duration>(kServicePeriod, watchdog / 2);
     }
   }
@@ -284,18 +269,9 @@ struct Daemon::Impl {
     return session->send_now(command);
   }
 
-  // On the ground (supervisor and drone), without a pose for kIdleAfterNoPoseS.
-  bool idle() const {
-    const DroneState drone = drone_state(session_status.has_navdata, session_status.navdata);
-    const bool drone_down = drone == DroneState::kUnknown || drone == DroneState::kLanded ||
-                            drone == DroneState::kEmergency;
-    return !out.airborne && drone_down &&
-           (out.pose_age_s < 0 || out.pose_age_s > kIdleAfterNoPoseS);
-  }
-
   void arm_deadline(TimePoint from) {
-    idle_wait = idle();
-    deadline_at = from + (idle_wait ? idle_deadline : deadline_period);
+    idle_wait = idle_deadline(out, session_status);
+    deadline_at = from + (idle_wait ? idle_period : deadline_period);
     deadline.expires_at(deadline_at);
     deadline.async_wait([this, at = deadline_at](const asio::error_code& error) {
       // A timer re-armed after it had expired still runs its old handler: skip that.

@@ -1,6 +1,8 @@
-// Reads UDP and TCP packets from a pcap file (libpcap), for quadtrack-inspect
-// and the capture tests. Link layers: Ethernet, BSD loopback, Linux cooked, raw IP;
-// microsecond and nanosecond timestamp files.
+// Reads UDP and TCP packets from a pcap file (libpcap), for quadtrack-inspect,
+// quadtrack-replay and the capture tests. Link layers: Ethernet (with one VLAN
+// tag), BSD and OpenBSD loopback, Linux cooked v1 and v2, raw IP. Timestamps
+// keep nanoseconds where the file has them (microsecond files read as whole
+// microseconds).
 #pragma once
 
 #include <cstdint>
@@ -50,8 +52,13 @@ class PcapReader {
   PcapReader(const PcapReader&) = delete;
   PcapReader& operator=(const PcapReader&) = delete;
 
-  // The next UDP or TCP packet over IPv4; other frames are skipped.
+  // The next UDP or TCP packet over IPv4; other frames are skipped. False at
+  // the end of the file, or on a read error (then error() says what).
   bool next(CapturedPacket& packet);
+  // "" after a clean end; else libpcap's reason (a truncated file, ...).
+  const std::string& error() const { return error_; }
+  std::uint64_t frames() const { return frame_; }  // frames read so far, skipped ones too
+  int link_type() const { return link_type_; }     // DLT_*
 
  private:
   PcapReader() = default;
@@ -59,6 +66,7 @@ class PcapReader {
   std::unique_ptr<Handle> handle_;
   int link_type_ = 0;
   std::uint64_t frame_ = 0;
+  std::string error_;
 };
 
 }  // namespace quadtrack::inspect
