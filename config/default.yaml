@@ -69,7 +69,7 @@ control:
 
 # --- mission: the reference w(t) -------------------------------------------
 mission:
-  type: hover              # hover | ramp | square | waypoints | csv; default hover
+  type: hover              # hover | ramp | square | waypoints | csv | follow; default hover
   duration_s: 30           # s, [0.01, 86400]; length of a simulated flight; default 30
   hover:
     position: [0, 0, 1.5]  # m, each [-1000, 1000]; default [0, 0, 1.5]
@@ -92,6 +92,27 @@ mission:
     loop: false            # true: back to the first point, without end; default false
   csv:
     file: ""               # rows t,x,y,z,psi (s, m, rad), header optional; relative to the folder of the config file given to the program
+  follow:                  # type follow: w(t) = a live target (another tracked body) + offset, known only as it comes
+    tracker: target        # the target's name in mocap.extra_trackers (quadtrackd); quadtrack-sim run flies sim.target
+    offset_m: [0, 0, 1.5]  # m, each [-100, 100]; where the drone stays relative to the target
+    offset_frame: world    # world | target (the offset turns with the target's yaw: e.g. [-1, 0, 1] stays behind it)
+    yaw: fixed             # fixed (yaw_rad) | face (toward the target, + yaw_rad) | target (the target's own yaw + yaw_rad)
+    yaw_rad: 0             # rad, [-pi, pi]
+    max_speed_mps: 0.5     # m/s, [0.01, 10]; the reference never moves faster (a target jump is not a drone jump)
+    max_accel_mps2: 0.5    # m/s^2, [0.01, 20]; nor accelerates harder
+    gain_per_s: 2.0        # 1/s, [0.01, 100]; how fast the reference closes a gap to the offset target (within the limits)
+    max_yaw_rate_rad_s: 0.5  # rad/s, [0.01, 10]; the reference's yaw rate limit
+    predict_s: 0.0         # s, [0, 1]; predict the target this far ahead at its estimated velocity (the known latency)
+    stale_s: 0.2           # s, [0.005, 10]; no target pose this long: hold the last safe point...
+    lost_grace_s: 2.0      # s, [0, 600]; ...and land if it is still stale this much longer; back before that: resume
+    fence_margin_m: 0.3    # m, [0, 10], under half the fence's extent; the reference stays this far inside geofence.*
+    filter:                # the target's constant-velocity Kalman filter (its velocity feeds control.nmpc.feedforward_*)
+      position_noise_m: 0.003  # m, [1e-6, 1]; mocap position noise of the target
+      yaw_noise_rad: 0.01      # rad, [1e-6, 1]
+      accel_noise: 0.3         # m/s^2/sqrt(Hz), [1e-6, 1000]; how quickly the target may change velocity (higher: quicker, noisier velocity)
+      yaw_accel_noise: 2.0     # rad/s^2/sqrt(Hz), [1e-6, 1000]
+      reset_jump_m: 0.5        # m, [0.01, 100]; a pose this far off the prediction restarts the filter (a jump, not a motion)
+      reset_gap_s: 0.5         # s, [0.01, 60]; so does a pose after a gap this long
 
 # --- plant: the simulated vehicle (quadtrack-sim) --------------------------
 plant:
@@ -234,6 +255,29 @@ sim:
     navdata_blackout:      # the fake drone sends no navdata (it still obeys AT commands)
       at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
       duration_s: 0        # s, [0, 86400]
+  target:                  # a moving target body for mission.type follow: serve publishes it over VRPN, run flies it in-process
+    enabled: false         # true | false; default false
+    tracker: target        # VRPN tracker name (added to sim.vrpn.trackers); match mocap.extra_trackers and mission.follow.tracker
+    path: random_walk      # square | random_walk | csv | ground_robot
+    speed_mps: 0.2         # m/s, [0.001, 10]; square: along it; random_walk: the bound; ground_robot: straight-line speed
+    max_accel_mps2: 0.5    # m/s^2, [0.001, 100]; random_walk and ground_robot
+    seed: 1                # [0, 2^30]; the random walk's and the robot's random choices
+    start: [0, 0]          # m; the square's first corner, or where the walk / robot starts (inside the area)
+    height_m: 0.0          # m, [-100, 100]; z of the target
+    yaw_rad: 0             # rad, [-pi, pi]; initial heading
+    area_min_m: [-2, -2]   # m; x, y corner of the area random_walk and ground_robot stay in
+    area_max_m: [2, 2]     # m; more than 0.6 m above area_min_m
+    square_side_m: 1.5     # m, [0.01, 100]
+    csv_file: ""           # path csv: rows t,x,y,z,psi (control's CSV format), relative to the config file
+    change_s: 1.0          # s, [0.01, 1000]; random_walk: mean time between acceleration changes
+    turn_rate_rad_s: 1.0   # rad/s, [0.01, 100]; ground_robot: turns on the spot at this rate...
+    mean_straight_s: 4.0   # s, [0.01, 1000]; ...at random times, this long apart on average (and before leaving the area)
+    position_noise_m: 0.0  # m, [0, 1]; std. dev. per axis on the published / observed position
+    blackout: {at_s: -1, duration_s: 0}  # s; no target pose in this window of target time (-1: never)
+    jump:                  # the observed target jumps (a swapped marker set) in this window of target time
+      at_s: -1             # s, [-1, 86400]; target time is the flight's in run, since the first take-off in serve
+      duration_s: 0        # s, [0, 86400]
+      offset_m: [2, 0, 0]  # m; added to the observed position while it lasts
   vrpn:                    # the VRPN server publishing the simulated pose (both modes on one port)
     address: 127.0.0.1     # IPv4 to bind, TCP and UDP (0.0.0.0 = every interface)
     port: 3883             # [0, 65535]; TCP listener and UDP request port (0 = ephemeral)

@@ -446,6 +446,13 @@ std::string Config::get_string(const std::string& key, const std::string& defaul
   return node.Scalar();
 }
 
+std::string Config::get_path(const std::string& key, const std::string& default_value) const {
+  const std::string file = get_string(key, default_value);
+  if (file.empty() || file.front() == '/' || origin_.empty() || origin_.front() == '<') return file;
+  const auto slash = origin_.rfind('/');
+  return slash == std::string::npos ? file : origin_.substr(0, slash + 1) + file;
+}
+
 std::string Config::get_enum(const std::string& key, const std::string& default_value,
                              std::initializer_list<std::string_view> allowed) const {
   const std::string value = get_string(key, default_value);

@@ -119,6 +119,20 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   out.pose_age_s = estimate.pose_age_s;
   out.x = estimate.x;
 
+  const bool estimate_ok = out.estimate_status == estimation::EstimateStatus::kOk;
+  {
+    // A live mission (a followed target) learns the target and the vehicle first.
+    ReferenceTick tick;
+    tick.t_s = t;
+    tick.active = in.flying && !in.hold && estimate_ok;
+    tick.vehicle_valid = estimate_ok;
+    tick.vehicle = out.x.head<4>();
+    const double c = std::cos(out.x(kPsi)), s = std::sin(out.x(kPsi));
+    tick.vehicle_velocity = {c * out.x(kVx) - s * out.x(kVy), s * out.x(kVx) + c * out.x(kVy), 0.0};
+    tick.has_target = in.has_target;
+    tick.target = in.target;
+    mission_->advance(tick);
+  }
   if (in.hold) {
     out.reference = ReferenceSample{};
     out.reference.w = in.hold_target;
@@ -129,7 +143,6 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   const Target position = out.x.head<4>();
   out.d_m = (out.reference.w.head<3>() - position.head<3>()).norm();
 
-  const bool estimate_ok = out.estimate_status == estimation::EstimateStatus::kOk;
   const bool active = in.flying && estimate_ok;
   tpc_.update({out.reference, position, dt, active}, out.tpc);
   if (!in.flying || !estimate_ok) {

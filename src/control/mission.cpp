@@ -51,12 +51,6 @@ std::vector<Target> read_waypoints(const config::Config& c, const std::string& k
   return points;
 }
 
-std::string resolve_against(const std::string& origin, const std::string& file) {
-  if (file.empty() || file.front() == '/' || origin.empty() || origin.front() == '<') return file;
-  const auto slash = origin.rfind('/');
-  return slash == std::string::npos ? file : origin.substr(0, slash + 1) + file;
-}
-
 }  // namespace
 
 const char* to_string(MissionType type) {
@@ -71,6 +65,8 @@ const char* to_string(MissionType type) {
       return "waypoints";
     case MissionType::kCsv:
       return "csv";
+    case MissionType::kFollow:
+      return "follow";
   }
   return "?";
 }
@@ -79,9 +75,9 @@ MissionSettings MissionSettings::from_config(const config::Config& c, const std:
   const MissionSettings d;
   MissionSettings s;
   const std::string type = c.get_enum(prefix + ".type", to_string(d.type),
-                                      {"hover", "ramp", "square", "waypoints", "csv"});
+                                      {"hover", "ramp", "square", "waypoints", "csv", "follow"});
   for (auto t : {MissionType::kHover, MissionType::kRamp, MissionType::kSquare,
-                 MissionType::kWaypoints, MissionType::kCsv}) {
+                 MissionType::kWaypoints, MissionType::kCsv, MissionType::kFollow}) {
     if (type == to_string(t)) s.type = t;
   }
   s.duration_s = c.get_double(prefix + ".duration_s", d.duration_s, 0.01, 86400);
@@ -115,9 +111,10 @@ MissionSettings MissionSettings::from_config(const config::Config& c, const std:
       c.get_double(prefix + ".waypoints.speed_mps", d.waypoints_speed_mps, 0.001, kMaxSpeed);
   s.waypoints_loop = c.get_bool(prefix + ".waypoints.loop", d.waypoints_loop);
 
-  s.csv_file = resolve_against(c.origin(), c.get_string(prefix + ".csv.file", d.csv_file));
+  s.csv_file = c.get_path(prefix + ".csv.file", d.csv_file);
   if (s.type == MissionType::kCsv && s.csv_file.empty())
     throw config::ConfigError(prefix + ".csv.file", "required when " + prefix + ".type is csv");
+  s.follow = FollowSettings::from_config(c, prefix + ".follow", s.type == MissionType::kFollow);
   return s;
 }
 
@@ -144,6 +141,8 @@ std::unique_ptr<Reference> make_reference(const MissionSettings& s, const std::s
       } catch (const std::invalid_argument& e) {
         throw config::ConfigError(prefix + ".csv.file", e.what());
       }
+    case MissionType::kFollow:
+      return std::make_unique<FollowReference>(s.follow);
   }
   throw config::ConfigError(prefix + ".type", "unknown mission type");
 }

@@ -1,7 +1,9 @@
 // End to end, as a user runs it: the `quadtrack-sim serve` process (fake drone
 // + VRPN server, config/sim.yaml, ephemeral loopback ports) flown by the
-// AR.Drone session, with the pose read back by the VRPN client in both modes.
+// AR.Drone session, with the pose read back by the VRPN client in both modes;
+// and its simulated target (sim.target), a second tracker.
 #include <asio/io_context.hpp>
+#include <asio/post.hpp>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <functional>
@@ -91,4 +93,50 @@ TEST_CASE("serve: the session flies the simulator and VRPN reports the motion") 
   });
   io_thread.join();
   CHECK(client.counters().poses > 0);
+}
+
+TEST_CASE("serve - the target is a second tracker that moves after the first take-off") {
+  test::SimServe serve(
+      30.0, {"sim.drone.takeoff_s=1.0", "sim.target.enabled=true", "sim.target.path=square",
+             "sim.target.speed_mps=0.5", "sim.target.start=[0.5, -1]", "sim.target.height_m=0.2"});
+  REQUIRE(serve.read_ports());
+  auto sets = serve.client_sets();
+  sets.push_back("mocap.extra_trackers=[target]");
+  const auto cfg = config::load_layered(QUADTRACK_SOURCE_DIR "/config/sim.yaml", sets);
+
+  asio::io_context io;
+  ardrone::Session session(io, ardrone::SessionSettings::from_config(cfg));
+  mocap::VrpnClient client(io, mocap::ClientSettings::from_config(cfg, "mocap"));
+  REQUIRE(client.subscription_count() == 2);
+  session.start();
+  client.start();
+  std::thread io_thread([&io] { io.run(); });
+  const auto target = [&client] {
+    mocap::TrackedPose p;
+    return client.latest(1, p) ? std::optional(p) : std::nullopt;
+  };
+
+  REQUIRE(wait_for([&] { return target().has_value(); }, 10s));
+  // On the ground: the target waits at its start.
+  CHECK(target()->position[0] == Approx(0.5).margin(1e-6));
+  CHECK(target()->position[1] == Approx(-1.0).margin(1e-6));
+  CHECK(target()->position[2] == Approx(0.2).margin(1e-6));
+  std::this_thread::sleep_for(500ms);
+  CHECK(target()->position[0] == Approx(0.5).margin(1e-6));
+
+  REQUIRE(wait_for([&] { return session.status().link == ardrone::LinkState::kReady; }, 10s));
+  session.request(ardrone::FlightRequest::kTakeoff);
+  // After the take-off it drives along the square's first side (+x at 0.5 m/s).
+  CHECK(wait_for([&] { return target()->position[0] > 1.0; }, 10s));
+  CHECK(target()->position[1] == Approx(-1.0).margin(1e-6));
+  CHECK(target()->yaw == Approx(0.0).margin(1e-6));
+  CHECK(client.counters().poses > 100);
+
+  session.request(ardrone::FlightRequest::kLand);
+  std::this_thread::sleep_for(200ms);
+  asio::post(io, [&] {
+    client.stop();
+    session.stop();
+  });
+  io_thread.join();
 }

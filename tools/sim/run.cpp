@@ -85,7 +85,7 @@ int run_command(const std::vector<std::string>& args) {
     const config::Config config = config::load_layered(parsed.config, parsed.sets);
     sim::FlightSimulator simulator = sim::FlightSimulator::from_config(config);
     const std::string mission = config.get_string("mission.type", "hover");
-    config.reject_unknown({"control", "mission", "model", "plant", "sim.flight"});
+    config.reject_unknown({"control", "mission", "model", "plant", "sim.flight", "sim.target"});
 
     const sim::FlightResult result = simulator.run();
     if (!parsed.out.empty()) {

@@ -1,5 +1,7 @@
 // `quadtrack-sim serve`: the simulated world on the network. Every endpoint
-// runs on one io_context (one thread); each is a few lines below.
+// runs on one io_context (one thread); each is a few lines below. With
+// `sim.target.enabled` the VRPN server also publishes a moving target body
+// (sim/target_path.hpp) as the tracker `sim.target.tracker`.
 #include <spdlog/spdlog.h>
 
 #include <asio/io_context.hpp>
@@ -18,6 +20,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/sim/fake_drone_endpoint.hpp"
 #include "quadtrack/sim/sim_faults.hpp"
+#include "quadtrack/sim/target_path.hpp"
 #include "quadtrack/sim/vrpn_server.hpp"
 #include "quadtrack/sim/vrpn_server_frame.hpp"
 
@@ -74,12 +77,23 @@ int serve_command(const std::vector<std::string>& args) {
   sim::FakeDroneEndpointSettings drone_settings;
   sim::VrpnServerSettings vrpn_settings;
   sim::SimFaultSettings fault_settings;
+  sim::TargetPathSettings target_settings;
+  std::optional<sim::TargetPath> target;
   try {
     config = config::load_layered(options.config_path, options.assignments);
     drone_settings = sim::FakeDroneEndpointSettings::from_config(*config);
     vrpn_settings = sim::VrpnServerSettings::from_config(*config, "sim.vrpn");
     fault_settings = sim::SimFaultSettings::from_config(*config, "sim.faults");
-    config->reject_unknown({"sim.drone", "sim.vrpn", "sim.faults"});
+    target_settings = sim::TargetPathSettings::from_config(*config, "sim.target");
+    config->reject_unknown({"sim.drone", "sim.vrpn", "sim.faults", "sim.target"});
+    if (target_settings.enabled) {
+      target.emplace(target_settings);
+      // The target is one more tracker of the server (unless it is listed already).
+      bool listed = false;
+      for (const auto& t : vrpn_settings.trackers)
+        listed = listed || t.name == target_settings.tracker;
+      if (!listed) vrpn_settings.trackers.push_back({target_settings.tracker, 1});
+    }
   } catch (const config::ConfigError& error) {
     std::cerr << "quadtrack-sim serve: config error: " << error.what() << "\n";
     return config::kConfigExitCode;
@@ -109,8 +123,14 @@ int serve_command(const std::vector<std::string>& args) {
   // Faults (sim.faults), timed from the first take-off; each start and end is logged.
   sim::FaultSchedule faults(fault_settings);
   bool mocap_dark = false, navdata_dark = false;
+  bool took_off = false;
+  double takeoff_s = 0.0;  // vehicle time of the first take-off: target time 0
   drone->set_observer([&](const sim::VehicleTruth& newest) {
     truth = newest;
+    if (!took_off && newest.mode != sim::VehicleMode::kLanded) {
+      took_off = true;
+      takeoff_s = newest.time_s;
+    }
     faults.update(newest.time_s, newest.mode != sim::VehicleMode::kLanded);
     if (faults.mocap_blackout() != mocap_dark) {
       mocap_dark = faults.mocap_blackout();
@@ -126,6 +146,15 @@ int serve_command(const std::vector<std::string>& args) {
     if (mocap_dark) return std::nullopt;
     return sim::level_pose(truth.state.head<3>(), truth.state(model::kPsi));
   });
+  if (target) {
+    vrpn->set_pose_source(target_settings.tracker,
+                          [&](std::int32_t) -> std::optional<mocap::WorldPose> {
+                            target->advance(took_off ? truth.time_s - takeoff_s : 0.0);
+                            const auto seen = target->observe();
+                            if (mocap_dark || !seen) return std::nullopt;
+                            return sim::level_pose(seen->head<3>(), (*seen)(3));
+                          });
+  }
   drone->start();
   vrpn->start();
 

@@ -71,6 +71,9 @@ class Config {
   int get_int(const std::string& key, int default_value, int min, int max) const;
   bool get_bool(const std::string& key, bool default_value) const;
   std::string get_string(const std::string& key, const std::string& default_value) const;
+  // A file name: a relative one is resolved against the folder of the config
+  // file (origin()); absolute names, "" and configs not from a file pass through.
+  std::string get_path(const std::string& key, const std::string& default_value) const;
   std::string get_enum(const std::string& key, const std::string& default_value,
                        std::initializer_list<std::string_view> allowed) const;
   // A fixed-size list of numbers, each within [min, max].

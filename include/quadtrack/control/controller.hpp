@@ -98,6 +98,10 @@ struct ControllerInput {
   bool flying = true;  // airborne and under this controller (the supervisor decides)
   bool hold = false;   // track hold_target instead of the mission
   Target hold_target = Target::Zero();
+  // A new pose of the mission's live target (mission.type follow) since the
+  // last tick; planned missions ignore it.
+  bool has_target = false;
+  TargetObservation target;
 };
 
 // Everything one flight-log row needs.

@@ -1,11 +1,13 @@
 // The `mission` config section and the reference it describes: hover, ramp
-// (eq. 9), square (the paper's experiment), waypoints, or a CSV trajectory.
+// (eq. 9), square (the paper's experiment), waypoints, a CSV trajectory, or
+// follow (a live target: control/follow/follow_reference.hpp).
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "quadtrack/control/follow/follow_reference.hpp"
 #include "quadtrack/control/reference.hpp"
 
 namespace quadtrack::config {
@@ -14,7 +16,7 @@ class Config;
 
 namespace quadtrack::control {
 
-enum class MissionType { kHover, kRamp, kSquare, kWaypoints, kCsv };
+enum class MissionType { kHover, kRamp, kSquare, kWaypoints, kCsv, kFollow };
 const char* to_string(MissionType type);
 
 struct MissionSettings {
@@ -39,6 +41,8 @@ struct MissionSettings {
   bool waypoints_loop = false;
 
   std::string csv_file;  // resolved against the config file's folder
+
+  FollowSettings follow;  // `<prefix>.follow.*` and the geofence
 
   // Reads every key of `<prefix>` (all mission types, so that a typo in any of
   // them is caught); throws config::ConfigError naming the key.

@@ -1,7 +1,8 @@
 // The in-process closed loop: the Controller against the simulated plant,
 // stepped at the control rate as fast as the machine runs. Each tick the
 // plant's (noisy) mocap pose and its vehicle-frame velocity (as navdata would
-// report it) go in, the command comes out and the plant integrates it.
+// report it) go in, the command comes out and the plant integrates it. A
+// follow mission also gets a simulated target's pose each tick (`sim.target`).
 #pragma once
 
 #include <memory>
@@ -12,6 +13,7 @@
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/plant/plant.hpp"
 #include "quadtrack/sim/flight_summary.hpp"
+#include "quadtrack/sim/target_path.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -39,7 +41,8 @@ class FlightSimulator {
   FlightSimulator(const FlightSettings& flight, const control::ControllerSettings& controller,
                   const plant::PlantSettings& plant, std::unique_ptr<control::Reference> mission);
 
-  // Everything from one config: `sim.flight`, `control`, `model`, `plant`, `mission`.
+  // Everything from one config: `sim.flight`, `control`, `model`, `plant`, `mission`
+  // and `sim.target` (required, enabled, for mission.type follow).
   // Throws config::ConfigError naming the first bad key.
   static FlightSimulator from_config(const config::Config& config);
 
@@ -48,13 +51,24 @@ class FlightSimulator {
   FlightResult run() { return run(settings_.duration_s); }
   const FlightSettings& settings() const { return settings_; }
 
+  // The target a follow mission follows (its pose goes in every tick) and the
+  // mission's settings (the offset and the fence the summary measures against).
+  void set_target(const TargetPathSettings& target, const control::FollowSettings& follow);
+
   control::Controller& controller() { return controller_; }
   plant::Plant& plant() { return plant_; }
+  const TargetPath* target() const { return target_.get(); }
 
  private:
   FlightSettings settings_;
   control::Controller controller_;
   plant::Plant plant_;
+  std::unique_ptr<TargetPath> target_;
+  control::FollowSettings follow_;
 };
+
+// The point a follow mission aims at: the target's pose plus the offset (in
+// the world frame, or turned by the target's yaw).
+Eigen::Vector3d offset_target(const control::Target& target, const control::FollowSettings& follow);
 
 }  // namespace quadtrack::sim

@@ -22,6 +22,15 @@ struct FlightSummary {
   std::uint64_t solver_faults = 0;        // ticks with ControlResult::kSolverFault
   std::uint64_t not_converged_ticks = 0;  // ticks with ControlResult::kSolverNotConverged
   std::uint64_t estimate_faults = 0;
+  // A follow mission against a simulated target (FlightSimulator with a target):
+  bool follow = false;
+  double target_rms_d_m = 0, target_max_d_m = 0;  // |drone - (target + offset)|, true positions
+  double target_mean_speed_mps = 0;               // of the true target
+  double fence_excess_m = 0;     // furthest the drone went outside the geofence (0: never)
+  double target_outside_s = 0;   // time the offset target spent outside the geofence
+  double ref_max_speed_mps = 0;  // of the reference w handed to the controller
+  double ref_max_accel_mps2 = 0;
+  std::uint64_t abort_ticks = 0;  // ticks the reference asked to land (target lost)
 };
 
 // The q-quantile (0..1, nearest rank) of `values`; 0 if empty. Sorts a copy.

@@ -6,9 +6,7 @@
 
 #include <string>
 
-namespace quadtrack::config {
-class Config;
-}
+#include "quadtrack/config/config.hpp"
 
 namespace quadtrack::sim {
 
@@ -18,6 +16,13 @@ struct FaultWindow {
 
   bool active(double since_takeoff_s) const {
     return at_s >= 0.0 && since_takeoff_s >= at_s && since_takeoff_s < at_s + duration_s;
+  }
+  // Reads `<prefix>.at_s` and `<prefix>.duration_s`.
+  static FaultWindow from_config(const config::Config& config, const std::string& prefix) {
+    FaultWindow w;
+    w.at_s = config.get_double(prefix + ".at_s", w.at_s, -1.0, 86400.0);
+    w.duration_s = config.get_double(prefix + ".duration_s", w.duration_s, 0.0, 86400.0);
+    return w;
   }
 };
 

@@ -63,7 +63,20 @@ std::string to_json(const FlightSummary& s) {
                 static_cast<unsigned long long>(s.solver_faults),
                 static_cast<unsigned long long>(s.not_converged_ticks),
                 static_cast<unsigned long long>(s.estimate_faults));
-  return buffer;
+  std::string json = buffer;
+  if (s.follow) {
+    std::snprintf(buffer, sizeof buffer,
+                  ",\"target_rms_d_m\":%.5f,\"target_max_d_m\":%.5f,"
+                  "\"target_mean_speed_mps\":%.4f,\"fence_excess_m\":%.4f,"
+                  "\"target_outside_s\":%.3f,\"ref_max_speed_mps\":%.4f,"
+                  "\"ref_max_accel_mps2\":%.4f,\"abort_ticks\":%llu}",
+                  s.target_rms_d_m, s.target_max_d_m, s.target_mean_speed_mps, s.fence_excess_m,
+                  s.target_outside_s, s.ref_max_speed_mps, s.ref_max_accel_mps2,
+                  static_cast<unsigned long long>(s.abort_ticks));
+    json.pop_back();  // the closing brace
+    json += buffer;
+  }
+  return json;
 }
 
 void write_flight_csv(std::ostream& out, const std::vector<control::ControllerOutput>& rows) {
