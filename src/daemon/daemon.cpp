@@ -24,7 +24,6 @@
 #include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/control/mission.hpp"
-#include "quadtrack/daemon/adapters.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
 #include "quadtrack/daemon/io/control_protocol.hpp"
 #include "quadtrack/daemon/io/control_socket.hpp"
@@ -39,14 +38,6 @@ namespace quadtrack::daemon {
 namespace {
 
 double to_us(Duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
-
-// On the ground with no mocap pose for this long, the deadline ticks slow down
-// to kIdleDeadline: nothing can take off without fresh mocap (the supervisor
-// requires it), so the failsafes have nothing to guard, and a daemon left
-// running without a simulator or mocap system should not spin at 66 Hz. The
-// first pose ticks at once again (poses do not wait for the deadline).
-constexpr double kIdleAfterNoPoseS = 1.0;
-constexpr Duration kIdleDeadline = std::chrono::milliseconds(100);
 
 // An operator request on its way from the service thread to the flight thread.
 struct RequestSlot {
@@ -151,14 +142,8 @@ struct Daemon::Impl {
 
   Impl(DaemonSettings s, DaemonOptions o)
       : settings(std::move(s)), options(std::move(o)), flight_log(settings.flight_log) {
-    std::vector<FlightMission> missions;
-    for (const auto& m : settings.missions)
-      missions.push_back(
-          {m.name, std::make_unique<control::Controller>(
-                       settings.controller, control::make_reference(m.settings, m.prefix))});
-    const FlightLoopSettings fl = settings.flight_loop();
-    deadline_period = from_seconds(fl.deadline_factor * fl.nominal_period_s);
-    loop = std::make_unique<FlightLoop>(fl, settings.supervisor, std::move(missions), start_time);
+    deadline_period = settings.flight_loop().deadline_period();
+    loop = make_flight_loop(settings, start_time);
     session.emplace(flight_io, settings.session);
     mocap.emplace(flight_io, settings.mocap);
     if (!options.record_path.empty()) {
@@ -193,17 +178,8 @@ struct Daemon::Impl {
     return session->send_now(command);
   }
 
-  // On the ground (supervisor and drone), without a pose for kIdleAfterNoPoseS.
-  bool idle() const {
-    const DroneState drone = drone_state(session_status.has_navdata, session_status.navdata);
-    const bool drone_down = drone == DroneState::kUnknown || drone == DroneState::kLanded ||
-                            drone == DroneState::kEmergency;
-    return !out.airborne && drone_down &&
-           (out.pose_age_s < 0 || out.pose_age_s > kIdleAfterNoPoseS);
-  }
-
   void arm_deadline(TimePoint from) {
-    idle_wait = idle();
+    idle_wait = idle_deadline(out, session_status);
     deadline_at = from + (idle_wait ? kIdleDeadline : deadline_period);
     deadline.expires_at(deadline_at);
     deadline.async_wait([this, at = deadline_at](const asio::error_code& error) {
