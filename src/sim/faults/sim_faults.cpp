@@ -9,13 +9,6 @@
 namespace quadtrack::sim {
 
 namespace {
-FaultWindow window(const config::Config& c, const std::string& prefix) {
-  FaultWindow w;
-  w.at_s = c.get_double(prefix + ".at_s", w.at_s, -1.0, 86400.0);
-  w.duration_s = c.get_double(prefix + ".duration_s", w.duration_s, 0.0, 86400.0);
-  return w;
-}
-
 std::array<double, 2> pair(const config::Config& c, const std::string& key,
                            std::array<double, 2> value, double limit) {
   const auto v = c.get_doubles(key, {value[0], value[1]}, -limit, limit);
@@ -29,8 +22,8 @@ SimFaultSettings SimFaultSettings::from_config(const config::Config& c, const st
   s.at = LinkFaultSettings::from_config(c, prefix + ".at");
   s.navdata = LinkFaultSettings::from_config(c, prefix + ".navdata");
   s.mocap = LinkFaultSettings::from_config(c, prefix + ".mocap");
-  s.mocap_blackout = window(c, prefix + ".mocap_blackout");
-  s.navdata_blackout = window(c, prefix + ".navdata_blackout");
+  s.mocap_blackout = FaultWindow::from_config(c, prefix + ".mocap_blackout");
+  s.navdata_blackout = FaultWindow::from_config(c, prefix + ".navdata_blackout");
 
   const std::string reboot = prefix + ".reboot";
   s.reboot.at_s = c.get_double(reboot + ".at_s", s.reboot.at_s, -1.0, 86400.0);
@@ -48,7 +41,7 @@ SimFaultSettings SimFaultSettings::from_config(const config::Config& c, const st
   s.battery_sag.drop_pct = c.get_double(sag + ".drop_pct", s.battery_sag.drop_pct, 0.0, 100.0);
 
   const std::string spoof = prefix + ".spoof";
-  s.spoof.window = window(c, spoof);
+  s.spoof.window = FaultWindow::from_config(c, spoof);
   s.spoof.address = c.get_string(spoof + ".address", s.spoof.address);
   asio::error_code error;
   (void)asio::ip::make_address_v4(s.spoof.address, error);
