@@ -3,6 +3,7 @@
 // the flights are short (a 0.5 m square, a few seconds of hover).
 #include <signal.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "daemon_fixture.hpp"
+#include "support/skip.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::test;
@@ -130,6 +132,42 @@ TEST_CASE("quadtrackd: a bad config exits 78 with one line naming the key") {
       CHECK(r.status.exited);
       CHECK(r.status.code == 78);
       CHECK(r.err.find(c.named) != std::string::npos);
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    }
+  }
+}
+
+TEST_CASE("quadtrackd: an unreadable config file exits 78 with one line naming it") {
+  // Mode 000 (the main file, and a file it extends). Root reads any file, so
+  // as root the daemon runs as nobody (setpriv, util-linux).
+  const std::string dir = unique_dir();
+  REQUIRE(::chmod(dir.c_str(), 0755) == 0);
+  const std::string unreadable = dir + "/unreadable.yaml";
+  const std::string extending = dir + "/extends-unreadable.yaml";
+  std::ofstream(unreadable) << "daemon:\n  autostart: false\n";
+  std::ofstream(extending) << "extends: unreadable.yaml\n";
+  REQUIRE(::chmod(unreadable.c_str(), 0) == 0);
+  REQUIRE(::chmod(extending.c_str(), 0644) == 0);
+  std::string program = kDaemon;
+  std::vector<std::string> prefix;
+  if (::geteuid() == 0) {
+    if (::access("/usr/bin/setpriv", X_OK) != 0)
+      skip_test("root reads a mode-000 file and /usr/bin/setpriv is missing");
+    program = "/usr/bin/setpriv";
+    prefix = {"--reuid=65534", "--regid=65534", "--clear-groups", kDaemon};
+  }
+  for (const std::string& config : {unreadable, extending}) {
+    for (const bool check : {true, false}) {
+      auto args = prefix;
+      args.insert(args.end(), {"--config", config});
+      if (check) args.push_back("--check-config");
+      INFO(config << (check ? " (--check-config)" : " (start)"));
+      const auto r = run_process(program, args, 10s);
+      INFO("stderr: " << r.err);
+      CHECK(r.status.exited);
+      CHECK(r.status.code == 78);
+      CHECK(r.err.find("cannot read file '" + unreadable + "'") != std::string::npos);
+      CHECK(r.err.find("Permission denied") != std::string::npos);
       CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     }
   }
