@@ -106,7 +106,8 @@ if(TARGET quadtrackd)
   add_dependencies(quadtrackd quadtrack_version)
   target_include_directories(quadtrackd PRIVATE ${PROJECT_BINARY_DIR}/generated)
 endif()
-quadtrack_add_tool(quadtrack-bench bench quadtrack_control quadtrack_plant quadtrack_mocap quadtrack_ardrone)
+quadtrack_add_tool(quadtrack-bench bench quadtrack_control quadtrack_plant quadtrack_mocap quadtrack_ardrone
+                   quadtrack_replay)
 # Registration objects in bench files must not be dropped by the linker: they are
 # in the executable itself, not in a library, so nothing more is needed.
 if(TARGET quadtrack-bench)

@@ -87,3 +87,8 @@ quadtrack_add_tests(replay quadtrack_replay PkgConfig::PCAP)
 if(TARGET quadtrack-test-replay)
   add_dependencies(quadtrack-test-replay quadtrack-replay)
 endif()
+# quadtrackd --record flying against quadtrack-sim serve, then quadtrack-replay (processes).
+quadtrack_add_tests(replay/integration quadtrack_replay)
+if(TARGET quadtrack-test-replay-integration)
+  add_dependencies(quadtrack-test-replay-integration quadtrackd quadtrack-sim quadtrack-replay)
+endif()

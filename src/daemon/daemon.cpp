@@ -107,14 +107,44 @@ struct Daemon::Impl {
   asio::io_context flight_io;
   // --record: declared before the socket owners that report to it, so it outlives them.
   std::unique_ptr<PcapRecorder> recorder;
+  // Every datagram the session receives, and every one the VRPN client
+  // receives or sends, passes here before it is handled: the deadline ticks
+  // due before its time run first (asio would otherwise run a ready socket
+  // before an expired timer, by the timer's latency), so that the order of
+  // the flight loop's ticks follows from the datagrams' times alone and a
+  // replay of the --record capture reproduces it (quadtrack-replay). Then
+  // the recorder, with --record.
+  class InputOrder final : public DatagramTap {
+   public:
+    InputOrder(Impl& daemon, bool outgoing_too) : d_(daemon), outgoing_too_(outgoing_too) {}
+    void on_datagram(const TapRecord& record) noexcept override {
+      // The first deadline counts from the session's first datagram (its
+      // start), a time the capture shows.
+      if (!outgoing_too_ && !d_.deadline_armed) d_.arm_deadline(record.time);
+      if (outgoing_too_ || record.direction == TapDirection::kIn) {
+        while (d_.deadline_armed && d_.deadline_at < record.time)
+          d_.tick(TickCause::kDeadline, nullptr);
+      }
+      if (d_.recorder) d_.recorder->on_datagram(record);
+    }
+
+   private:
+    Impl& d_;
+    bool outgoing_too_;  // the session's own sends are its ticks, not inputs
+  };
+  // Before the socket owners that report to them, so they outlive them.
+  InputOrder session_order{*this, false};
+  InputOrder mocap_order{*this, true};
   std::optional<ardrone::Session> session;
   std::optional<mocap::VrpnClient> mocap;
   std::unique_ptr<FlightLoop> loop;
   asio::steady_timer deadline{flight_io};
   Duration deadline_period{};
   TimePoint deadline_at{};  // the armed deadline
-  bool idle_wait = false;   // the deadline armed last is the slow idle one
-  FlightLog flight_log;     // its writer thread does the file I/O
+  bool deadline_armed = false;
+  bool idle_wait = false;  // the deadline armed last is the slow idle one
+
+  FlightLog flight_log;  // its writer thread does the file I/O
 
   asio::io_context service_io;
   std::optional<ControlSocket> control;
@@ -148,9 +178,9 @@ struct Daemon::Impl {
     mocap.emplace(flight_io, settings.mocap);
     if (!options.record_path.empty()) {
       recorder = std::make_unique<PcapRecorder>(options.record_path);  // throws, naming the file
-      session->set_tap(recorder.get());
-      mocap->set_tap(recorder.get());
     }
+    session->set_tap(&session_order);
+    mocap->set_tap(&mocap_order);
     mocap->on_pose([this](std::size_t index, const mocap::TrackedPose& pose) {
       if (index == 0) tick(TickCause::kPose, &pose);
     });
@@ -180,6 +210,7 @@ struct Daemon::Impl {
 
   void arm_deadline(TimePoint from) {
     idle_wait = idle_deadline(out, session_status);
+    deadline_armed = true;
     deadline_at = from + (idle_wait ? kIdleDeadline : deadline_period);
     deadline.expires_at(deadline_at);
     deadline.async_wait([this, at = deadline_at](const asio::error_code& error) {
@@ -220,9 +251,12 @@ struct Daemon::Impl {
     ++commands_sent;
 
     const double compute = to_us(Clock::now() - start);
-    const double latency = pose != nullptr ? to_us(sent - pose->receive_time) : std::nan("");
+    // A latency only where a command left (send_now sends nothing unless the
+    // drone flies under command; TimePoint{} then).
+    const bool timed = pose != nullptr && sent != TimePoint{};
+    const double latency = timed ? to_us(sent - pose->receive_time) : std::nan("");
     compute_us.add(compute);
-    if (pose != nullptr) latency_us.add(latency);
+    if (timed) latency_us.add(latency);
     if (out.interval_s > 0 && !in.after_idle_wait) jitter_us.add(out.jitter_s * 1e6);
     if (out.control.mode == control::ControlMode::kMission) {
       mission_sum_d2 += out.control.d_m * out.control.d_m;
@@ -360,7 +394,7 @@ int Daemon::run() {
     return kExitUnavailable;
   }
   d.publish_status();
-  d.arm_deadline(Clock::now());
+  if (!d.deadline_armed) d.arm_deadline(Clock::now());  // the session sent nothing yet
   auto guard = asio::make_work_guard(d.flight_io);
   auto service_guard = asio::make_work_guard(d.service_io);
   std::thread service([&d] { d.service_io.run(); });
@@ -396,6 +430,7 @@ int Daemon::run() {
   }
   asio::post(d.flight_io, [&d] {
     d.deadline.cancel();
+    d.deadline_armed = false;  // no more ticks from what stopping sends
     d.mocap->stop();
     d.session->stop();
     d.flight_io.stop();

@@ -27,7 +27,7 @@ bool FlightCsv::add(const ReplayTick& tick) {
   daemon::set_text(row.state, daemon::to_string(out.supervisor.state));
   row.pose_age_ms = out.pose_age_s * 1e3;
   row.navdata_age_ms = out.navdata_age_s * 1e3;
-  row.latency_us = tick.latency_s * 1e6;
+  row.latency_us = tick.latency_us;
   row.jitter_us = out.jitter_s * 1e6;
   row.compute_us = kNaN;
   row.battery_pct = out.battery_pct;

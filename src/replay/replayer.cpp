@@ -122,6 +122,8 @@ struct Replayer::Impl {
   TimePoint first{}, last{};
 
   bool session_started = false;
+  bool session_started_before = false;         // a session tick has been replayed
+  TimePoint keepalive_due = TimePoint::max();  // when the keep-alive timer is due next
   ardrone::SessionOutput session_out;
 
   // The flight loop's deadline timer.
@@ -142,8 +144,6 @@ struct Replayer::Impl {
   bool compare_next_stream = false;  // its datagrams began with a trigger: PCMD in the next one
   bool group_open = false;  // the last packet was a session datagram (a trigger or REF/PCMD)
   bool group_trigger_only = false;  // ... and it was a trigger
-  ardrone::Pcmd group_replayed;
-  bool group_has_pcmd = false;
 
   void feed(const inspect::CapturedPacket& p) {
     const TimePoint t = capture_time(p);
@@ -194,19 +194,30 @@ struct Replayer::Impl {
       return;
     }
     // A new session tick. Unless the last flight-loop tick waits for it, the
-    // previous one is complete (and queued poses or a deadline may come first).
+    // previous one is complete, and queued poses or a deadline may come
+    // first: this is the session's keep-alive timer, and of two expired
+    // timers asio runs the one due first (Session::schedule's due time).
     if (!awaiting_send) {
       settle();
-      if (!awaiting_send) fire_deadlines(t, /*stop_at_send=*/true);
+      if (!awaiting_send) fire_deadlines(keepalive_due < t ? keepalive_due : t, true);
     }
     const bool attributed = awaiting_send;
     awaiting_send = false;
     session_tick(t);
+    // Session::schedule: the next keep-alive a period after this one was due
+    // (never in the past), or after now if the tick was send_now's.
+    const Duration period = settings.session.period();
+    keepalive_due =
+        attributed || !session_started_before ? t + period : std::max(keepalive_due + period, t);
+    session_started_before = true;
     group_open = true;
     group_trigger_only = kind == Kind::kTrigger;
     if (!attributed) return;  // the keep-alive
     tick.sent = true;
-    tick.latency_s = in.has_pose ? seconds_since(in.pose.receive_time, t) : kNaN;
+    // As the daemon computes it (to the same rounding).
+    tick.latency_us =
+        in.has_pose ? std::chrono::duration<double, std::micro>(t - in.pose.receive_time).count()
+                    : kNaN;
     ++counters.sends;
     if (kind == Kind::kStream) {
       compare(bytes);
@@ -217,7 +228,11 @@ struct Replayer::Impl {
 
   void compare(std::span<const std::uint8_t> recorded_bytes) {
     ardrone::Pcmd recorded;
-    if (!group_has_pcmd || !find_pcmd(recorded_bytes, recorded)) return;
+    // The replayed session's datagram of this tick (parsed only when compared).
+    ardrone::Pcmd group_replayed;
+    if (session_out.at_count == 0 || !find_pcmd(session_out.at[0].bytes(), group_replayed) ||
+        !find_pcmd(recorded_bytes, recorded))
+      return;
     tick.compared = true;
     tick.recorded = recorded;
     tick.replayed = group_replayed;
@@ -334,8 +349,6 @@ struct Replayer::Impl {
     }
     session.tick(t, session_out);
     ++counters.session_ticks;
-    group_has_pcmd =
-        session_out.at_count > 0 && find_pcmd(session_out.at[0].bytes(), group_replayed);
   }
 
   void flight_tick(daemon::TickCause cause, TimePoint now, const mocap::TrackedPose* pose) {
@@ -365,7 +378,7 @@ struct Replayer::Impl {
     tick = ReplayTick{};
     tick.in = &in;
     tick.out = &out;
-    tick.latency_s = kNaN;
+    tick.latency_us = kNaN;
     pending = true;
     awaiting_send = session_started && session.sends_now();
   }

@@ -87,7 +87,7 @@ class VirtualDaemon {
         } else {
           on_pose(next_pose_);
         }
-      } else if (deadline_ <= next_session_) {
+      } else if (deadline_ < next_session_) {
         on_deadline(std::max(deadline_, busy_until_));
       } else {
         on_session_timer(std::max(next_session_, busy_until_));
@@ -146,7 +146,13 @@ class VirtualDaemon {
     navdata_.push_back({t + seconds(vs_.navdata_delay_s), {navdata.begin(), navdata.end()}});
   }
 
+  // quadtrackd's InputOrder: before a datagram is handled, the deadline ticks due before its time.
+  void deadlines_before(TimePoint t) {
+    while (deadline_ < t) on_deadline(std::max(t, busy_until_));
+  }
+
   void on_navdata(TimePoint t) {
+    deadlines_before(t);
     const PendingNavdata n = std::move(navdata_.front());
     navdata_.pop_front();
     record(TapTransport::kUdp, TapDirection::kIn, drone_navdata(), {kLocal, kLocalNavdata}, t,
@@ -157,6 +163,7 @@ class VirtualDaemon {
   }
 
   void on_pose(TimePoint r) {
+    deadlines_before(r);
     const TimePoint handled = std::max(r, busy_until_);
     next_pose_ += pose_period_;
     ++pose_index_;

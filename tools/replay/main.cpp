@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -153,6 +154,13 @@ class Pacer {
   std::chrono::steady_clock::time_point wall_start_{};
 };
 
+// CPU time of this process (the replay is one thread).
+double cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 std::string ipv4_text(std::uint32_t address, std::uint16_t port) {
   return inspect::Endpoint{address, port}.to_string();
 }
@@ -279,6 +287,7 @@ int main(int argc, char** argv) {
   if (csv) replayer.on_tick([&csv](const replay::ReplayTick& tick) { csv->add(tick); });
   Pacer pacer(args.speed);
   const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = cpu_seconds();
   inspect::CapturedPacket packet;
   while (reader->next(packet)) {
     pacer.wait(replay::capture_time(packet));
@@ -287,6 +296,7 @@ int main(int argc, char** argv) {
   replayer.finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double cpu = cpu_seconds() - cpu_start;
 
   const replay::ReplayCounters& c = replayer.counters();
   if (!reader->error().empty()) {
@@ -332,6 +342,7 @@ int main(int argc, char** argv) {
   j["duration_s"] = duration;
   j["wall_s"] = wall;
   j["speedup"] = wall > 0 ? duration / wall : 0.0;
+  j["cpu_s"] = cpu;  // this process's CPU time: on a shared machine wall_s is more
   if (args.diff) {
     const replay::CommandDiff& d = replayer.diff();
     j["commands_compared"] = d.compared;

@@ -86,9 +86,9 @@ struct ReplayCounters {
 struct ReplayTick {
   const daemon::FlightLoopInput* in = nullptr;
   const daemon::FlightLoopOutput* out = nullptr;
-  bool sent = false;       // the capture holds the datagram this tick sent
-  double latency_s = 0;    // pose receive time -> that datagram; NaN if none
-  bool compared = false;   // recorded and replayed PCMD below are valid
+  bool sent = false;      // the capture holds the datagram this tick sent
+  double latency_us = 0;  // pose receive time -> that datagram (as the daemon logs it); NaN if none
+  bool compared = false;  // recorded and replayed PCMD below are valid
   ardrone::Pcmd recorded;  // the PCMD the daemon sent
   ardrone::Pcmd replayed;  // the PCMD the replayed session built
 };

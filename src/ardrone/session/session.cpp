@@ -145,8 +145,11 @@ void Session::schedule() {
   const TimePoint now = Clock::now();
   if (next_tick_ < now) next_tick_ = now;  // late (stalled thread): do not burst to catch up
   timer_.expires_at(next_tick_);
-  timer_.async_wait([this](const asio::error_code& error) {
-    if (!running_ || error) return;
+  // send_now re-arms the timer; one that had already expired still runs its
+  // old handler, which must not tick again (an extra datagram, and one a
+  // replay of the capture could not place).
+  timer_.async_wait([this, due = next_tick_](const asio::error_code& error) {
+    if (!running_ || error || due != next_tick_) return;
     tick();
   });
 }
