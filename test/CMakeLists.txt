@@ -93,3 +93,23 @@ quadtrack_add_tests(replay/integration quadtrack_replay)
 if(TARGET quadtrack-test-replay-integration)
   add_dependencies(quadtrack-test-replay-integration quadtrackd quadtrack-sim quadtrack-replay)
 endif()
+
+# tools/plot_flight.py (Debian's python3 with matplotlib): one ctest entry per case.
+if(QUADTRACK_PYTHON3)
+  execute_process(COMMAND ${QUADTRACK_PYTHON3} -c "import matplotlib, numpy"
+                  RESULT_VARIABLE matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(QUADTRACK_PYTHON3 AND NOT matplotlib_missing)
+  foreach(case sim-overlay daemon bad-csv)
+    add_test(NAME plot-${case}
+             COMMAND ${QUADTRACK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_plot_flight.py ${case}
+                     --tool ${PROJECT_SOURCE_DIR}/tools/plot_flight.py
+                     --sim $<TARGET_FILE:quadtrack-sim> --daemon $<TARGET_FILE:quadtrackd>
+                     --replay $<TARGET_FILE:quadtrack-replay>
+                     --config-dir ${PROJECT_SOURCE_DIR}/config
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/plot/${case})
+    set_tests_properties(plot-${case} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  endforeach()
+else()
+  message(STATUS "plot_flight tests skipped: no python3 with matplotlib")
+endif()
