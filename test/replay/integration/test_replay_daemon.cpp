@@ -3,12 +3,19 @@
 // same CSV twice, replay a tcpdump-style re-framing of the capture the same,
 // and agree with the daemon's own flight log in every column a replay can
 // know. Processes on ephemeral loopback ports; every wait is bounded.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "daemon/integration/daemon_fixture.hpp"
 #include "replay/replay_support.hpp"
@@ -137,4 +144,54 @@ TEST_CASE("a capture quadtrackd recorded replays to the commands it sent - exact
   } else {
     WARN("kept for a look: " << w.dir);
   }
+}
+
+TEST_CASE("quadtrack-replay --send drives a running daemon with the recorded mocap") {
+  // A capture of the simulator's mocap, recorded by one daemon...
+  World a;
+  const std::string pcap = a.dir + "/mocap.pcap";
+  auto args = a.daemon_args({});
+  args.insert(args.end(), {"--record", pcap});
+  Process recorder(kDaemon, args);
+  REQUIRE(saw(recorder, "ardrone: link", 30s));
+  std::this_thread::sleep_for(3s);
+  recorder.signal(SIGTERM);
+  REQUIRE(recorder.wait(30s).has_value());
+  const std::string recorded = recorder.stderr_text();
+  const double sent_poses = number_after(recorded, "mocap_datagrams=");
+  REQUIRE(sent_poses > 100);
+
+  // ... re-sent to another daemon whose VRPN server reports nothing itself (a
+  // dropout without end): every pose it gets is one of the capture's.
+  World b({"sim.vrpn.dropout_probability=1", "sim.vrpn.dropout_cycles=100000"});
+  const int probe = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in local{};
+  local.sin_family = AF_INET;
+  local.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  REQUIRE(::bind(probe, reinterpret_cast<sockaddr*>(&local), sizeof local) == 0);
+  socklen_t len = sizeof local;
+  ::getsockname(probe, reinterpret_cast<sockaddr*>(&local), &len);
+  const int port = ntohs(local.sin_port);
+  ::close(probe);  // a free port for the daemon's mocap UDP socket
+  Process driven(kDaemon, b.daemon_args({"mocap.local_udp_port=" + std::to_string(port)}));
+  REQUIRE(saw(driven, "ardrone: link", 30s));
+  std::this_thread::sleep_for(1s);  // its VRPN link is up and has described its names
+  auto replay_args = std::vector<std::string>{
+      "--config", kSimConfig, "--pcap", pcap, "--send", "127.0.0.1:" + std::to_string(port)};
+  for (const auto& s : a.serve.client_sets()) replay_args.insert(replay_args.end(), {"--set", s});
+  const auto send = run_process(kReplay, replay_args, 60s);
+  INFO(send.err);
+  REQUIRE(send.status.success());
+  const auto j = nlohmann::json::parse(send.out);
+  CHECK(j["sent"].get<double>() == sent_poses);
+  driven.signal(SIGTERM);
+  REQUIRE(driven.wait(30s).has_value());
+  const std::string err = driven.stderr_text();
+  INFO(err);
+  const std::string exit_line = err.substr(err.find("quadtrackd exits"));
+  const double poses = number_after(exit_line, "ticks, ");
+  CHECK(poses >= 0.95 * sent_poses);  // loopback UDP: all of them, unless the kernel dropped some
+  CHECK(poses <= sent_poses);
+  std::filesystem::remove_all(a.dir);
+  std::filesystem::remove_all(b.dir);
 }
