@@ -7,10 +7,12 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
+thread_local long t_allocations = 0;  // constant-initialised: safe inside operator new
 constexpr std::size_t kDefaultAlign = alignof(std::max_align_t);
 
 void* counted_alloc(std::size_t size, std::size_t align) noexcept {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   if (size == 0) size = 1;
   if (align <= kDefaultAlign) return std::malloc(size);
   return std::aligned_alloc(align, (size + align - 1) / align * align);
@@ -22,6 +24,7 @@ void* counted_alloc_or_throw(std::size_t size, std::size_t align) {
 }  // namespace
 
 long quadtrack::test::allocation_count() { return g_allocations.load(); }
+long quadtrack::test::thread_allocation_count() { return t_allocations; }
 
 void* operator new(std::size_t n) { return counted_alloc_or_throw(n, kDefaultAlign); }
 void* operator new[](std::size_t n) { return counted_alloc_or_throw(n, kDefaultAlign); }

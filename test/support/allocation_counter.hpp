@@ -9,4 +9,8 @@ namespace quadtrack::test {
 // Allocations (any operator new) since the program started.
 long allocation_count();
 
+// Allocations by the calling thread only: for code whose other threads (a
+// writer thread, say) may allocate while the thread under test must not.
+long thread_allocation_count();
+
 }  // namespace quadtrack::test

@@ -171,10 +171,11 @@ TEST_CASE("flight_log: push allocates nothing") {
   const TimePoint start = Clock::now();
   REQUIRE(log.begin_flight(start, "alloc"));
   const FlightLogRow row = row_at(start, 3);
-  const long before = test::allocation_count();
+  // The producer's thread only: the writer thread formats and writes meanwhile.
+  const long before = test::thread_allocation_count();
   for (int i = 0; i < 1000; ++i) log.push(row);
   log.flush();
-  CHECK(test::allocation_count() == before);
+  CHECK(test::thread_allocation_count() == before);
   log.end_flight();
 }
 
