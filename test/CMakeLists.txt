@@ -116,3 +116,13 @@ if(QUADTRACK_PYTHON3 AND NOT matplotlib_missing)
 else()
   message(STATUS "plot_flight tests skipped: no python3 with matplotlib")
 endif()
+
+# tools/scenarios: the closed-loop fault scenarios (quadtrackd against quadtrack-sim serve
+# as processes), the CI subset (tools/scenarios --list marks it; --all runs the whole table
+# by hand). Alone, so that the other tests do not load the real-time flights.
+if(QUADTRACK_PYTHON3)
+  add_test(NAME scenarios-ci
+           COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scenarios
+                   --sim $<TARGET_FILE:quadtrack-sim> --daemon $<TARGET_FILE:quadtrackd>)
+  set_tests_properties(scenarios-ci PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

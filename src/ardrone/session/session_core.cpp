@@ -107,7 +107,10 @@ bool SessionCore::landed_now() const {
 bool SessionCore::accept_sequence(const Navdata& navdata, TimePoint now) {
   const bool connected = status_.link != LinkState::kConnecting;
   bool renumbered = false;
-  if (accept_any_sequence_) {
+  // A repeat of the last number is a duplicated datagram even while the com
+  // watchdog lets the numbering restart (found by tools/scenarios).
+  const bool repeat = connected && navdata.sequence == last_sequence_;
+  if (accept_any_sequence_ && !repeat) {
     // A lower number right after a re-trigger: the drone started a new link for us.
     renumbered = connected && retriggered_ && navdata.sequence < last_sequence_;
   } else if (navdata.sequence <= last_sequence_) {

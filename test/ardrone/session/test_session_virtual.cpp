@@ -398,19 +398,47 @@ TEST_CASE("session decays a stale setpoint to hover") {
   CHECK(link.sent.back().text.find(",0,0,0,0,0\r") != std::string::npos);
 }
 
-TEST_CASE(
-    "session counts rejected - stale and missing navdata - and re-establishes on renumbering") {
-  SessionCore core(session_settings());
-  quadtrack::TimePoint now = quadtrack::TimePoint{} + 1000s;
-  core.start(now);
-  NavdataWriter writer;
-  const std::uint32_t state = state_bits::kNavdataDemo;
-  NavdataDemo demo;
-  demo.ctrl_state = make_ctrl_state(CtrlState::kLanded);
-  const auto feed = [&](std::uint32_t seq) {
+namespace {
+// A SessionCore fed hand-built demo packets (landed), one every 66 ms.
+struct NavdataFeed {
+  explicit NavdataFeed(std::uint32_t state_word) : state(state_word) {
+    demo.ctrl_state = make_ctrl_state(CtrlState::kLanded);
+    core.start(now);
+  }
+  void operator()(std::uint32_t seq) {
     now += 66ms;
     core.on_navdata(writer.demo_packet(state, seq, demo), now);
-  };
+  }
+  SessionCore core{session_settings()};
+  quadtrack::TimePoint now = quadtrack::TimePoint{} + 1000s;
+  NavdataWriter writer;
+  NavdataDemo demo;
+  std::uint32_t state;
+};
+}  // namespace
+
+TEST_CASE("session drops a duplicated navdata packet also while the com watchdog bit is set") {
+  // Bit 30 set: ARDroneTool accepts any number next (the drone may renumber)...
+  NavdataFeed feed(state_bits::kNavdataDemo | state_bits::kComWatchdog);
+  const SessionCore& core = feed.core;
+  feed(10);
+  REQUIRE(core.status().link == LinkState::kConfiguring);
+  feed(11);
+  feed(11);  // ...but the same number again is a copy of the packet just used
+  CHECK(core.status().counters.navdata_stale == 1);
+  feed(12);
+  CHECK(core.status().counters.navdata_stale == 1);
+  CHECK(core.status().navdata.sequence == 12);
+}
+
+TEST_CASE(
+    "session counts rejected - stale and missing navdata - and re-establishes on renumbering") {
+  NavdataFeed feed(state_bits::kNavdataDemo);
+  SessionCore& core = feed.core;
+  NavdataWriter& writer = feed.writer;
+  const std::uint32_t state = feed.state;
+  const NavdataDemo& demo = feed.demo;
+  quadtrack::TimePoint& now = feed.now;
   feed(10);
   REQUIRE(core.status().link == LinkState::kConfiguring);
   feed(11);
