@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.18)
-project(quadtrack VERSION 0.1.0 LANGUAGES CXX)
+# The one version: quadtrackd --version and the Debian package both take it from here.
+project(quadtrack VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "NMPC + target position control flight controller for the Parrot AR.Drone 2.0")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -8,7 +10,13 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-option(QUADTRACK_NATIVE "Build with -march=native (benchmarks)" ON)
+# Portable by default: a -march=native binary built on one machine can die with
+# SIGILL on another (the flight laptop). quadtrack-bench prints which was used.
+option(QUADTRACK_NATIVE "Tune for this machine's CPU (-march=native); not portable" OFF)
+# What not every user needs. All on in a developer's build (tools/check runs them).
+option(QUADTRACK_BUILD_TESTS "Build the tests (ctest)" ON)
+option(QUADTRACK_BUILD_BENCH "Build quadtrack-bench" ON)
+option(QUADTRACK_BUILD_INTEROP "ctest entry: node-ar-drone against quadtrack-sim serve" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(QUADTRACK_NATIVE)
@@ -18,7 +26,9 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(Catch2 2 REQUIRED)
+if(QUADTRACK_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+endif()
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
@@ -35,7 +45,7 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" QUADTRACK_BUILD_TYPE_UPPER)
 get_directory_property(QUADTRACK_COMPILE_OPTIONS COMPILE_OPTIONS)
 string(REPLACE ";" " " QUADTRACK_COMPILE_OPTIONS "${QUADTRACK_COMPILE_OPTIONS}")
 set(QUADTRACK_BUILD_FLAGS
-    "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${QUADTRACK_BUILD_TYPE_UPPER}} ${QUADTRACK_COMPILE_OPTIONS}")
+    "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${QUADTRACK_BUILD_TYPE_UPPER}} ${QUADTRACK_COMPILE_OPTIONS} (QUADTRACK_NATIVE=${QUADTRACK_NATIVE})")
 
 # One static library per source folder: src/<path>/*.cpp -> quadtrack_<path with _>.
 # Headers live in include/quadtrack/<module>/. Sub-folders (control/nmpc) are
@@ -53,6 +63,7 @@ function(quadtrack_add_library folder)
     target_include_directories(quadtrack_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
     target_link_libraries(quadtrack_${name} INTERFACE ${ARG_DEPS})
   endif()
+  add_library(quadtrack::${name} ALIAS quadtrack_${name})  # e.g. quadtrack::control_nmpc
 endfunction()
 
 quadtrack_add_library(config DEPS yaml-cpp)
@@ -101,12 +112,21 @@ if(TARGET quadtrackd)
   add_dependencies(quadtrackd quadtrack_version)
   target_include_directories(quadtrackd PRIVATE ${PROJECT_BINARY_DIR}/generated)
 endif()
-quadtrack_add_tool(quadtrack-bench bench quadtrack_control quadtrack_plant quadtrack_mocap quadtrack_ardrone)
-# Registration objects in bench files must not be dropped by the linker: they are
-# in the executable itself, not in a library, so nothing more is needed.
-if(TARGET quadtrack-bench)
-  target_compile_definitions(quadtrack-bench PRIVATE QUADTRACK_BUILD_FLAGS="${QUADTRACK_BUILD_FLAGS}")
+if(QUADTRACK_BUILD_BENCH)
+  quadtrack_add_tool(quadtrack-bench bench quadtrack_control quadtrack_plant quadtrack_mocap
+                     quadtrack_ardrone)
+  # Registration objects in bench files must not be dropped by the linker: they are
+  # in the executable itself, not in a library, so nothing more is needed.
+  if(TARGET quadtrack-bench)
+    target_compile_definitions(quadtrack-bench PRIVATE QUADTRACK_BUILD_FLAGS="${QUADTRACK_BUILD_FLAGS}")
+  endif()
 endif()
 
-enable_testing()
-add_subdirectory(test)
+# cmake --install and the Debian package (cmake --build build --target package).
+include(cmake/install.cmake)
+include(cmake/package.cmake)
+
+if(QUADTRACK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

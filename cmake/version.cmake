@@ -1,12 +1,18 @@
-# Writes OUT (a header defining QUADTRACK_VERSION) from `git describe` in SRC,
-# at build time, touching it only when the version changed.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY "${SRC}" OUTPUT_VARIABLE version
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT version)
-  set(version "unknown")
+# Writes OUT (a header defining QUADTRACK_VERSION) at build time: the project
+# version (project(VERSION) in CMakeLists.txt, which the Debian package carries
+# too) and, in a git checkout, what `git describe` says ("0.1.0 (git 1b61ca9)").
+# Touches OUT only when the text changed.
+set(version "${PROJECT_VERSION}")
+set(described "")
+if(EXISTS "${SRC}/.git")  # not a parent repository's history around an unpacked source
+  execute_process(COMMAND git describe --always --dirty --tags
+                  WORKING_DIRECTORY "${SRC}" OUTPUT_VARIABLE described
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 endif()
-set(content "#pragma once\n#define QUADTRACK_VERSION \"${PROJECT_VERSION} (git ${version})\"\n")
+if(described)
+  string(APPEND version " (git ${described})")
+endif()
+set(content "#pragma once\n#define QUADTRACK_VERSION \"${version}\"\n")
 set(old "")
 if(EXISTS "${OUT}")
   file(READ "${OUT}" old)

@@ -44,7 +44,13 @@ quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect quadtrack_mo
 if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect as processes
   add_dependencies(quadtrack-test-daemon-io quadtrackctl quadtrack-inspect)
 endif()
-include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
+if(QUADTRACK_BUILD_INTEROP)
+  include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
+endif()
+
+# The config reference: config/default.yaml against what the programs read.
+quadtrack_add_tests(docs quadtrack_daemon quadtrack_daemon_io quadtrack_sim_flight quadtrack_sim_drone
+                    quadtrack_sim_mocap)
 
 # The simulator as a user runs it (needs the quadtrack-sim program).
 quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
@@ -79,4 +85,17 @@ if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
   endforeach()
 else()
   message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
+endif()
+
+# The Debian package: built from this tree by cpack, unpacked with dpkg -x, checked
+# (files, control data, the installed quadtrackd on the installed config, the units).
+add_test(NAME package.deb
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/package/check-deb.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/package ${PROJECT_VERSION})
+set_tests_properties(package.deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# docs/config.md's key tables are generated from config/default.yaml: up to date?
+if(QUADTRACK_PYTHON3)
+  add_test(NAME docs.config-reference
+           COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/config-reference --check)
 endif()

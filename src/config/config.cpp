@@ -380,7 +380,10 @@ YAML::Node Config::lookup(const std::string& key) const {
   return chain.back();
 }
 
-void Config::mark_read(const std::string& key) const { read_keys_.insert(key); }
+void Config::mark_read(const std::string& key, const YAML::Node& default_value) const {
+  read_keys_.insert(key);
+  defaults_asked_.emplace(key, default_value);
+}
 
 bool Config::has(const std::string& key) const {
   const YAML::Node node = lookup(key);
@@ -389,7 +392,7 @@ bool Config::has(const std::string& key) const {
 
 double Config::get_double(const std::string& key, double default_value, double min,
                           double max) const {
-  mark_read(key);
+  mark_read(key, YAML::Node(default_value));
   const YAML::Node node = lookup(key);
   double value = default_value;
   if (node.IsDefined() && !node.IsNull()) {
@@ -409,7 +412,7 @@ double Config::get_double(const std::string& key, double default_value, double m
 }
 
 int Config::get_int(const std::string& key, int default_value, int min, int max) const {
-  mark_read(key);
+  mark_read(key, YAML::Node(default_value));
   const YAML::Node node = lookup(key);
   long long value = default_value;
   if (node.IsDefined() && !node.IsNull()) {
@@ -428,7 +431,7 @@ int Config::get_int(const std::string& key, int default_value, int min, int max)
 }
 
 bool Config::get_bool(const std::string& key, bool default_value) const {
-  mark_read(key);
+  mark_read(key, YAML::Node(default_value));
   const YAML::Node node = lookup(key);
   if (!node.IsDefined() || node.IsNull()) return default_value;
   try {
@@ -439,7 +442,7 @@ bool Config::get_bool(const std::string& key, bool default_value) const {
 }
 
 std::string Config::get_string(const std::string& key, const std::string& default_value) const {
-  mark_read(key);
+  mark_read(key, YAML::Node(default_value));
   const YAML::Node node = lookup(key);
   if (!node.IsDefined() || node.IsNull()) return default_value;
   if (!node.IsScalar()) throw ConfigError(key, "expected a string");
@@ -460,7 +463,7 @@ std::string Config::get_enum(const std::string& key, const std::string& default_
 std::vector<double> Config::get_doubles(const std::string& key,
                                         const std::vector<double>& default_value, double min,
                                         double max) const {
-  mark_read(key);
+  mark_read(key, YAML::Node(default_value));
   const YAML::Node node = lookup(key);
   if (!node.IsDefined() || node.IsNull()) return default_value;
   if (!node.IsSequence() || node.size() != default_value.size()) {
@@ -486,7 +489,7 @@ std::vector<double> Config::get_doubles(const std::string& key,
 }
 
 YAML::Node Config::node(const std::string& key) const {
-  mark_read(key);
+  mark_read(key, YAML::Node(YAML::NodeType::Undefined));
   return lookup(key);
 }
 

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <initializer_list>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -86,6 +87,11 @@ class Config {
   // a typo in a flight-controller config must not be silently ignored.
   void reject_unknown(std::initializer_list<std::string_view> prefixes) const;
 
+  // Every key a getter or node() was asked for, with the default its caller gave
+  // (the first one; an undefined node for node()). What the code reads: the test
+  // in test/docs holds config/default.yaml to it (every key there, same default).
+  const std::map<std::string, YAML::Node>& defaults_asked() const { return defaults_asked_; }
+
   const std::string& origin() const { return origin_; }
   std::string dump() const;
 
@@ -98,11 +104,12 @@ class Config {
   static Config from_file(const std::string& path, std::vector<Link>& chain, std::size_t& values);
   static Config parse(const std::string& yaml_text, const std::string& origin, std::size_t& values);
   YAML::Node lookup(const std::string& key) const;
-  void mark_read(const std::string& key) const;
+  void mark_read(const std::string& key, const YAML::Node& default_value) const;
 
   YAML::Node root_;
   std::string origin_;
   mutable std::set<std::string> read_keys_;
+  mutable std::map<std::string, YAML::Node> defaults_asked_;
 };
 
 // The full layering a program applies: file, then QUADTRACK_SET, then the
