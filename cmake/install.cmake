@@ -13,7 +13,8 @@ endif()
 set(QUADTRACK_SYSTEMD_UNIT_DIR "${QUADTRACK_PC_UNIT_DIR}" CACHE PATH
     "Where the systemd units are installed (default: pkg-config systemd --variable=systemdsystemunitdir)")
 
-set(quadtrack_programs quadtrackd quadtrackctl quadtrack-sim quadtrack-inspect quadtrack-bench)
+set(quadtrack_programs quadtrackd quadtrackctl quadtrack-sim quadtrack-inspect quadtrack-replay
+                       quadtrack-bench)
 foreach(program IN LISTS quadtrack_programs)
   if(TARGET ${program})
     install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -88,6 +88,12 @@ else()
   message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
 endif()
 
+# quadtrack-replay: the library against the daemon on a virtual clock, and the program.
+quadtrack_add_tests(replay quadtrack_replay PkgConfig::PCAP)
+if(TARGET quadtrack-test-replay)
+  add_dependencies(quadtrack-test-replay quadtrack-replay)
+endif()
+
 # The Debian package: built from this tree by cpack, unpacked with dpkg -x, checked
 # (files, control data, the installed quadtrackd on the installed config, the units).
 add_test(NAME package.deb

@@ -22,6 +22,13 @@ bool flies(ControlDemand demand) {
 
 }  // namespace
 
+bool idle_deadline(const FlightLoopOutput& out, const ardrone::SessionStatus& session) {
+  const DroneState drone = drone_state(session.has_navdata, session.navdata);
+  const bool drone_down = drone == DroneState::kUnknown || drone == DroneState::kLanded ||
+                          drone == DroneState::kEmergency;
+  return !out.airborne && drone_down && (out.pose_age_s < 0 || out.pose_age_s > kIdleAfterNoPoseS);
+}
+
 FlightLoop::FlightLoop(const FlightLoopSettings& settings, const SupervisorSettings& supervisor,
                        std::vector<FlightMission> missions, TimePoint origin)
     : settings_(settings),

@@ -69,7 +69,7 @@ fi
 # The files.
 root=$work/root
 dpkg -x "$deb" "$root"
-for f in usr/bin/quadtrackd usr/bin/quadtrackctl usr/bin/quadtrack-sim usr/bin/quadtrack-inspect \
+for f in usr/bin/quadtrackd usr/bin/quadtrackctl usr/bin/quadtrack-sim usr/bin/quadtrack-inspect usr/bin/quadtrack-replay \
          usr/bin/quadtrack-tune usr/bin/quadtrack-plot; do
   [ -x "$root/$f" ] || fail "/$f missing or not executable"
 done

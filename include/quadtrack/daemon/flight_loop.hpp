@@ -32,7 +32,19 @@ struct FlightLoopSettings {
   // missed its deadline: the deadline tick itself came half a period late.
   double miss_factor = 2.0;
   bool autostart = false;
+
+  // No pose for this long after a tick: the deadline tick (deadline_factor periods).
+  Duration deadline_period() const { return from_seconds(deadline_factor * nominal_period_s); }
 };
+
+// On the ground with no mocap pose for kIdleAfterNoPoseS, the daemon's
+// deadline ticks slow down to kIdleDeadline: nothing can take off without
+// fresh mocap (the supervisor requires it), so the failsafes have nothing to
+// guard, and a daemon left running without a simulator or mocap system should
+// not spin at 66 Hz. The first pose ticks at once again (poses do not wait for
+// the deadline). Here, not in the daemon, so that a replay arms the same.
+inline constexpr double kIdleAfterNoPoseS = 1.0;
+inline constexpr Duration kIdleDeadline = std::chrono::milliseconds(100);
 
 // One named mission: its own controller (all built at start-up, so switching
 // missions in flight allocates nothing).
@@ -84,6 +96,11 @@ struct FlightLoopCounters {
   std::uint64_t transitions = 0;
   std::uint64_t refused_requests = 0;
 };
+
+// After the tick `out`, with the session as it was at its start: is the
+// next deadline the slow idle one (on the ground, supervisor and drone, no
+// pose for kIdleAfterNoPoseS)?
+bool idle_deadline(const FlightLoopOutput& out, const ardrone::SessionStatus& session);
 
 class FlightLoop {
  public:
