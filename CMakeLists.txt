@@ -120,7 +120,7 @@ if(TARGET quadtrackd)
 endif()
 if(QUADTRACK_BUILD_BENCH)
   quadtrack_add_tool(quadtrack-bench bench quadtrack_control quadtrack_plant quadtrack_mocap
-                     quadtrack_ardrone)
+                     quadtrack_ardrone quadtrack_replay)
   # Registration objects in bench files must not be dropped by the linker: they are
   # in the executable itself, not in a library, so nothing more is needed.
   if(TARGET quadtrack-bench)

@@ -89,12 +89,6 @@ else()
   message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
 endif()
 
-# quadtrack-replay: the library against the daemon on a virtual clock, and the program.
-quadtrack_add_tests(replay quadtrack_replay PkgConfig::PCAP)
-if(TARGET quadtrack-test-replay)
-  add_dependencies(quadtrack-test-replay quadtrack-replay)
-endif()
-
 # The Debian package: built from this tree by cpack, unpacked with dpkg -x, checked
 # (files, control data, the installed quadtrackd on the installed config, the units).
 add_test(NAME package.deb
@@ -106,4 +100,16 @@ set_tests_properties(package.deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 if(QUADTRACK_PYTHON3)
   add_test(NAME docs.config-reference
            COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/config-reference --check)
+endif()
+
+# quadtrack-replay: the library against the daemon on a virtual clock, and the program.
+quadtrack_add_tests(replay quadtrack_replay PkgConfig::PCAP)
+if(TARGET quadtrack-test-replay)
+  add_dependencies(quadtrack-test-replay quadtrack-replay)
+endif()
+
+# quadtrackd --record flying against quadtrack-sim serve, then quadtrack-replay (processes).
+quadtrack_add_tests(replay/integration quadtrack_replay)
+if(TARGET quadtrack-test-replay-integration)
+  add_dependencies(quadtrack-test-replay-integration quadtrackd quadtrack-sim quadtrack-replay)
 endif()
