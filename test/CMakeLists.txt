@@ -54,7 +54,7 @@ if(TARGET quadtrack-test-sim)
 endif()
 
 # quadtrackd and quadtrack-sim serve as separate processes.
-quadtrack_add_tests(daemon/integration)
+quadtrack_add_tests(daemon/integration quadtrack_mocap_client)
 if(TARGET quadtrack-test-daemon-integration)
   add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrackctl quadtrack-sim
                    quadtrack-inspect)

@@ -12,6 +12,13 @@ estimation::PoseMeasurement pose_measurement(const mocap::TrackedPose& pose, Tim
   return m;
 }
 
+control::TargetObservation target_observation(const mocap::TrackedPose& pose, TimePoint origin) {
+  control::TargetObservation o;
+  o.t_s = seconds_since(origin, pose.receive_time);
+  o.pose << pose.position[0], pose.position[1], pose.position[2], pose.yaw;
+  return o;
+}
+
 estimation::VelocityMeasurement velocity_measurement(const ardrone::NavdataDemo& demo,
                                                      TimePoint received, TimePoint origin) {
   estimation::VelocityMeasurement v;

@@ -130,6 +130,7 @@ struct Daemon::Impl {
   double mission_sum_d2 = 0, mission_max_d = 0;  // over the ticks flown on the mission
   std::uint64_t mission_ticks = 0;
   char reason[96] = {};
+  char follow_reason[64] = {};  // the follow mission's last event
   char realtime[96] = {};
 
   // Across threads.
@@ -152,7 +153,12 @@ struct Daemon::Impl {
       mocap->set_tap(recorder.get());
     }
     mocap->on_pose([this](std::size_t index, const mocap::TrackedPose& pose) {
-      if (index == 0) tick(TickCause::kPose, &pose);
+      if (index == 0) {
+        tick(TickCause::kPose, &pose);
+      } else if (index <= kMaxExtraTrackers) {  // a follow target: for the next tick
+        in.extra[index - 1] = pose;
+        in.has_extra[index - 1] = true;
+      }
     });
     control.emplace(service_io, settings.control,
                     [this](const OperatorRequest& request) { return handle(request); });
@@ -215,6 +221,8 @@ struct Daemon::Impl {
     in.after_idle_wait = idle_wait;
 
     loop->update(in, out);
+    in.has_extra.fill(false);
+    if (out.follow) report_follow();
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
     const TimePoint sent = send_command(out.command);
     ++commands_sent;
@@ -284,6 +292,16 @@ struct Daemon::Impl {
     }
   }
 
+  // A follow mission's events of this tick, each logged with its reason.
+  void report_follow() {
+    const control::FollowStatus& f = out.follow_status;
+    for (int i = 0; i < f.event_count; ++i) {
+      describe(f.events[static_cast<std::size_t>(i)], follow_reason, sizeof follow_reason);
+      spdlog::info("follow: {} (target age {:.2f} s, speed {:.2f} m/s)", follow_reason,
+                   f.target_age_s, f.target_speed_mps);
+    }
+  }
+
   void publish_status() {
     DaemonStatus s;
     set_text(s.state, to_string(out.supervisor.state));
@@ -297,6 +315,12 @@ struct Daemon::Impl {
                                                    : ardrone::to_string(session_status.link));
     s.uptime_s = seconds_since(start_time, Clock::now());
     s.d_m = out.control.d_m;
+    if (out.follow) {
+      set_text(s.target_state, control::to_string(out.follow_status.state));
+      set_text(s.target_reason, follow_reason);
+      s.target_age_ms = out.follow_status.target_age_s * 1e3;
+      s.target_speed_mps = out.follow_status.target_speed_mps;
+    }
     s.battery_pct = out.battery_pct;
     s.pose_age_ms = out.pose_age_s * 1e3;
     s.navdata_age_ms = out.navdata_age_s * 1e3;

@@ -7,9 +7,10 @@ namespace quadtrack::daemon {
 std::unique_ptr<FlightLoop> make_flight_loop(const DaemonSettings& settings, TimePoint origin) {
   std::vector<FlightMission> missions;
   for (const auto& m : settings.missions)
-    missions.push_back(
-        {m.name, std::make_unique<control::Controller>(
-                     settings.controller, control::make_reference(m.settings, m.prefix))});
+    missions.push_back({m.name,
+                        std::make_unique<control::Controller>(
+                            settings.controller, control::make_reference(m.settings, m.prefix)),
+                        m.target});
   return std::make_unique<FlightLoop>(settings.flight_loop(), settings.supervisor,
                                       std::move(missions), origin);
 }
@@ -70,6 +71,20 @@ DaemonSettings DaemonSettings::from_config(const config::Config& c) {
   s.supervisor = SupervisorSettings::from_config(c);
   s.session = ardrone::SessionSettings::from_config(c, "drone");
   s.mocap = mocap::ClientSettings::from_config(c, "mocap");
+  // A follow mission's target is one of mocap.extra_trackers, by name.
+  for (auto& m : s.missions) {
+    if (m.settings.type != control::MissionType::kFollow) continue;
+    const std::string key = m.prefix + ".follow.tracker";
+    const std::string& name = m.settings.follow.tracker;
+    for (std::size_t i = 1; i < s.mocap.subscriptions.size() && m.target == 0; ++i)
+      if (s.mocap.subscriptions[i].tracker == name) m.target = i;
+    if (m.target == 0)
+      throw config::ConfigError(key, "'" + name + "' is not in mocap.extra_trackers");
+    if (m.target > kMaxExtraTrackers)
+      throw config::ConfigError(key, "'" + name + "' is extra tracker " + std::to_string(m.target) +
+                                         "; a target must be among the first " +
+                                         std::to_string(kMaxExtraTrackers));
+  }
   return s;
 }
 

@@ -1,6 +1,7 @@
 #include "quadtrack/daemon/flight_loop.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -29,6 +30,20 @@ bool idle_deadline(const FlightLoopOutput& out, const ardrone::SessionStatus& se
   return !out.airborne && drone_down && (out.pose_age_s < 0 || out.pose_age_s > kIdleAfterNoPoseS);
 }
 
+std::size_t describe(const control::FollowEvent& e, char* buffer, std::size_t size) noexcept {
+  if (buffer == nullptr || size == 0) return 0;
+  const int n = e.from == e.to
+                    ? std::snprintf(buffer, size, "%s: %s", control::to_string(e.to),
+                                    control::to_string(e.reason))
+                    : std::snprintf(buffer, size, "%s -> %s: %s", control::to_string(e.from),
+                                    control::to_string(e.to), control::to_string(e.reason));
+  if (n < 0) {
+    buffer[0] = '\0';
+    return 0;
+  }
+  return static_cast<std::size_t>(n) < size ? static_cast<std::size_t>(n) : size - 1;
+}
+
 FlightLoop::FlightLoop(const FlightLoopSettings& settings, const SupervisorSettings& supervisor,
                        std::vector<FlightMission> missions, TimePoint origin)
     : settings_(settings),
@@ -36,8 +51,12 @@ FlightLoop::FlightLoop(const FlightLoopSettings& settings, const SupervisorSetti
       missions_(std::move(missions)),
       origin_(origin) {
   if (missions_.empty()) throw std::invalid_argument("FlightLoop: no mission");
-  for (const auto& m : missions_)
+  for (const auto& m : missions_) {
     if (!m.controller) throw std::invalid_argument("FlightLoop: mission without a controller");
+    if (m.target > kMaxExtraTrackers)
+      throw std::invalid_argument("FlightLoop: a target beyond kMaxExtraTrackers");
+    follows_.push_back(dynamic_cast<const control::FollowReference*>(&m.controller->mission()));
+  }
 }
 
 int FlightLoop::find_mission(const char* name) const {
@@ -93,14 +112,24 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   ci.flying = flies(demand_);
   ci.hold = demand_ == ControlDemand::kHold;
   ci.hold_target = hold_target_;
+  // A follow mission's target pose, if a new one came.
+  const auto with_target = [&](std::size_t mission, control::ControllerInput& input) {
+    const std::size_t target = missions_[mission].target;
+    input.has_target = target > 0 && in.has_extra[target - 1];
+    if (input.has_target) input.target = target_observation(in.extra[target - 1], origin_);
+  };
+  with_target(active_, ci);
   run_controller(*missions_[active_].controller, ci, out.control);
   if (missions_.size() > 1) {
-    // The other missions' estimators stay current, so switching is seamless.
+    // The other missions' estimators (and targets) stay current, so switching is seamless.
     control::ControllerInput idle = ci;
     idle.flying = false;
     control::ControllerOutput ignored;
-    for (std::size_t i = 0; i < missions_.size(); ++i)
-      if (i != active_) run_controller(*missions_[i].controller, idle, ignored);
+    for (std::size_t i = 0; i < missions_.size(); ++i) {
+      if (i == active_) continue;
+      with_target(i, idle);
+      run_controller(*missions_[i].controller, idle, ignored);
+    }
   }
 
   // Supervisor.
@@ -121,6 +150,7 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   si.battery_pct = s.has_navdata && s.navdata.has_demo ? s.navdata.demo.battery_pct : 100.0;
   si.controller = flies(demand_) ? controller_verdict(out.control) : ControllerVerdict::kOk;
   si.mission_finished = demand_ == ControlDemand::kMission && out.control.reference.finished;
+  si.mission_aborted = demand_ == ControlDemand::kMission && out.control.reference.abort;
   si.mission_start = missions_[candidate].controller->mission().sample(0.0).w;
   si.request = in.request;
   si.autostart = settings_.autostart;
@@ -140,6 +170,8 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   out.command = session_command(out.control, so);
   out.flight_request = so.flight_request;
   out.mission = missions_[active_].name.c_str();
+  out.follow = follows_[active_] != nullptr;
+  if (out.follow) out.follow_status = follows_[active_]->status();
   out.airborne = so.state == SupervisorState::kTakingOff || so.state == SupervisorState::kFlying ||
                  so.state == SupervisorState::kFailsafe || so.state == SupervisorState::kLanding;
 }

@@ -130,6 +130,8 @@ const char* to_string(TransitionReason reason) {
       return "recovered";
     case TransitionReason::kDroneNotFlying:
       return "drone_not_flying";
+    case TransitionReason::kTargetLost:
+      return "target_lost";
   }
   return "?";
 }
@@ -441,6 +443,8 @@ void Supervisor::update_flying(const SupervisorInput& in, const Health& h, Super
       out.start_mission = true;
       enter(SupervisorState::kFlying, TransitionReason::kMissionStarted, in, out);
     }
+  } else if (mission_running_ && in.mission_aborted) {
+    return begin_landing(TransitionReason::kTargetLost, in, out);
   } else if (mission_running_ && in.mission_finished) {
     if (autostart_flight_) return begin_landing(TransitionReason::kMissionComplete, in, out);
     mission_running_ = false;

@@ -6,6 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "quadtrack/ardrone/session/session_core.hpp"
 #include "quadtrack/config/config.hpp"
@@ -51,15 +54,22 @@ struct World {
   bool navdata_on = true;
   std::uint64_t sequence = 0;
   std::function<void(const FlightLoopOutput&)> observe;
+  // A follow mission's target (extra tracker 1) at a tick; nullopt: no pose.
+  std::function<std::optional<control::Target>(double t_s)> target;
 
-  explicit World(bool autostart, const SupervisorSettings& sup = SupervisorSettings{}) {
+  explicit World(bool autostart, const SupervisorSettings& sup = SupervisorSettings{})
+      : World(autostart, sup, test_config(), "square") {}
+  World(bool autostart, const SupervisorSettings& sup, const config::Config& c, const char* name)
+      : cfg(c) {
     FlightLoopSettings s;
     s.autostart = autostart;
     std::vector<FlightMission> missions;
-    missions.push_back({"square", make_controller(cfg)});
+    const bool follow = cfg.get_string("mission.type", "") == "follow";
+    missions.push_back({name, make_controller(cfg), follow ? 1u : 0u});
     loop = std::make_unique<FlightLoop>(s, sup, std::move(missions), now);
     session.start(now);
   }
+  double seconds() const { return seconds_since(TimePoint{} + 1000s, now); }
 
   void deliver(const ardrone::SessionOutput& o) {
     if (o.send_trigger) drone.on_navdata_trigger(now);
@@ -90,6 +100,14 @@ struct World {
       in.pose.yaw = x(model::kPsi);
       in.pose.receive_time = now;
       in.pose.sequence = ++sequence;
+    }
+    if (target) {
+      if (const auto p = target(seconds())) {
+        in.has_extra[0] = true;
+        in.extra[0].position = {(*p)(0), (*p)(1), (*p)(2)};
+        in.extra[0].yaw = (*p)(3);
+        in.extra[0].receive_time = now;
+      }
     }
     loop->update(in, out);
     if (out.flight_request != ardrone::FlightRequest::kNone)
@@ -302,4 +320,85 @@ TEST_CASE("flight loop: the controllers' clock starts at the first pose - nothin
   CHECK(compared == 600);
   CHECK(moving > 100);  // it flew under the controller, not only hovered
   CHECK(a.state() == SupervisorState::kFlying);
+}
+
+TEST_CASE("flight loop: follow - starts where the drone is - follows - target lost - lands") {
+  auto c = test_config();
+  c.set("mission.type", "follow");
+  c.set("mission.follow.offset_m", "[0, 0, 1.0]");
+  c.set("mission.follow.lost_grace_s", "1.5");
+  World w(true, SupervisorSettings{}, c, "follow");
+  // The target drives along +x at 0.2 m/s for 12 s, then its poses stop.
+  bool target_on = true;
+  w.target = [&](double t) -> std::optional<control::Target> {
+    if (!target_on) return std::nullopt;
+    return control::Target(-1.0 + 0.2 * std::min(t, 1e9), 0.5, 0.0, 0.0);
+  };
+  std::vector<control::FollowEvent> events;
+  std::vector<control::Target> references, estimates;
+  w.observe = [&](const FlightLoopOutput& o) {
+    REQUIRE(o.follow);
+    for (int i = 0; i < o.follow_status.event_count; ++i)
+      events.push_back(o.follow_status.events[static_cast<std::size_t>(i)]);
+    if (o.control.mode == control::ControlMode::kMission) {
+      references.push_back(o.control.reference.w);
+      estimates.push_back(o.control.x.head<4>());
+    }
+  };
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 20s));
+  // Airborne at the take-off height: the mission starts at once, where the drone is.
+  REQUIRE(w.run_until([&] { return w.out.supervisor.on_mission && !references.empty(); }, 2s));
+  // The first reference is the controller's estimate of the drone: no jump.
+  CHECK((references.front() - estimates.front()).head<3>().norm() < 1e-3);
+  CHECK((references.front().head<3>() - w.drone.vehicle().truth().state.head<3>()).norm() < 0.1);
+  REQUIRE_FALSE(events.empty());
+  CHECK(events.front().reason == control::FollowReason::kStarted);
+  CHECK(w.out.follow_status.state == control::FollowState::kTracking);
+  // Following: 10 s later within 0.2 m of the offset target (the paper's controller lags).
+  w.run_until([] { return false; }, 10s);
+  const auto& x = w.drone.vehicle().truth().state;
+  const control::Target t = *w.target(w.seconds());
+  CHECK((x.head<3>() - Eigen::Vector3d(t(0), t(1), 1.0)).norm() < 0.3);
+  CHECK(w.out.follow_status.target_speed_mps == Approx(0.2).margin(0.02));
+  CHECK(w.out.follow_status.target_age_s < 0.02);
+  // Target lost: hold, then land (target_lost) lost_grace_s after the hold.
+  target_on = false;
+  REQUIRE(
+      w.run_until([&] { return w.out.follow_status.state == control::FollowState::kHolding; }, 1s));
+  const Eigen::Vector3d held = w.out.control.reference.w.head<3>();
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanding; }, 3s));
+  CHECK(w.out.supervisor.reason == TransitionReason::kTargetLost);
+  CHECK((w.out.control.reference.w.head<3>() - held).norm() < 0.05);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  bool stale = false, lost = false;
+  for (const auto& e : events) {
+    stale = stale || e.reason == control::FollowReason::kTargetStale;
+    lost = lost || e.reason == control::FollowReason::kTargetLost;
+  }
+  CHECK(stale);
+  CHECK(lost);
+}
+
+TEST_CASE("flight loop: follow - the target back within the grace period resumes") {
+  auto c = test_config();
+  c.set("mission.type", "follow");
+  c.set("mission.follow.offset_m", "[0, 0, 1.0]");
+  c.set("mission.follow.lost_grace_s", "3");
+  World w(true, SupervisorSettings{}, c, "follow");
+  double dark_from = 1e9, dark_until = 1e9;
+  w.target = [&](double t) -> std::optional<control::Target> {
+    if (t >= dark_from && t < dark_until) return std::nullopt;
+    return control::Target(0.3, 0.0, 0.0, 0.0);
+  };
+  REQUIRE(w.run_until([&] { return w.out.supervisor.demand == ControlDemand::kMission; }, 20s));
+  dark_from = w.seconds() + 2.0;
+  dark_until = dark_from + 1.0;
+  REQUIRE(
+      w.run_until([&] { return w.out.follow_status.state == control::FollowState::kHolding; }, 5s));
+  REQUIRE(w.run_until([&] { return w.out.follow_status.state == control::FollowState::kTracking; },
+                      5s));
+  w.run_until([] { return false; }, 5s);
+  CHECK(w.state() == SupervisorState::kFlying);
+  CHECK(w.out.supervisor.demand == ControlDemand::kMission);
+  CHECK(w.out.follow_status.events_total >= 3);  // started, stale, back
 }

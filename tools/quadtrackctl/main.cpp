@@ -217,6 +217,11 @@ void print_human(const nlohmann::json& s) {
   std::printf("battery:         %.0f %%\n", number(s, "battery_pct"));
   std::printf("pose age:        %.1f ms    navdata age: %.1f ms\n", number(s, "pose_age_ms"),
               number(s, "navdata_age_ms"));
+  const std::string target = text(s, "target_state");
+  if (!target.empty())
+    std::printf("target:          %s  age %.0f ms  speed %.2f m/s  (%s)\n", target.c_str(),
+                number(s, "target_age_ms"), number(s, "target_speed_mps"),
+                text(s, "target_reason").c_str());
   for (const char* q : {"latency", "jitter", "compute"}) {
     const std::string k = std::string(q) + "_us_";
     std::printf("%-8s (us):    p50 %.0f  p99 %.0f  max %.0f\n", q, number(s, (k + "p50").c_str()),

@@ -19,6 +19,10 @@ namespace quadtrack::daemon {
 // time it was received, in seconds since `origin`.
 estimation::PoseMeasurement pose_measurement(const mocap::TrackedPose& pose, TimePoint origin);
 
+// A follow mission's target: the world-frame pose of an extra tracker, at
+// the time it was received, in seconds since `origin`.
+control::TargetObservation target_observation(const mocap::TrackedPose& pose, TimePoint origin);
+
 // The drone's vehicle-frame velocity from the navdata demo block, received at
 // `received`. Navdata reports mm/s with vy > 0 to the RIGHT (ardrone.md §5.5,
 // the fake drone's convention); the controller's v_V has vy > 0 to the left.

@@ -35,6 +35,9 @@ struct NamedMission {
   std::string name;
   control::MissionSettings settings;
   std::string prefix;  // the config section it came from (for errors)
+  // A follow mission: the index of `<prefix>.follow.tracker` in the VRPN
+  // client's subscriptions (1 .. kMaxExtraTrackers); 0: not a follow mission.
+  std::size_t target = 0;
 };
 
 struct DaemonSettings {

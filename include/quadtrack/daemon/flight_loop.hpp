@@ -10,6 +10,7 @@
 // construction.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "quadtrack/ardrone/session/session_core.hpp"
 #include "quadtrack/ardrone/session/session_status.hpp"
 #include "quadtrack/control/controller.hpp"
+#include "quadtrack/control/follow/follow_reference.hpp"
 #include "quadtrack/daemon/supervisor.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 
@@ -46,11 +48,18 @@ struct FlightLoopSettings {
 inline constexpr double kIdleAfterNoPoseS = 1.0;
 inline constexpr Duration kIdleDeadline = std::chrono::milliseconds(100);
 
+// The extra trackers (mocap.extra_trackers) a flight loop takes poses of:
+// subscriptions 1 .. kMaxExtraTrackers of the VRPN client.
+inline constexpr std::size_t kMaxExtraTrackers = 8;
+
 // One named mission: its own controller (all built at start-up, so switching
 // missions in flight allocates nothing).
 struct FlightMission {
   std::string name;
   std::unique_ptr<control::Controller> controller;
+  // A follow mission: the VRPN subscription of its target (1 .. kMaxExtraTrackers);
+  // 0: none.
+  std::size_t target = 0;
 };
 
 enum class TickCause : std::uint8_t { kPose, kDeadline };
@@ -70,6 +79,10 @@ struct FlightLoopInput {
   // The previous tick armed the daemon's slow idle deadline (on the ground,
   // no mocap): the interval since then is not a deadline miss.
   bool after_idle_wait = false;
+  // New poses of the extra trackers since the last tick (a follow mission's
+  // target): extra[i] is subscription i + 1.
+  std::array<bool, kMaxExtraTrackers> has_extra{};
+  std::array<mocap::TrackedPose, kMaxExtraTrackers> extra{};
 };
 
 struct FlightLoopOutput {
@@ -86,6 +99,10 @@ struct FlightLoopOutput {
   double jitter_s = 0;    // |interval - nominal period| (0 on the first)
   bool deadline_miss = false;
   bool airborne = false;  // taking off .. landing: the flight log records this tick
+  // The active mission follows a target (mission.type follow): its state,
+  // the target's age and speed, and the events of this tick (to log).
+  bool follow = false;
+  control::FollowStatus follow_status;
 };
 
 struct FlightLoopCounters {
@@ -101,6 +118,10 @@ struct FlightLoopCounters {
 // next deadline the slow idle one (on the ground, supervisor and drone, no
 // pose for kIdleAfterNoPoseS)?
 bool idle_deadline(const FlightLoopOutput& out, const ardrone::SessionStatus& session);
+
+// "tracking -> holding: target_stale" (or "tracking: fence_reached" without a
+// state change) into `buffer`, NUL-terminated; returns the length. Allocates nothing.
+std::size_t describe(const control::FollowEvent& event, char* buffer, std::size_t size) noexcept;
 
 class FlightLoop {
  public:
@@ -127,6 +148,7 @@ class FlightLoop {
   FlightLoopSettings settings_;
   Supervisor supervisor_;
   std::vector<FlightMission> missions_;
+  std::vector<const control::FollowReference*> follows_;  // per mission, nullptr if not follow
   std::size_t active_ = 0;
   TimePoint origin_;
   FlightLoopCounters counters_;

@@ -12,7 +12,8 @@
 // below battery_land_pct -> land; outside the geofence -> hover, land after
 // geofence_grace_s; controller fault (solver or estimate) -> hover, land after
 // controller_grace_s. A fault that clears within its grace period returns to
-// flying, holding where the drone is. A mission starts only with mocap and
+// flying, holding where the drone is. A mission that aborts (a follow
+// mission's target lost beyond its grace period) lands. A mission starts only with mocap and
 // navdata healthy and the drone reporting flying. Every transition is
 // reported once, with its reason.
 #pragma once
@@ -100,6 +101,7 @@ enum class TransitionReason : std::uint8_t {
   kEstimateFault,
   kRecovered,       // the fault cleared within its grace period: holding
   kDroneNotFlying,  // the drone does not report flying (a mission needs it)
+  kTargetLost,      // a follow mission's target stayed stale past its grace period: landing
 };
 const char* to_string(TransitionReason reason);
 
@@ -116,6 +118,7 @@ struct SupervisorInput {
   double battery_pct = 100;  // from navdata
   ControllerVerdict controller = ControllerVerdict::kOk;
   bool mission_finished = false;  // the controller's reference is past its end
+  bool mission_aborted = false;   // the mission cannot go on (its live target is lost): land
   control::Target mission_start = control::Target::Zero();  // w(0) of the selected mission
   SupervisorRequest request = SupervisorRequest::kNone;     // at most one per tick
   bool autostart = false;                                   // daemon.autostart

@@ -223,8 +223,12 @@ void FollowReference::advance(const ReferenceTick& k) {
     switch (status_.state) {
       case FollowState::kTracking:
         if (!fresh) {
-          // Hold the last safe point: where the (fenced, limited) reference is now.
-          hold_point_ = limiter_.position();
+          // Hold the last safe point: where the (fenced, limited) reference
+          // comes to rest braking at max_accel from now, so it stops without
+          // turning back.
+          const Eigen::Vector3d v = limiter_.velocity();
+          hold_point_ =
+              limiter_.position() + v * (v.norm() / (2.0 * settings_.limits.max_accel_mps2));
           Eigen::Vector3d unused = Eigen::Vector3d::Zero();
           box_.clamp(hold_point_, unused);
           ++segment_;

@@ -40,6 +40,10 @@ std::string to_json(const DaemonStatus& s) {
   j["battery_pct"] = number(s.battery_pct);
   j["pose_age_ms"] = number(s.pose_age_ms);
   j["navdata_age_ms"] = number(s.navdata_age_ms);
+  j["target_state"] = text(s.target_state);
+  j["target_reason"] = text(s.target_reason);
+  j["target_age_ms"] = number(s.target_age_ms);
+  j["target_speed_mps"] = number(s.target_speed_mps);
   j["latency_us_p50"] = number(s.latency_us_p50);
   j["latency_us_p99"] = number(s.latency_us_p99);
   j["latency_us_max"] = number(s.latency_us_max);

@@ -197,9 +197,15 @@ TEST_CASE("follow - target stale - hold - then abort after the grace period - ba
   CHECK(rig.ref.status().target_age_s > 0.2);
   CHECK(rig.ref.status().target_age_s < 0.22);
   const Target held = rig.samples.back().w;
-  for (int k = 0; k < 50; ++k) rig.tick(nullptr);
-  // It comes to rest near the point where the target went stale (braking from 0.2 m/s).
-  CHECK((rig.samples.back().w - held).head<3>().norm() < 0.05);
+  for (int k = 0; k < 100; ++k) {
+    rig.tick(nullptr);
+    // It brakes at max_accel to its stopping point, without turning back
+    // (the discrete approach creeps back by micrometres at most).
+    REQUIRE(rig.samples.back().w_dot(0) >= -1e-4);
+  }
+  // At rest 0.2^2 / (2 * 0.5) = 4 cm beyond where the target went stale.
+  CHECK((rig.samples.back().w - held).head<3>().norm() == Approx(0.04).margin(0.005));
+  CHECK(rig.samples.back().w_dot.head<3>().norm() < 1e-6);
   CHECK_FALSE(rig.samples.back().abort);
   // Back before the grace period: resume.
   const Target back(0.2 * rig.t, 0, 0, 0);

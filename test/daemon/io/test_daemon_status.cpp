@@ -112,3 +112,19 @@ TEST_CASE("daemon_status: crosses threads through LatestValue") {
   CHECK(std::string(back.state) == "landed");
   CHECK(back.ticks == 42);
 }
+
+TEST_CASE("daemon_status: a follow mission's target state - age and speed") {
+  DaemonStatus s;
+  auto j = nlohmann::json::parse(to_json(s));
+  CHECK(j["target_state"] == "");  // not a follow mission
+  CHECK(j["target_age_ms"] == Approx(-1));
+  set_text(s.target_state, "holding");
+  set_text(s.target_reason, "tracking -> holding: target_stale");
+  s.target_age_ms = 250;
+  s.target_speed_mps = 0.2;
+  j = nlohmann::json::parse(to_json(s));
+  CHECK(j["target_state"] == "holding");
+  CHECK(j["target_reason"] == "tracking -> holding: target_stale");
+  CHECK(j["target_age_ms"] == Approx(250));
+  CHECK(j["target_speed_mps"] == Approx(0.2));
+}

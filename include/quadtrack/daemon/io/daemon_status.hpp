@@ -26,6 +26,12 @@ struct DaemonStatus {
   double battery_pct = 0.0;     // navdata battery (%)
   double pose_age_ms = 0.0;     // age of the newest mocap pose at the last tick
   double navdata_age_ms = 0.0;  // age of the newest navdata at the last tick
+  // A follow mission (mission.type follow): its state ("tracking", "holding",
+  // ...; "" for other missions), its last event, the target's age and speed.
+  char target_state[16] = {};
+  char target_reason[64] = {};  // e.g. "tracking -> holding: target_stale"
+  double target_age_ms = -1.0;  // -1: no target pose yet (or not a follow mission)
+  double target_speed_mps = 0.0;
 
   // Pose-to-command latency, tick-interval jitter and tick compute time (us),
   // from daemon::TimingStats over the flight (or since start).
