@@ -40,8 +40,9 @@ struct World {
     sets.insert(sets.begin(), "sim.drone.takeoff_s=1.0");
     return sets;
   }
-  std::vector<std::string> daemon_args(const std::vector<std::string>& sets) const {
-    std::vector<std::string> args = {"--config", kSimConfig};
+  std::vector<std::string> daemon_args(const std::vector<std::string>& sets,
+                                       const std::string& config = kSimConfig) const {
+    std::vector<std::string> args = {"--config", config};
     std::vector<std::string> all = serve.client_sets();
     all.push_back("daemon.socket=" + dir + "/ctl.sock");
     all.push_back("logging.flight_dir=" + dir);

@@ -23,10 +23,9 @@
 #include <thread>
 #include <vector>
 
+#include "daemon_fixture.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
-#include "support/process.hpp"
-#include "support/sim_serve.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::test;
@@ -34,7 +33,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-const std::string kDaemon = QUADTRACK_BINARY_DIR "/quadtrackd";
 const std::string kCtl = QUADTRACK_BINARY_DIR "/quadtrackctl";
 const std::string kFollowConfig = QUADTRACK_SOURCE_DIR "/config/follow-sim.yaml";
 const Eigen::Vector3d kOffset(0, 0, 1.5);  // follow.yaml's mission.follow.offset_m
@@ -104,42 +102,23 @@ class Watcher {
   std::thread thread_;
 };
 
-struct FollowWorld {
-  SimServe serve;
-  std::string dir;
-  explicit FollowWorld(std::vector<std::string> serve_sets) : serve(120, with(serve_sets)) {
-    char templ[] = "/tmp/quadtrackd-follow-XXXXXX";
-    const char* d = ::mkdtemp(templ);
-    REQUIRE(d != nullptr);
-    dir = d;
-    REQUIRE(serve.read_ports());
-  }
+// World (daemon_fixture.hpp) with the target on and the lag + delay plant;
+// the daemon on config/follow-sim.yaml.
+struct FollowWorld : World {
+  explicit FollowWorld(std::vector<std::string> serve_sets) : World(with(serve_sets), 120) {}
   static std::vector<std::string> with(std::vector<std::string> sets) {
-    sets.insert(sets.begin(), {"sim.drone.takeoff_s=1.0", "sim.target.enabled=true"});
+    sets.insert(sets.begin(), "sim.target.enabled=true");
     sets.insert(sets.end(), kLagPlant.begin(), kLagPlant.end());
     return sets;
   }
-  std::vector<std::string> daemon_args(const std::vector<std::string>& sets) const {
-    std::vector<std::string> args = {"--config", kFollowConfig};
-    std::vector<std::string> all = serve.client_sets();
-    all.push_back("daemon.socket=" + dir + "/ctl.sock");
-    all.push_back("logging.flight_dir=" + dir);
-    all.insert(all.end(), sets.begin(), sets.end());
-    for (const auto& s : all) args.insert(args.end(), {"--set", s});
-    return args;
+  std::vector<std::string> follow_args(const std::vector<std::string>& sets) const {
+    return daemon_args(sets, kFollowConfig);
   }
   RunResult ctl(std::vector<std::string> a) const {
     a.insert(a.begin(), {"--socket", dir + "/ctl.sock"});
     return run_process(kCtl, a, 10s);
   }
 };
-
-bool saw(Process& p, const std::string& text, std::chrono::milliseconds limit) {
-  return p
-      .wait_for_line([&](const std::string& line) { return line.find(text) != std::string::npos; },
-                     limit, true)
-      .has_value();
-}
 
 // The first sample with the drone off the ground: the serve's target time 0.
 double takeoff_time(const std::vector<Watcher::Sample>& samples) {
@@ -241,7 +220,7 @@ TEST_CASE("quadtrackd follows a random walk - a 2 m jump within the limits - tar
                  "sim.target.jump.duration_s=1000", "sim.target.jump.offset_m=[2, 0, 0]",
                  "sim.target.blackout.at_s=25", "sim.target.blackout.duration_s=1000"});
   Watcher watcher(w.serve.vrpn_port);
-  Process daemon(kDaemon, w.daemon_args({"daemon.autostart=true", "daemon.exit_when_landed=true",
+  Process daemon(kDaemon, w.follow_args({"daemon.autostart=true", "daemon.exit_when_landed=true",
                                          "mission.follow.max_speed_mps=0.5",
                                          "mission.follow.max_accel_mps2=0.5",
                                          "mission.follow.lost_grace_s=2"}));
@@ -331,7 +310,7 @@ TEST_CASE("quadtrackd: mission follow - a target outside the geofence - the dron
   FollowWorld w({"sim.target.path=square", "sim.target.square_side_m=6", "sim.target.start=[0, -1]",
                  "sim.target.speed_mps=0.5"});
   Watcher watcher(w.serve.vrpn_port);
-  Process daemon(kDaemon, w.daemon_args({}));
+  Process daemon(kDaemon, w.follow_args({}));
   REQUIRE(saw(daemon, "init -> landed", 30s));
   CHECK(w.ctl({"takeoff"}).status.success());
   REQUIRE(saw(daemon, "taking_off -> flying", 20s));
