@@ -569,6 +569,10 @@ void ClientCore::handle(const vrpn::Decoded& message, TimePoint now) {
 }
 
 void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
+  if (message.late) {
+    ++counters_.late_reports;  // an older pose than one already published
+    return;
+  }
   const auto& report = std::get<vrpn::PosQuat>(message.body);
   bool matched = false;
   for (std::size_t i = 0; i < subscriptions_.size(); ++i) {
