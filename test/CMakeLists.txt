@@ -53,6 +53,9 @@ endif()
 quadtrack_add_tests(docs quadtrack_daemon quadtrack_daemon_io quadtrack_sim_flight quadtrack_sim_drone
                     quadtrack_sim_mocap)
 
+# The simulator's fault injection (pure, virtual time) and the fake drone's faults.
+quadtrack_add_tests(sim/faults quadtrack_sim_faults quadtrack_sim_drone)
+
 # The simulator as a user runs it (needs the quadtrack-sim program).
 quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
 if(TARGET quadtrack-test-sim)
@@ -60,7 +63,7 @@ if(TARGET quadtrack-test-sim)
 endif()
 
 # quadtrackd and quadtrack-sim serve as separate processes.
-quadtrack_add_tests(daemon/integration)
+quadtrack_add_tests(daemon/integration quadtrack_mocap_client)
 if(TARGET quadtrack-test-daemon-integration)
   add_dependencies(quadtrack-test-daemon-integration quadtrackd quadtrackctl quadtrack-sim
                    quadtrack-inspect)
