@@ -86,6 +86,10 @@ Controller::Controller(const ControllerSettings& settings, std::unique_ptr<Refer
 
 void Controller::reset() {
   estimator_.reset();
+  reset_control();
+}
+
+void Controller::reset_control() {
   tpc_.reset();
   solver_.reset();
   solver_fault_latched_ = false;

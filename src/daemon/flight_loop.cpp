@@ -161,7 +161,9 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   if (so.request_refused) ++counters_.refused_requests;
   if (in.request == SupervisorRequest::kMission && !so.request_refused && candidate != active_) {
     active_ = candidate;
-    missions_[active_].controller->reset();
+    // Its estimator ran on every tick (above): keep it, or the switch is an
+    // estimate fault (a failsafe tick) in flight.
+    missions_[active_].controller->reset_control();
   }
   if (so.start_mission) missions_[active_].controller->start_mission(t);
   demand_ = so.demand;

@@ -59,13 +59,15 @@ struct World {
 
   explicit World(bool autostart, const SupervisorSettings& sup = SupervisorSettings{})
       : World(autostart, sup, test_config(), "square") {}
-  World(bool autostart, const SupervisorSettings& sup, const config::Config& c, const char* name)
+  World(bool autostart, const SupervisorSettings& sup, const config::Config& c, const char* name,
+        const char* second_mission = nullptr)
       : cfg(c) {
     FlightLoopSettings s;
     s.autostart = autostart;
     std::vector<FlightMission> missions;
     const bool follow = cfg.get_string("mission.type", "") == "follow";
     missions.push_back({name, make_controller(cfg), follow ? 1u : 0u});
+    if (second_mission != nullptr) missions.push_back({second_mission, make_controller(cfg), 0u});
     loop = std::make_unique<FlightLoop>(s, sup, std::move(missions), now);
     session.start(now);
   }
@@ -77,7 +79,8 @@ struct World {
   }
 
   // Advances 10 ms: the drone and the session's 30 ms stream, then one loop tick.
-  void step(SupervisorRequest request = SupervisorRequest::kNone, bool shutdown = false) {
+  void step(SupervisorRequest request = SupervisorRequest::kNone, bool shutdown = false,
+            int mission = -1) {
     now += 10ms;
     const auto navdata = drone.update(now);
     if (!navdata.empty() && navdata_on) session.on_navdata(navdata, now);
@@ -91,6 +94,7 @@ struct World {
     in.now = now;
     in.session = &session.status();
     in.request = request;
+    in.mission = mission;
     in.shutdown = shutdown;
     in.cause = mocap_on ? TickCause::kPose : TickCause::kDeadline;
     if (mocap_on) {
@@ -170,6 +174,28 @@ TEST_CASE("flight loop: autostart takes off - flies the square - lands") {
   INFO("RMS d over the mission: " << rms_d << " m; in-process " << reference.summary.rms_d_m);
   CHECK(rms_d <= 1.1 * reference.summary.rms_d_m + 0.01);
   CHECK(w.loop->counters().deadline_misses == 0);
+}
+
+TEST_CASE("flight loop: switching missions in flight - no failsafe and no hover tick") {
+  World w(false, SupervisorSettings{}, test_config(), "square", "second");
+  int failsafes = 0, hover_ticks = 0;
+  bool flying = false;
+  w.observe = [&](const FlightLoopOutput& o) {
+    if (o.supervisor.state == SupervisorState::kFailsafe) ++failsafes;
+    if (flying && o.command.hover) ++hover_ticks;
+  };
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  w.step(SupervisorRequest::kTakeoff);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));
+  w.run_until([] { return false; }, 2s);  // holding
+  flying = true;
+  w.step(SupervisorRequest::kMission, false, 1);
+  CHECK(std::string(w.out.mission) == "second");
+  w.run_until([] { return false; }, 2s);
+  CHECK(std::string(w.out.mission) == "second");
+  CHECK(w.state() == SupervisorState::kFlying);
+  CHECK(failsafes == 0);
+  CHECK(hover_ticks == 0);
 }
 
 TEST_CASE("flight loop: mocap lost in flight hovers - then lands after the grace period") {

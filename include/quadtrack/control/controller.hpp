@@ -138,6 +138,9 @@ class Controller {
   void start_mission(double t0) { mission_t0_ = t0; }
   // Forgets the estimate, the TPC integrator and the solution.
   void reset();
+  // Forgets the TPC integrator and the solution but keeps the state estimate:
+  // for a controller taking over in flight, whose estimator was kept current.
+  void reset_control();
 
   const ControllerSettings& settings() const { return settings_; }
   const Reference& mission() const { return *mission_; }
