@@ -120,6 +120,7 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   estimator_in.u = last_u_;  // the command sent after the previous tick
   estimation::Estimate estimate;
   out.estimate_status = estimator_.update(estimator_in, estimate);
+  out.pose_result = estimate.pose_result;
   out.pose_age_s = estimate.pose_age_s;
   out.x = estimate.x;
 

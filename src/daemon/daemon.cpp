@@ -48,6 +48,8 @@ constexpr Duration kStatusPeriod = std::chrono::milliseconds(100);
 // The service thread's housekeeping: watchdog, STATUS=, mocap warnings.
 constexpr Duration kServicePeriod = std::chrono::milliseconds(100);
 constexpr Duration kStatusLinePeriod = std::chrono::seconds(1);  // STATUS= at most this often
+constexpr Duration kRefusalLogPeriod =
+    std::chrono::seconds(1);  // jump-gate lines at most this often
 
 // An operator request on its way from the service thread to the flight thread.
 struct RequestSlot {
@@ -108,7 +110,8 @@ SupervisorRequest supervisor_request(OperatorCommand command) {
 }
 
 // One line at exit with what each link rejected and lost (tools/scenarios reads it).
-void log_link_counters(const ardrone::SessionStatus& session, const mocap::ClientCounters& m) {
+void log_link_counters(const ardrone::SessionStatus& session, const mocap::ClientCounters& m,
+                       const FlightLoopCounters& loop) {
   const ardrone::SessionCounters& n = session.counters;
   const auto errors = [&n](ardrone::SessionError e) {
     return n.errors_by_kind[static_cast<std::size_t>(e)];
@@ -117,12 +120,12 @@ void log_link_counters(const ardrone::SessionStatus& session, const mocap::Clien
       "links: navdata accepted={} rejected={} foreign={} stale={} missing={} reconnects={} "
       "drone_restarted={} link_lost={} at_datagrams={} at_commands={} send_errors={}; "
       "mocap poses={} rejected={} rejected_source={} rejected_pose={} udp_lost={} "
-      "udp_out_of_order={} late_reports={} reconnects={}",
+      "udp_out_of_order={} late_reports={} reconnects={} refused_jump={} relocations={}",
       n.navdata.accepted, n.navdata.rejected_total(), n.navdata_foreign, n.navdata_stale,
       n.navdata_missing, n.reconnects, errors(ardrone::SessionError::kDroneRestarted),
       errors(ardrone::SessionError::kLinkLost), n.at_datagrams_sent, n.at_commands_sent,
       n.send_errors, m.poses, m.rejected.total(), m.rejected_source, m.rejected_pose, m.udp_lost,
-      m.udp_out_of_order, m.late_reports, m.reconnects);
+      m.udp_out_of_order, m.late_reports, m.reconnects, loop.poses_refused, loop.pose_relocations);
 }
 
 }  // namespace
@@ -197,6 +200,8 @@ struct Daemon::Impl {
   std::uint64_t poses = 0;
   double mission_sum_d2 = 0, mission_max_d = 0;  // over the ticks flown on the mission
   std::uint64_t mission_ticks = 0;
+  std::uint64_t poses_refused_logged = 0;  // the jump gate's count at its last log line
+  TimePoint last_refusal_log{};
   TimePoint last_publish{};
   char reason[96] = {};
   char follow_reason[64] = {};  // the follow mission's last event
@@ -362,6 +367,7 @@ struct Daemon::Impl {
 
     loop->update(in, out);
     in.has_extra.fill(false);
+    report_pose_gate();
     if (out.follow) report_follow();
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
     const TimePoint sent = send_command(out.command);
@@ -438,6 +444,26 @@ struct Daemon::Impl {
     }
   }
 
+  // The estimator's jump gate: refused poses at most once a second (a
+  // corrupted datagram every few seconds is news, a hundred a second is not),
+  // a re-location always.
+  void report_pose_gate() {
+    const FlightLoopCounters& c = loop->counters();
+    if (out.control.pose_result == estimation::MeasurementResult::kRelocated) {
+      spdlog::warn(
+          "mocap: re-located: poses out of reach of the old track agreed for "
+          "control.estimator.jump_gate.relocate_s; estimate restarted at ({:.2f}, {:.2f}, {:.2f}) "
+          "m ({} in all)",
+          in.pose.position[0], in.pose.position[1], in.pose.position[2], c.pose_relocations);
+    }
+    if (c.poses_refused != poses_refused_logged && in.now - last_refusal_log >= kRefusalLogPeriod) {
+      spdlog::warn("mocap: {} pose(s) refused as out of reach of the last accepted one ({} in all)",
+                   c.poses_refused - poses_refused_logged, c.poses_refused);
+      poses_refused_logged = c.poses_refused;
+      last_refusal_log = in.now;
+    }
+  }
+
   // A follow mission's events of this tick, each logged with its reason.
   void report_follow() {
     const control::FollowStatus& f = out.follow_status;
@@ -482,6 +508,7 @@ struct Daemon::Impl {
     s.deadline_misses = loop->counters().deadline_misses;
     s.ticks = loop->counters().ticks;
     s.poses = poses;
+    s.poses_refused = loop->counters().poses_refused;
     s.commands_sent = commands_sent;
     s.at_datagrams = session_status.counters.at_datagrams_sent;
     s.send_errors = session_status.counters.send_errors;
@@ -604,7 +631,7 @@ int Daemon::run() {
                d.recorder ? fmt::format(" pcap_records={} pcap_dropped={} pcap={}", s.pcap_records,
                                         s.pcap_dropped, d.recorder->path())
                           : std::string());
-  log_link_counters(d.session->status(), d.mocap->counters());
+  log_link_counters(d.session->status(), d.mocap->counters(), d.loop->counters());
   return code;
 }
 

@@ -90,11 +90,6 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
     for (auto& m : missions_) m.controller->reset();
     last_navdata_time_ = TimePoint{};  // the navdata at hand is new to them
   }
-  if (in.has_pose) {
-    last_pose_ = in.pose;
-    has_pose_ = true;
-  }
-  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, in.now) : -1.0;
   out.navdata_age_s = s.has_navdata ? seconds_since(s.navdata_time, in.now) : -1.0;
   const bool new_navdata =
       s.has_navdata && s.navdata.has_demo && s.navdata_time != last_navdata_time_;
@@ -120,6 +115,17 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   };
   with_target(active_, ci);
   run_controller(*missions_[active_].controller, ci, out.control);
+  // Only a pose the estimator took is news of the vehicle: one its jump gate
+  // refused (a corrupted datagram) neither refreshes the mocap's freshness nor
+  // moves the supervisor's position (geofence, hold point).
+  if (in.has_pose && estimation::accepted(out.control.pose_result)) {
+    last_pose_ = in.pose;
+    has_pose_ = true;
+  }
+  if (out.control.pose_result == estimation::MeasurementResult::kJump) ++counters_.poses_refused;
+  if (out.control.pose_result == estimation::MeasurementResult::kRelocated)
+    ++counters_.pose_relocations;
+  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, in.now) : -1.0;
   if (missions_.size() > 1) {
     // The other missions' estimators (and targets) stay current, so switching is seamless.
     control::ControllerInput idle = ci;

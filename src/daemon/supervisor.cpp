@@ -106,6 +106,10 @@ const char* to_string(TransitionReason reason) {
       return "autostart";
     case TransitionReason::kMissionStarted:
       return "mission_started";
+    case TransitionReason::kMissionStartedWide:
+      return "mission_started_wide";
+    case TransitionReason::kMissionStartTimeout:
+      return "mission_start_timeout";
     case TransitionReason::kMissionComplete:
       return "mission_complete";
     case TransitionReason::kTakeoffTimeout:
@@ -201,6 +205,7 @@ void Supervisor::enter(SupervisorState next, TransitionReason reason, const Supe
   }
   state_ = next;
   state_since_ = in.now;
+  approach_timed_ = false;  // a pending mission's approach is timed from its next tick
 }
 
 void Supervisor::hold_here(const SupervisorInput& in) {
@@ -433,18 +438,32 @@ void Supervisor::update_flying(const SupervisorInput& in, const Health& h, Super
 
   if (mission_pending_) {
     hold_target_ = in.mission_start;
+    if (!approach_timed_) {
+      approach_timed_ = true;
+      approach_since_ = in.now;
+    }
     const double dx = in.position[0] - in.mission_start(0);
     const double dy = in.position[1] - in.mission_start(1);
     const double dz = in.position[2] - in.mission_start(2);
-    const bool at_start =
-        std::sqrt(dx * dx + dy * dy + dz * dz) <= settings_.mission_start_radius_m;
+    const double distance = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const bool timed_out =
+        seconds_since(approach_since_, in.now) >= settings_.mission_start_timeout_s;
     // Mocap and navdata are healthy and the drone flies here: every fault and
     // a drone not flying returned above, so reaching the start point is enough.
-    if (at_start) {
+    if (distance <= settings_.mission_start_radius_m ||
+        (timed_out && distance <= settings_.mission_start_wide_radius_m)) {
       mission_pending_ = false;
       mission_running_ = true;
       out.start_mission = true;
-      enter(SupervisorState::kFlying, TransitionReason::kMissionStarted, in, out);
+      enter(SupervisorState::kFlying,
+            distance <= settings_.mission_start_radius_m ? TransitionReason::kMissionStarted
+                                                         : TransitionReason::kMissionStartedWide,
+            in, out);
+    } else if (timed_out) {
+      // Too far off to start from here: hovering short of it for ever helps nobody.
+      mission_pending_ = false;
+      if (autostart_flight_) return begin_landing(TransitionReason::kMissionStartTimeout, in, out);
+      enter(SupervisorState::kFlying, TransitionReason::kMissionStartTimeout, in, out);
     }
   } else if (mission_running_ && in.mission_aborted) {
     return begin_landing(TransitionReason::kTargetLost, in, out);

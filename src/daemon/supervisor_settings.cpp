@@ -33,6 +33,15 @@ SupervisorSettings SupervisorSettings::from_config(const config::Config& c) {
   s.land_retry_s = ms(c, "supervisor.land_retry_ms", s.land_retry_s, 100, 120000);
   s.mission_start_radius_m =
       c.get_double("supervisor.mission_start_radius_m", s.mission_start_radius_m, 0.01, 100);
+  s.mission_start_timeout_s =
+      ms(c, "supervisor.mission_start_timeout_ms", s.mission_start_timeout_s, 1000, 600000);
+  s.mission_start_wide_radius_m = c.get_double("supervisor.mission_start_wide_radius_m",
+                                               s.mission_start_wide_radius_m, 0.01, 100);
+  if (s.mission_start_wide_radius_m < s.mission_start_radius_m)
+    throw config::ConfigError("supervisor.mission_start_wide_radius_m",
+                              std::to_string(s.mission_start_wide_radius_m) +
+                                  " is below supervisor.mission_start_radius_m (" +
+                                  std::to_string(s.mission_start_radius_m) + ")");
   s.resume_mission = c.get_bool("supervisor.resume_mission", s.resume_mission);
 
   GeofenceSettings& g = s.geofence;

@@ -37,6 +37,10 @@ const char* to_string(MeasurementResult result) {
       return "non_finite";
     case MeasurementResult::kNotNewer:
       return "not_newer";
+    case MeasurementResult::kJump:
+      return "jump";
+    case MeasurementResult::kRelocated:
+      return "relocated";
   }
   return "?";
 }
@@ -96,11 +100,15 @@ EstimatorSettings EstimatorSettings::from_config(const config::Config& config,
       config.get_double(k + "velocity_process_noise", dk.velocity_process_noise, 0, 100);
   sk.initial_velocity_std_mps =
       config.get_double(k + "initial_velocity_std_mps", dk.initial_velocity_std_mps, 1e-3, 100);
+  s.jump_gate = JumpGateSettings::from_config(config, prefix + ".jump_gate");
   return s;
 }
 
 StateEstimator::StateEstimator(const EstimatorSettings& settings)
-    : settings_(settings), model_(settings.model), kalman_(settings.kalman, settings.model) {}
+    : settings_(settings),
+      model_(settings.model),
+      jump_gate_(settings.jump_gate),
+      kalman_(settings.kalman, settings.model) {}
 
 void StateEstimator::reset() {
   const EstimatorSettings settings = settings_;
@@ -117,23 +125,42 @@ MeasurementResult StateEstimator::add_pose(const PoseMeasurement& pose) {
     ++counters_.rejected_not_newer;
     return MeasurementResult::kNotNewer;
   }
+  const JumpVerdict verdict = jump_gate_.check(pose);
+  if (verdict == JumpVerdict::kReject) {
+    ++counters_.rejected_jump;
+    return MeasurementResult::kJump;
+  }
+  const bool relocated = verdict == JumpVerdict::kRelocate;
   ++counters_.poses;
   MeasurementResult result = MeasurementResult::kAccepted;
+  if (relocated) {
+    ++counters_.relocations;
+    result = MeasurementResult::kRelocated;
+  }
   PoseMeasurement unwrapped = pose;
   if (has_pose_) unwrapped.psi = pose_.psi + wrap_angle(pose.psi - pose_.psi);
 
   if (settings_.type == EstimatorType::kKalman) {
     const bool after_gap = has_pose_ && pose.t_s - pose_.t_s > settings_.max_dt_s;
-    if (after_gap) {
+    if (relocated) {
+      // Nothing of the old track's velocity or covariance holds here.
+      add_pose_kalman(unwrapped, true);
+    } else if (after_gap) {
       ++counters_.gaps;
       result = MeasurementResult::kAcceptedAfterGap;
+      add_pose_kalman(unwrapped, true);
+    } else {
+      add_pose_kalman(unwrapped, false);
     }
-    add_pose_kalman(unwrapped, after_gap);
     pose_ = unwrapped;
     has_pose_ = true;
     return result;
   }
 
+  if (relocated) {
+    has_anchor_ = false;  // a difference across the re-location is no velocity
+    has_mocap_velocity_ = false;
+  }
   const double dt = has_anchor_ ? pose.t_s - anchor_t_ : 0.0;
   if (has_anchor_ && dt > settings_.max_dt_s) {
     // Too long a gap: a difference over it says little about the velocity now.

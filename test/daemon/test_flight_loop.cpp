@@ -56,6 +56,8 @@ struct World {
   std::function<void(const FlightLoopOutput&)> observe;
   // A follow mission's target (extra tracker 1) at a tick; nullopt: no pose.
   std::function<std::optional<control::Target>(double t_s)> target;
+  // Changes a mocap pose before the loop sees it (a corrupted datagram).
+  std::function<void(mocap::TrackedPose&)> tamper;
 
   explicit World(bool autostart, const SupervisorSettings& sup = SupervisorSettings{})
       : World(autostart, sup, test_config(), "square") {}
@@ -104,6 +106,7 @@ struct World {
       in.pose.yaw = x(model::kPsi);
       in.pose.receive_time = now;
       in.pose.sequence = ++sequence;
+      if (tamper) tamper(in.pose);
     }
     if (target) {
       if (const auto p = target(seconds())) {
@@ -216,6 +219,59 @@ TEST_CASE("flight loop: mocap lost in flight hovers - then lands after the grace
   CHECK(w.out.supervisor.reason == TransitionReason::kMocapStale);
   REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
   CHECK(w.z() < 0.05);
+}
+
+TEST_CASE("flight loop: corrupted poses are refused - neither fresh nor a position") {
+  World w(false);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  w.step(SupervisorRequest::kTakeoff);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));
+  int failsafes = 0, corrupted = 0;
+  w.observe = [&](const FlightLoopOutput& o) {
+    if (o.supervisor.state != SupervisorState::kFlying) ++failsafes;
+  };
+  // One pose in ten 5 m off: outside the geofence (3 m), had it been believed.
+  w.tamper = [&](mocap::TrackedPose& p) {
+    if (w.sequence % 10 == 0) {
+      p.position[0] += 5.0;
+      ++corrupted;
+    }
+  };
+  w.run_until([] { return false; }, 3s);
+  CHECK(failsafes == 0);
+  CHECK(w.state() == SupervisorState::kFlying);
+  CHECK(corrupted >= 29);
+  CHECK(w.loop->counters().poses_refused == static_cast<std::uint64_t>(corrupted));
+  CHECK(w.loop->counters().pose_relocations == 0);
+  // Every pose corrupted: the refused ones do not keep the mocap fresh.
+  w.tamper = [&](mocap::TrackedPose& p) { p.position[1] += 2.0 + 0.5 * (w.sequence % 2); };
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFailsafe; }, 1s));
+  CHECK(w.out.supervisor.fault == TransitionReason::kMocapStale);
+  CHECK(w.out.pose_age_s > 0.1);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanding; }, 3s));
+  CHECK(w.out.supervisor.reason == TransitionReason::kMocapStale);
+}
+
+TEST_CASE(
+    "flight loop: the body re-identified elsewhere in flight - hover - land - then re-located") {
+  World w(false);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanded; }, 10s));
+  w.step(SupervisorRequest::kTakeoff);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));
+  w.run_until([] { return false; }, 500ms);
+  // From now on the mocap reports it 1.5 m to the side, consistently.
+  w.tamper = [](mocap::TrackedPose& p) { p.position[1] += 1.5; };
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFailsafe; }, 1s));
+  CHECK(w.out.supervisor.fault == TransitionReason::kMocapStale);
+  CHECK(w.loop->counters().pose_relocations == 0);
+  // The failsafe lands before the gate takes the new place (relocate_s 2 s).
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kLanding; }, 3s));
+  CHECK(w.out.supervisor.reason == TransitionReason::kMocapStale);
+  CHECK(w.loop->counters().pose_relocations == 0);
+  // Not stuck for ever: the consistent poses are taken in the end.
+  REQUIRE(w.run_until([&] { return w.loop->counters().pose_relocations == 1; }, 3s));
+  w.step();
+  CHECK(w.out.pose_age_s < 0.02);
 }
 
 TEST_CASE("flight loop: navdata lost in flight hovers - then lands") {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <utility>
 
+#include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/supervisor.hpp"
 
 using namespace quadtrack;
@@ -564,6 +565,121 @@ TEST_CASE("supervisor: autostart waits for health - flies the mission once - lan
   in.mission_finished = false;
   b.run(in, 1s);
   CHECK(b.out.state == SupervisorState::kLanded);  // once only
+}
+
+namespace {
+// Airborne by autostart (or by an operator's mission request), setting out
+// for a mission start point at (0, 0, 1.5), the drone held off it at `position`.
+Bench approaching(bool autostart, std::array<double, 3> position, SupervisorInput& in) {
+  Bench b;
+  in = healthy(DroneState::kLanded);
+  in.mission_start = control::Target(0, 0, 1.5, 0);
+  b.step(in);  // init -> landed
+  if (autostart) {
+    in.autostart = true;
+  } else {
+    in.request = SupervisorRequest::kMission;
+  }
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kTakingOff);
+  in.request = SupervisorRequest::kNone;
+  in.drone = DroneState::kFlying;
+  in.position = position;
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kFlying);
+  REQUIRE(b.out.on_mission);
+  return b;
+}
+}  // namespace
+
+TEST_CASE(
+    "supervisor: short of the start point - the mission starts after its time-out within the wide "
+    "radius") {
+  SupervisorInput in;
+  // A steady wind holds it 0.3 m off (beyond the 0.15 m radius, within 0.5 m).
+  Bench b = approaching(true, {0.3, 0, 1.5}, in);
+  const auto timeout = std::chrono::milliseconds(
+      static_cast<int>(b.supervisor.settings().mission_start_timeout_s * 1000));
+  b.run(in, timeout - 50ms);
+  CHECK(b.out.demand == ControlDemand::kHold);  // still on its way
+  CHECK_FALSE(b.out.start_mission);
+  CHECK(b.out.on_mission);
+  b.run(in, 100ms);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.demand == ControlDemand::kMission);
+  CHECK(b.out.on_mission);
+  // Reported once, with its own reason.
+  b.transitions = 0;
+  b.run(in, 1s);
+  CHECK(b.transitions == 0);
+  CHECK(b.out.demand == ControlDemand::kMission);
+}
+
+TEST_CASE("supervisor: the wide start is reported as mission_started_wide") {
+  SupervisorInput in;
+  Bench b = approaching(false, {0, 0.4, 1.5}, in);
+  TransitionReason started = TransitionReason::kNone;
+  for (int i = 0; i < 4000 && started == TransitionReason::kNone; ++i) {
+    b.step(in);
+    if (b.out.start_mission) started = b.out.reason;
+  }
+  CHECK(started == TransitionReason::kMissionStartedWide);
+  CHECK(std::string(to_string(started)) == "mission_started_wide");
+}
+
+TEST_CASE(
+    "supervisor: farther off than the wide radius - an operator's flight holds - autostart lands") {
+  const bool autostart = GENERATE(false, true);
+  INFO((autostart ? "autostart" : "operator"));
+  SupervisorInput in;
+  Bench b = approaching(autostart, {0.8, 0, 1.5}, in);
+  TransitionReason reason = TransitionReason::kNone;
+  for (int i = 0; i < 4000 && reason == TransitionReason::kNone; ++i) {
+    b.step(in);
+    if (b.out.transition) reason = b.out.reason;
+  }
+  CHECK(reason == TransitionReason::kMissionStartTimeout);
+  CHECK_FALSE(b.out.start_mission);
+  CHECK_FALSE(b.out.on_mission);
+  if (autostart) {
+    CHECK(b.out.state == SupervisorState::kLanding);
+    CHECK(b.out.flight_request == FlightRequest::kLand);
+  } else {
+    CHECK(b.out.state == SupervisorState::kFlying);
+    CHECK(b.out.demand == ControlDemand::kHold);
+    CHECK(b.out.hold_target(2) == 1.5);  // still at the start point, waiting for the operator
+    b.run(in, 5s);
+    CHECK(b.out.demand == ControlDemand::kHold);
+  }
+}
+
+TEST_CASE("supervisor: the start time-out counts from each new approach") {
+  SupervisorInput in;
+  Bench b = approaching(false, {0.8, 0, 1.5}, in);
+  const auto timeout = std::chrono::milliseconds(
+      static_cast<int>(b.supervisor.settings().mission_start_timeout_s * 1000));
+  b.run(in, timeout - 1s);
+  in.request = SupervisorRequest::kMission;  // the operator asks again: a new approach
+  b.step(in);
+  in.request = SupervisorRequest::kNone;
+  b.run(in, 2s);
+  CHECK(b.out.on_mission);  // not timed out: 2 s into the new approach
+  CHECK(b.out.demand == ControlDemand::kHold);
+}
+
+TEST_CASE("supervisor: the start time-out and wide radius come from config and are checked") {
+  auto c = config::Config::from_string(
+      "supervisor: {mission_start_timeout_ms: 5000, mission_start_wide_radius_m: 0.4}");
+  const SupervisorSettings s = SupervisorSettings::from_config(c);
+  CHECK(s.mission_start_timeout_s == Approx(5.0));
+  CHECK(s.mission_start_wide_radius_m == 0.4);
+  auto bad = config::Config::from_string(
+      "supervisor: {mission_start_radius_m: 0.3, mission_start_wide_radius_m: 0.2}");
+  CHECK_THROWS_WITH(SupervisorSettings::from_config(bad),
+                    Catch::Contains("supervisor.mission_start_wide_radius_m"));
+  auto zero = config::Config::from_string("supervisor: {mission_start_timeout_ms: 0}");
+  CHECK_THROWS_WITH(SupervisorSettings::from_config(zero),
+                    Catch::Contains("supervisor.mission_start_timeout_ms"));
 }
 
 TEST_CASE("supervisor: autostart flight that recovers from a fault lands") {

@@ -120,11 +120,12 @@ TEST_CASE("a Kalman filter overflowed by a correction starts again from that pos
   StateEstimator est(kalman(VelocitySource::kMocap));
   tick(est, 0.00, 0.0);
   REQUIRE(tick(est, 0.01, 0.0).status == EstimateStatus::kOk);
-  Estimate e = tick(est, 0.02, 0.25, kOverflowing);
+  // (Within the jump gate's reach: 0.1 m + 5 m/s x 10 ms.)
+  Estimate e = tick(est, 0.02, 0.12, kOverflowing);
   CHECK(e.x.allFinite());
-  CHECK(e.x(kX) == Approx(0.25));
+  CHECK(e.x(kX) == Approx(0.12));
   CHECK(e.status == EstimateStatus::kVelocityStale);  // one pose since the restart
-  e = tick(est, 0.03, 0.25);
+  e = tick(est, 0.03, 0.12);
   CHECK(e.status == EstimateStatus::kOk);
   CHECK(e.x.allFinite());
 }

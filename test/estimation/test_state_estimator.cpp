@@ -175,10 +175,10 @@ TEST_CASE("close samples are not differenced and long gaps restart differencing"
   CHECK(e.x(kX) == Approx(0.02));  // position taken
   CHECK(e.x(kVx) == Approx(1.0));  // velocity untouched
   // A 0.5 s gap: accepted, but no velocity until the next difference.
-  CHECK(add_pose(est, {0.51, 3.0, 0, 1, 0}) == MeasurementResult::kAcceptedAfterGap);
+  CHECK(add_pose(est, {0.51, 0.5, 0, 1, 0}) == MeasurementResult::kAcceptedAfterGap);
   CHECK(est.counters().gaps == 1);
   CHECK(estimate(est, 0.51, e) == EstimateStatus::kVelocityStale);
-  add_pose(est, {0.52, 3.002, 0, 1, 0});
+  add_pose(est, {0.52, 0.502, 0, 1, 0});
   CHECK(estimate(est, 0.52, e) == EstimateStatus::kOk);
   CHECK(e.x(kVx) == Approx(0.2));
 }
@@ -354,10 +354,10 @@ TEST_CASE("the Kalman filter fuses navdata velocity and restarts after a gap") {
   // A 0.5 s gap, poses only: restarted, velocity unknown until a second pose.
   in.has_velocity = false;
   in.t_s = in.pose.t_s = 0.7;
-  in.pose.x = 5.0;
+  in.pose.x = 1.0;  // within the jump gate's reach after a gap (1.35 m)
   CHECK(est.update(in, e) == EstimateStatus::kVelocityStale);
   CHECK(e.pose_result == MeasurementResult::kAcceptedAfterGap);
-  CHECK(e.x(kX) == 5.0);
+  CHECK(e.x(kX) == 1.0);
   in.t_s = in.pose.t_s = 0.71;
   CHECK(est.update(in, e) == EstimateStatus::kOk);
 }
@@ -395,4 +395,185 @@ TEST_CASE("the Kalman estimate long after the last pose is bounded - stale and h
   est.update(late, e);
   CHECK(e.status == EstimateStatus::kPoseStale);
   CHECK(e.x.isApprox(soon.x));
+}
+
+// --- the mocap jump gate (jump_gate.hpp): a pose out of the vehicle's reach is
+// refused, counted and leaves no trace; a real re-location is taken after
+// relocate_s of consistent poses. The default gate: 0.1 m + 5 m/s, 0.3 rad +
+// 6 rad/s, up to 0.25 s; re-locate after 2 s.
+
+namespace {
+// The track: 1 m/s along x at 1 m height, 100 Hz.
+PoseMeasurement track(int k) {
+  const double t = k * 0.01;
+  return {t, 0.5 + t, -0.2, 1.0, 0.1};
+}
+}  // namespace
+
+TEST_CASE("a pose out of reach is refused counted and leaves no trace") {
+  const EstimatorType type = GENERATE(EstimatorType::kKalman, EstimatorType::kDifferencing);
+  INFO(to_string(type));
+  StateEstimator est(mocap_only(type));
+  StateEstimator clean(mocap_only(type));
+  // What a corrupted byte in a VRPN report makes of a pose: a position far
+  // off, a huge one, or a yaw turned round.
+  const auto corrupt = [](PoseMeasurement p, int which) {
+    if (which == 0) p.x += 5.0;
+    if (which == 1) p.z = 3.2e17;
+    if (which == 2) p.psi += 2.0;
+    return p;
+  };
+  int refused = 0;
+  for (int k = 0; k < 100; ++k) {
+    const PoseMeasurement p = track(k);
+    if (k > 10 && k % 10 == 0) {
+      // The corrupted datagram replaces a good one (the same time).
+      CHECK(add_pose(est, corrupt(p, refused % 3)) == MeasurementResult::kJump);
+      ++refused;
+      continue;
+    }
+    REQUIRE(accepted(add_pose(est, p)));
+    add_pose(clean, p);
+  }
+  CHECK(est.counters().rejected_jump == static_cast<std::uint64_t>(refused));
+  CHECK(est.counters().relocations == 0);
+  Estimate e, c;
+  REQUIRE(estimate(est, 0.99, e) == EstimateStatus::kOk);
+  estimate(clean, 0.99, c);
+  // The same as an estimator that never saw them (the commands are all zero).
+  CHECK((e.x - c.x).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("refused poses do not make the estimate fresh") {
+  const EstimatorType type = GENERATE(EstimatorType::kKalman, EstimatorType::kDifferencing);
+  INFO(to_string(type));
+  StateEstimator est(mocap_only(type));
+  for (int k = 0; k < 50; ++k) REQUIRE(accepted(add_pose(est, track(k))));
+  // Then only garbage, for longer than pose_timeout_s (0.25 s).
+  Estimate e;
+  for (int k = 50; k < 90; ++k) {
+    PoseMeasurement p = track(k);
+    p.y += (k % 2 == 0 ? 4.0 : -4.0);  // out of reach even after the horizon, and not consistent
+    EstimatorInput in;
+    in.t_s = p.t_s;
+    in.has_pose = true;
+    in.pose = p;
+    est.update(in, e);
+    CHECK(e.pose_result == MeasurementResult::kJump);
+  }
+  CHECK(e.status == EstimateStatus::kPoseStale);
+  CHECK(e.pose_age_s == Approx(0.89 - 0.49));
+  // Garbage that does not agree with itself never re-locates, however long it lasts.
+  for (int k = 90; k < 600; ++k) {
+    PoseMeasurement p = track(k);
+    p.y += (k % 2 == 0 ? 4.0 : -4.0);
+    CHECK(add_pose(est, p) == MeasurementResult::kJump);
+  }
+  CHECK(est.counters().relocations == 0);
+  CHECK(est.counters().rejected_jump == 550);
+}
+
+TEST_CASE("the bound grows with the time since the last accepted pose") {
+  StateEstimator est(mocap_only(EstimatorType::kKalman));
+  REQUIRE(add_pose(est, {0.0, 0, 0, 1, 0}) == MeasurementResult::kAccepted);
+  // One tick later 0.1 m + 5 m/s x 0.01 s = 0.15 m is within reach, 0.2 m is not.
+  CHECK(add_pose(est, {0.01, 0.2, 0, 1, 0}) == MeasurementResult::kJump);
+  CHECK(add_pose(est, {0.01, 0.14, 0, 1, 0}) == MeasurementResult::kAccepted);
+  // Yaw: 0.3 rad + 6 rad/s x 0.01 s.
+  CHECK(add_pose(est, {0.02, 0.14, 0, 1, 0.4}) == MeasurementResult::kJump);
+  CHECK(add_pose(est, {0.02, 0.14, 0, 1, 0.35}) == MeasurementResult::kAccepted);
+  // Across +-pi the turn is the short way round.
+  StateEstimator wrap(mocap_only(EstimatorType::kKalman));
+  REQUIRE(add_pose(wrap, {0.0, 0, 0, 1, 3.1}) == MeasurementResult::kAccepted);
+  CHECK(accepted(add_pose(wrap, {0.01, 0, 0, 1, -3.1})));
+  // After a 0.1 s gap 0.1 + 5 x 0.1 = 0.6 m; after a 1 s blackout no more than
+  // the horizon's 0.1 + 5 x 0.25 = 1.35 m (a gap restart).
+  CHECK(add_pose(est, {0.12, 0.8, 0, 1, 0.35}) == MeasurementResult::kJump);
+  CHECK(add_pose(est, {0.12, 0.7, 0, 1, 0.35}) == MeasurementResult::kAccepted);
+  CHECK(add_pose(est, {1.12, 2.2, 0, 1, 0.35}) == MeasurementResult::kJump);
+  CHECK(add_pose(est, {1.12, 1.9, 0, 1, 0.35}) == MeasurementResult::kAcceptedAfterGap);
+}
+
+TEST_CASE("scattered corrupted poses never re-locate the estimate") {
+  StateEstimator est(mocap_only(EstimatorType::kKalman));
+  StateEstimator clean(mocap_only(EstimatorType::kKalman));
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> far(-20.0, 20.0);
+  std::bernoulli_distribution corrupted(0.3);
+  int refused = 0;
+  for (int k = 0; k < 1000; ++k) {  // 10 s, much longer than relocate_s
+    PoseMeasurement p = track(k);
+    if (k > 0 && corrupted(rng)) {
+      p.x += (far(rng) > 0 ? 1.0 : -1.0) * (3.0 + std::abs(far(rng)));
+      p.y += far(rng);
+      CHECK(add_pose(est, p) == MeasurementResult::kJump);
+      ++refused;
+    } else {
+      REQUIRE(accepted(add_pose(est, p)));
+      add_pose(clean, p);
+    }
+  }
+  CHECK(est.counters().rejected_jump == static_cast<std::uint64_t>(refused));
+  CHECK(est.counters().relocations == 0);
+  Estimate e, c;
+  REQUIRE(estimate(est, 9.99, e) == EstimateStatus::kOk);
+  estimate(clean, 9.99, c);
+  CHECK((e.x - c.x).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("a real re-location is taken after relocate_s of consistent poses") {
+  const EstimatorType type = GENERATE(EstimatorType::kKalman, EstimatorType::kDifferencing);
+  INFO(to_string(type));
+  EstimatorSettings s = mocap_only(type);
+  s.jump_gate.relocate_s = 0.5;
+  StateEstimator est(s);
+  for (int k = 0; k < 100; ++k) REQUIRE(accepted(add_pose(est, track(k))));
+  // The body re-identified 3 m to the side (and turned): held still there.
+  int refused = 0;
+  MeasurementResult result = MeasurementResult::kNone;
+  int k = 100;
+  for (; k < 300; ++k) {
+    const double t = k * 0.01;
+    result = add_pose(est, {t, 1.5, 2.8, 0.9, 2.0});
+    if (result != MeasurementResult::kJump) break;
+    ++refused;
+  }
+  REQUIRE(result == MeasurementResult::kRelocated);
+  // Refused for relocate_s (the first one starts the candidate, 50 ticks later it is taken).
+  CHECK(refused >= 50);
+  CHECK(refused <= 51);
+  CHECK(est.counters().relocations == 1);
+  for (++k; k < 320; ++k)
+    REQUIRE(add_pose(est, {k * 0.01, 1.5, 2.8, 0.9, 2.0}) == MeasurementResult::kAccepted);
+  Estimate e;
+  REQUIRE(estimate(est, 3.19, e) == EstimateStatus::kOk);
+  CHECK(e.x(kX) == Approx(1.5).margin(1e-3));
+  CHECK(e.x(kY) == Approx(2.8).margin(1e-3));
+  CHECK(e.x(kPsi) == Approx(2.0).margin(1e-3));
+}
+
+TEST_CASE("the jump gate's settings come from config and bad values name the key") {
+  auto cfg = config::Config::from_string(
+      "control: {estimator: {jump_gate: {position_m: 0.2, speed_mps: 4, relocate_s: 3}}}");
+  const auto s = EstimatorSettings::from_config(cfg, "control.estimator");
+  CHECK(s.jump_gate.enabled);
+  CHECK(s.jump_gate.position_m == 0.2);
+  CHECK(s.jump_gate.speed_mps == 4.0);
+  CHECK(s.jump_gate.relocate_s == 3.0);
+  for (const char* key : {"position_m", "speed_mps", "yaw_rad", "yaw_rate_rad_s", "relocate_s"}) {
+    auto bad = config::Config::from_string("{}");
+    const std::string name = std::string("control.estimator.jump_gate.") + key;
+    bad.set(name, "0");
+    CHECK_THROWS_WITH(EstimatorSettings::from_config(bad, "control.estimator"),
+                      Catch::Contains(name));
+  }
+}
+
+TEST_CASE("a disabled jump gate takes every pose") {
+  EstimatorSettings s = mocap_only(EstimatorType::kKalman);
+  s.jump_gate.enabled = false;
+  StateEstimator est(s);
+  REQUIRE(add_pose(est, {0.0, 0, 0, 1, 0}) == MeasurementResult::kAccepted);
+  CHECK(add_pose(est, {0.01, 5, 0, 1, 0}) == MeasurementResult::kAccepted);
+  CHECK(est.counters().rejected_jump == 0);
 }

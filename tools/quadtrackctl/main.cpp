@@ -231,8 +231,10 @@ void print_human(const nlohmann::json& s) {
     const auto it = s.find(key);
     return it != s.end() && it->is_number() ? it->get<unsigned long long>() : 0ULL;
   };
-  std::printf("deadline misses: %llu    ticks: %llu    poses: %llu    commands: %llu\n",
-              count("deadline_misses"), count("ticks"), count("poses"), count("commands_sent"));
+  std::printf(
+      "deadline misses: %llu    ticks: %llu    poses: %llu (%llu refused)    commands: %llu\n",
+      count("deadline_misses"), count("ticks"), count("poses"), count("poses_refused"),
+      count("commands_sent"));
   const std::string realtime = text(s, "realtime");
   std::printf("realtime:        %s\n", realtime.empty() ? "none" : realtime.c_str());
   const std::string log = text(s, "flight_log");

@@ -112,6 +112,9 @@ struct ControllerOutput {
   ControlMode mode = ControlMode::kIdle;
   ControlResult result = ControlResult::kIdle;  // the value update() returned
   estimation::EstimateStatus estimate_status = estimation::EstimateStatus::kNoPose;
+  // The estimator's verdict on input.pose (kNone without one): a refused pose
+  // (estimation::accepted false) is no news of the vehicle.
+  estimation::MeasurementResult pose_result = estimation::MeasurementResult::kNone;
   double pose_age_s = 0;
   ReferenceSample reference;                  // w, dw/dt, segment
   TpcOutput tpc;                              // error, shift, integral, clamping

@@ -112,6 +112,10 @@ struct FlightLoopCounters {
   std::uint64_t deadline_misses = 0;
   std::uint64_t transitions = 0;
   std::uint64_t refused_requests = 0;
+  // Poses the active controller's estimator refused as out of reach (its jump
+  // gate), and its re-locations (estimation/jump_gate.hpp).
+  std::uint64_t poses_refused = 0;
+  std::uint64_t pose_relocations = 0;
 };
 
 // After the tick `out`, with the session as it was at its start: is the

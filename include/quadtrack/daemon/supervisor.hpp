@@ -88,8 +88,11 @@ enum class TransitionReason : std::uint8_t {
   kOperatorEmergency,
   kOperatorReset,
   kAutostart,
-  kMissionStarted,   // reached the start point: mission time 0
-  kMissionComplete,  // autostart: the mission ended, landing
+  kMissionStarted,       // reached the start point: mission time 0
+  kMissionStartedWide,   // not at the start point by mission_start_timeout_s, but within
+                         // mission_start_wide_radius_m: started from there
+  kMissionStartTimeout,  // not within the wide radius by then: holding (autostart: landing)
+  kMissionComplete,      // autostart: the mission ended, landing
   kTakeoffTimeout,
   kShutdown,
   kMocapStale,
@@ -186,6 +189,8 @@ class Supervisor {
   TimePoint last_land_request_{};
   control::Target hold_target_ = control::Target::Zero();
   bool mission_pending_ = false;  // fly the mission once at its start point
+  bool approach_timed_ = false;   // approach_since_ holds when the flight to it began
+  TimePoint approach_since_{};
   bool mission_running_ = false;
   // The mission a failsafe interrupted (resume_mission): running or on its way to the start.
   bool interrupted_running_ = false;

@@ -43,6 +43,14 @@ struct SupervisorSettings {
   // A mission (autostart or operator) begins once the drone is within this
   // distance of the mission's start point; until then it holds there.
   double mission_start_radius_m = 0.15;
+  // Not there within mission_start_timeout_s of setting out for it (a steady
+  // wind the position loop cannot cancel: it would hold short of the point for
+  // ever): within mission_start_wide_radius_m the mission starts from where the
+  // drone is (the tracking error it begins with is bounded by that radius);
+  // farther off the approach is abandoned and reported: an operator's flight
+  // holds at the start point, an autostart flight (nobody watching) lands.
+  double mission_start_timeout_s = 30.0;
+  double mission_start_wide_radius_m = 0.5;
   // A fault that clears within its grace period during a mission: true resumes
   // the mission (its clock kept running, so the reference has moved on); false
   // holds where the drone is (an autostart flight lands instead).

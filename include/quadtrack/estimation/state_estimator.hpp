@@ -11,15 +11,19 @@
 // Either may predict its estimate forward by latency_compensation_s with the
 // model and the commands already sent (they act on the vehicle that much later).
 // Yaw is unwrapped so the state stays continuous across +-pi. Non-finite or
-// out-of-order samples are rejected and counted; the estimate says how old its
-// inputs are so the caller can fail safe.
+// out-of-order samples are rejected and counted, and so are poses out of the
+// vehicle's reach (jump_gate.hpp: a corrupted datagram that still decodes);
+// a refused pose does not make the estimate fresh. The estimate says how old
+// its inputs are so the caller can fail safe.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "quadtrack/estimation/command_history.hpp"
+#include "quadtrack/estimation/jump_gate.hpp"
 #include "quadtrack/estimation/kalman_filter.hpp"
+#include "quadtrack/estimation/measurement.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
 namespace quadtrack::config {
@@ -29,19 +33,6 @@ class Config;
 namespace quadtrack::estimation {
 
 using model::State;
-
-// A world-frame pose (W: x forward, y left, z up; psi counter-clockwise).
-struct PoseMeasurement {
-  double t_s = 0;  // measurement time on the controller's clock
-  double x = 0, y = 0, z = 0;
-  double psi = 0;  // rad, any branch
-};
-
-// Vehicle-frame velocity as the drone reports it.
-struct VelocityMeasurement {
-  double t_s = 0;
-  double vx_V = 0, vy_V = 0;  // m/s
-};
 
 enum class EstimatorType : std::uint8_t {
   kKalman,        // extended Kalman filter on eq. (3) with the commands sent as input
@@ -60,7 +51,15 @@ enum class MeasurementResult : std::uint8_t {
   kAcceptedAfterGap,  // accepted; the gap was too long, differencing restarted
   kNonFinite,         // rejected: NaN or infinite field
   kNotNewer,          // rejected: timestamp not after the previous sample
+  kJump,              // rejected: out of the vehicle's reach of the last accepted pose
+  kRelocated,  // accepted after refused poses agreed elsewhere for relocate_s: estimate restarted
 };
+
+// The pose counts as received (fresh): accepted, after a gap or re-located.
+constexpr bool accepted(MeasurementResult result) {
+  return result == MeasurementResult::kAccepted || result == MeasurementResult::kAcceptedAfterGap ||
+         result == MeasurementResult::kRelocated;
+}
 
 enum class EstimateStatus : std::uint8_t {
   kOk,
@@ -88,10 +87,12 @@ struct EstimatorSettings {
   // The estimate is predicted this far ahead of its time (0: none), s.
   double latency_compensation_s = 0.0;
   KalmanSettings kalman;
+  JumpGateSettings jump_gate;
   model::ModelParameters model;  // the prediction model (the controller sets the top-level model.*)
 
   // Reads `<prefix>.type`, `<prefix>.velocity_source`, `<prefix>.velocity_cutoff_hz`, ...,
-  // `<prefix>.kalman.*`; not the model (ControllerSettings::from_config copies it in).
+  // `<prefix>.kalman.*`, `<prefix>.jump_gate.*`; not the model (ControllerSettings::from_config
+  // copies it in).
   static EstimatorSettings from_config(const config::Config& config, const std::string& prefix);
 };
 
@@ -120,6 +121,8 @@ struct EstimatorCounters {
   std::uint64_t rejected_non_finite = 0;
   std::uint64_t rejected_not_newer = 0;
   std::uint64_t gaps = 0;
+  std::uint64_t rejected_jump = 0;  // poses out of reach (jump_gate.hpp)
+  std::uint64_t relocations = 0;    // restarts where refused poses agreed
 };
 
 class StateEstimator {
@@ -149,6 +152,7 @@ class StateEstimator {
   bool has_update_t_ = false;
   double update_t_ = 0;  // time of the previous update (when its command was sent)
 
+  JumpGate jump_gate_;
   KalmanFilter kalman_;
   int kalman_poses_ = 0;  // poses fused since the filter started (2: velocity observed)
 

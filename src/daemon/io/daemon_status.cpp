@@ -56,6 +56,7 @@ std::string to_json(const DaemonStatus& s) {
   j["deadline_misses"] = s.deadline_misses;
   j["ticks"] = s.ticks;
   j["poses"] = s.poses;
+  j["poses_refused"] = s.poses_refused;
   j["commands_sent"] = s.commands_sent;
   j["at_datagrams"] = s.at_datagrams;
   j["send_errors"] = s.send_errors;
