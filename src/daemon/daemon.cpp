@@ -58,6 +58,17 @@ struct RequestSlot {
   int mission = -1;
 };
 
+// The supervisor's verdict on request `id`, on its way back.
+struct RequestVerdict {
+  std::uint64_t id = 0;
+  bool refused = false;
+  TransitionReason reason = TransitionReason::kNone;
+};
+
+// How long the service thread waits for a verdict: a tick is 10 ms (100 ms
+// idle on the ground), so only a stalled flight thread takes this long.
+constexpr Duration kVerdictWait = std::chrono::seconds(1);
+
 // Applies the configured real-time settings to the calling thread; returns
 // what was granted (and what was refused, with the reason), for logs and status.
 std::string apply_realtime(const RealtimeSettings& rt) {
@@ -208,9 +219,10 @@ struct Daemon::Impl {
   char realtime[96] = {};
 
   // Across threads.
-  LatestValue<RequestSlot> requests;  // service -> flight (one writer: the service thread)
-  std::uint64_t request_counter = 0;  // writer side
-  LatestValue<DaemonStatus> status;   // flight -> service
+  LatestValue<RequestSlot> requests;     // service -> flight (one writer: the service thread)
+  LatestValue<RequestVerdict> verdicts;  // flight -> service (one writer: the flight thread)
+  std::uint64_t request_counter = 0;     // writer side
+  LatestValue<DaemonStatus> status;      // flight -> service
   std::atomic<bool> shutdown{false};
   std::atomic<bool> exit_now{false};
   std::atomic<bool> airborne{false};
@@ -308,9 +320,10 @@ struct Daemon::Impl {
     if (!unreachable.empty()) spdlog::warn("{}", unreachable);
   }
 
-  // Service thread: one request from the control socket. Flight requests are
-  // queued for the flight thread (the supervisor may still refuse them: the
-  // log and `status` say so); status answers from the latest snapshot.
+  // Service thread: one request from the control socket. Flight requests go
+  // to the flight thread, and the reply is the supervisor's verdict on them
+  // (accepted, or refused with its reason), not just that they arrived; status
+  // answers from the latest snapshot.
   std::string handle(const OperatorRequest& request) {
     if (request.command == OperatorCommand::kStatus) return reply_ok(status.load());
     int mission = -1;
@@ -318,8 +331,15 @@ struct Daemon::Impl {
       mission = loop->find_mission(request.mission);  // names are fixed after start-up
       if (mission < 0) return reply_error("unknown mission");
     }
-    push_request(supervisor_request(request.command), mission);
-    return reply_ok();
+    const std::uint64_t id = push_request(supervisor_request(request.command), mission);
+    // One request at a time (this thread waits), so none overwrites another unheard.
+    const TimePoint until = Clock::now() + kVerdictWait;
+    RequestVerdict v;
+    while (Clock::now() < until) {
+      if (verdicts.load(v) && v.id == id) return reply_verdict(v.refused, to_string(v.reason));
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return reply_error("no verdict from the flight loop within 1 s (is it stalled?)");
   }
 
   // The one place a command leaves: the AT datagram is sent at once and its
@@ -391,9 +411,20 @@ struct Daemon::Impl {
       record_flight_edges();
     }
     if (out.airborne) log_row(in.now, latency, compute);
-    if (out.supervisor.request_refused)
-      spdlog::warn("request {} refused: {}", to_string(in.request),
-                   to_string(out.supervisor.refused_because));
+    if (in.request != SupervisorRequest::kNone) {
+      verdicts.store(RequestVerdict{request_seen, out.supervisor.request_refused,
+                                    out.supervisor.refused_because});
+      if (out.supervisor.request_refused) {
+        spdlog::warn("request {} refused: {}", to_string(in.request),
+                     to_string(out.supervisor.refused_because));
+      } else if (out.result != SupervisorResult::kTransition) {
+        // Accepted without a transition to show it (a mission during the
+        // take-off, a land while landing): the journal says so too.
+        spdlog::info("request {} accepted ({}{})", to_string(in.request),
+                     to_string(out.supervisor.state),
+                     out.supervisor.on_mission ? ", mission pending or running" : "");
+      }
+    }
     progress.store(loop->counters().ticks, std::memory_order_relaxed);
     if (start - last_publish >= status_period || out.result == SupervisorResult::kTransition) {
       publish_status();
@@ -523,9 +554,10 @@ struct Daemon::Impl {
     status.store(s);
   }
 
-  // Service thread: queue an operator request for the flight thread.
-  void push_request(SupervisorRequest request, int mission) {
+  // Service thread: queue an operator request for the flight thread; returns its id.
+  std::uint64_t push_request(SupervisorRequest request, int mission) {
     requests.store(RequestSlot{++request_counter, request, mission});
+    return request_counter;
   }
 };
 

@@ -140,6 +140,11 @@ const char* to_string(TransitionReason reason) {
   return "?";
 }
 
+bool flight_request(SupervisorRequest request) {
+  return request == SupervisorRequest::kTakeoff || request == SupervisorRequest::kHold ||
+         request == SupervisorRequest::kMission;
+}
+
 Supervisor::Supervisor(const SupervisorSettings& settings) : settings_(settings) {}
 
 Supervisor::Health Supervisor::assess(const SupervisorInput& in) const {
@@ -252,6 +257,9 @@ SupervisorResult Supervisor::update(const SupervisorInput& in, SupervisorOutput&
             begin_landing(TransitionReason::kLinkUp, in, out);
           }
         }
+        // No link or no navdata yet: nothing can fly, say so.
+        if (state_ == SupervisorState::kInit && flight_request(in.request))
+          refuse(TransitionReason::kNavdataLost, out);
         break;
       case SupervisorState::kLanded:
         update_landed(in, h, out);
@@ -263,11 +271,21 @@ SupervisorResult Supervisor::update(const SupervisorInput& in, SupervisorOutput&
           begin_landing(TransitionReason::kOperatorLand, in, out);
         } else if (!h.battery) {
           begin_landing(TransitionReason::kBatteryLow, in, out);
-        } else if (in.drone == DroneState::kFlying) {
-          adopt_airborne(in, h, out);
-        } else if (seconds_since(state_since_, in.now) >= settings_.takeoff_timeout_s) {
-          begin_landing(TransitionReason::kTakeoffTimeout, in, out);  // clears the take-off bit
+        } else {
+          // A mission asked for during the take-off flies once airborne (from
+          // its start point); a hold cancels one. A take-off is under way already.
+          if (in.request == SupervisorRequest::kMission) mission_pending_ = true;
+          if (in.request == SupervisorRequest::kHold) mission_pending_ = false;
+          if (in.drone == DroneState::kFlying) {
+            adopt_airborne(in, h, out);
+          } else if (seconds_since(state_since_, in.now) >= settings_.takeoff_timeout_s) {
+            begin_landing(TransitionReason::kTakeoffTimeout, in, out);  // clears the take-off bit
+          }
         }
+        // Landing instead (shutdown, the operator's land, low battery): a flight request is not for
+        // now.
+        if (state_ == SupervisorState::kLanding && flight_request(in.request))
+          refuse(out.reason, out);
         break;
       case SupervisorState::kFlying:
         update_flying(in, h, out);
@@ -282,9 +300,7 @@ SupervisorResult Supervisor::update(const SupervisorInput& in, SupervisorOutput&
           out.flight_request = ardrone::FlightRequest::kLand;
           last_land_request_ = in.now;
         }
-        if (in.request == SupervisorRequest::kTakeoff || in.request == SupervisorRequest::kHold ||
-            in.request == SupervisorRequest::kMission)
-          refuse(TransitionReason::kOperatorLand, out);
+        if (flight_request(in.request)) refuse(TransitionReason::kOperatorLand, out);
         break;
       case SupervisorState::kEmergency:
         if (in.request == SupervisorRequest::kReset) {

@@ -164,8 +164,9 @@ Expect expected(const Case& c) {
       return {S::kLanded, FlightRequest::kNone, D::kIdle, wants || c.request == R::kHold};
     }
     case Start::kTakingOff:
-      if (c.request == R::kLand || !c.battery)
-        return {S::kLanding, FlightRequest::kLand, D::kHover};
+      if (c.request == R::kLand || !c.battery)  // landing: a request to fly is refused
+        return {S::kLanding, FlightRequest::kLand, D::kHover,
+                c.request == R::kTakeoff || c.request == R::kHold || c.request == R::kMission};
       if (c.drone == DroneState::kFlying) {
         if (fault) return {S::kFailsafe, FlightRequest::kNone, D::kHover};
         return {S::kFlying, FlightRequest::kNone, D::kHold};
@@ -680,6 +681,78 @@ TEST_CASE("supervisor: the start time-out and wide radius come from config and a
   auto zero = config::Config::from_string("supervisor: {mission_start_timeout_ms: 0}");
   CHECK_THROWS_WITH(SupervisorSettings::from_config(zero),
                     Catch::Contains("supervisor.mission_start_timeout_ms"));
+}
+
+TEST_CASE("supervisor: a mission asked for during the take-off flies once airborne") {
+  Bench b;
+  auto in = healthy(DroneState::kLanded);
+  in.mission_start = control::Target(0, 0, 1.5, 0);
+  b.step(in);
+  in.request = SupervisorRequest::kTakeoff;
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kTakingOff);
+  in.request = SupervisorRequest::kMission;
+  b.step(in);
+  CHECK_FALSE(b.out.request_refused);  // accepted: not dropped
+  CHECK(b.out.on_mission);
+  in.request = SupervisorRequest::kNone;
+  in.drone = DroneState::kFlying;
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.on_mission);
+  b.step(in);
+  CHECK(b.out.hold_target(2) == 1.5);  // on its way to the start point
+  in.position = {0, 0, 1.5};
+  b.step(in);
+  CHECK(b.out.start_mission);
+  CHECK(b.out.reason == TransitionReason::kMissionStarted);
+}
+
+TEST_CASE("supervisor: a hold asked for during the take-off cancels the mission") {
+  Bench b;
+  auto in = healthy(DroneState::kLanded);
+  b.step(in);
+  in.request = SupervisorRequest::kMission;  // take off and fly the mission
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kTakingOff);
+  REQUIRE(b.out.on_mission);
+  in.request = SupervisorRequest::kHold;
+  b.step(in);
+  CHECK_FALSE(b.out.request_refused);
+  CHECK_FALSE(b.out.on_mission);
+  in.request = SupervisorRequest::kNone;
+  in.drone = DroneState::kFlying;
+  b.run(in, 1s);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.demand == ControlDemand::kHold);
+  CHECK_FALSE(b.out.on_mission);
+}
+
+TEST_CASE(
+    "supervisor: flight requests get a verdict in init and while a take-off turns into a landing") {
+  Bench b;
+  auto in = healthy(DroneState::kLanded);
+  in.link_ready = false;  // init: no link yet
+  for (const auto r :
+       {SupervisorRequest::kTakeoff, SupervisorRequest::kHold, SupervisorRequest::kMission}) {
+    in.request = r;
+    b.step(in);
+    CHECK(b.out.state == SupervisorState::kInit);
+    CHECK(b.out.request_refused);
+    CHECK(b.out.refused_because == TransitionReason::kNavdataLost);
+  }
+  in.request = SupervisorRequest::kNone;
+  in.link_ready = true;
+  b.step(in);
+  in.request = SupervisorRequest::kTakeoff;
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kTakingOff);
+  in.request = SupervisorRequest::kMission;
+  in.shutdown = true;  // SIGTERM on the same tick: landing, the mission is refused
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.request_refused);
+  CHECK(b.out.refused_because == TransitionReason::kShutdown);
 }
 
 TEST_CASE("supervisor: autostart flight that recovers from a fault lands") {

@@ -4,8 +4,9 @@
 //                mission NAME | emergency | reset
 //
 // The socket is --socket, else $QUADTRACK_SOCKET, else /run/quadtrack/ctl.sock.
-// Exit: 0 done; 1 the daemon answered with an error; 64 usage; 69 the daemon
-// is not running (or does not answer); 77 no permission on the socket.
+// Exit: 0 done (a flight request: the supervisor accepted it); 1 the daemon
+// answered with an error or the supervisor refused it (the reason is printed); 64 usage; 69 the
+// daemon is not running (or does not answer); 77 no permission on the socket.
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -278,7 +279,8 @@ int main(int argc, char** argv) {
       print_human(*status);
     }
   } else {
-    std::printf("%s: ok\n", command);
+    const std::string verdict = text(j, "verdict");
+    std::printf("%s: %s\n", command, verdict.empty() ? "ok" : verdict.c_str());
   }
   return 0;
 }

@@ -64,6 +64,8 @@ enum class SupervisorRequest : std::uint8_t {
   kReset,  // leave emergency (clears the drone's emergency bit)
 };
 const char* to_string(SupervisorRequest request);
+// Take-off, hold or mission: a request to fly (refused where nothing may fly).
+bool flight_request(SupervisorRequest request);
 
 // What the controller does this tick.
 enum class ControlDemand : std::uint8_t {
@@ -139,7 +141,9 @@ struct SupervisorOutput {
   bool transition = false;
   SupervisorState from = SupervisorState::kInit;
   TransitionReason reason = TransitionReason::kNone;
-  // The operator request of this tick was refused (reason says why).
+  // The operator request of this tick was refused (reason says why); every
+  // request is either refused here or carried out (or already in effect), so
+  // this is the verdict the operator gets back.
   bool request_refused = false;
   TransitionReason refused_because = TransitionReason::kNone;
   // The active fault (kNone when healthy) and how long it has lasted.

@@ -120,6 +120,16 @@ std::string reply_ok(const DaemonStatus& status) {
   return "{\"ok\":true,\"status\":" + to_json(status) + "}\n";
 }
 
+std::string reply_verdict(bool refused, std::string_view reason) {
+  if (!refused) return "{\"ok\":true,\"verdict\":\"accepted\"}\n";
+  nlohmann::json j;
+  j["ok"] = false;
+  j["verdict"] = "refused";
+  j["reason"] = std::string(reason);
+  j["error"] = std::string(reason);
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 std::string reply_error(std::string_view reason) {
   nlohmann::json j;
   j["ok"] = false;

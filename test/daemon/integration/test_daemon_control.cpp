@@ -51,7 +51,8 @@ bool saw(Process& p, const std::string& text, std::chrono::milliseconds limit) {
 }  // namespace
 
 TEST_CASE(
-    "quadtrackd: quadtrackctl takes off - holds - flies a mission - lands - bad requests get errors") {
+    "quadtrackd: quadtrackctl takes off - holds - flies a mission - lands - bad requests get "
+    "errors") {
   SimServe serve(90, {"sim.drone.takeoff_s=1.0"});
   REQUIRE(serve.read_ports());
   char templ[] = "/tmp/quadtrackd-ctl-XXXXXX";
@@ -76,8 +77,24 @@ TEST_CASE(
   CHECK(status.out.find("\"state\":\"landed\"") != std::string::npos);
   CHECK(status.out.find("\"deadline_misses\":") != std::string::npos);
 
-  CHECK(ctl({"takeoff"}).status.success());
+  // The reply is the supervisor's verdict: a refused request exits 1 with its reason.
+  const auto refused = ctl({"hold"});
+  INFO(refused.out << refused.err);
+  CHECK(refused.status.exited);
+  CHECK(refused.status.code == 1);
+  CHECK(refused.err.find("hold refused: drone_landed") != std::string::npos);
+  CHECK(saw(daemon, "request hold refused: drone_landed", 5s));
+
+  const auto takeoff = ctl({"takeoff"});
+  CHECK(takeoff.status.success());
+  CHECK(takeoff.out.find("takeoff: accepted") != std::string::npos);
+  // A mission during the take-off is accepted, not dropped: it flies once airborne.
+  const auto early = ctl({"mission", "square"});
+  INFO(early.out << early.err);
+  CHECK(early.status.success());
+  CHECK(early.out.find("mission: accepted") != std::string::npos);
   REQUIRE(saw(daemon, "taking_off -> flying", 20s));
+  CHECK(saw(daemon, "mission_started", 15s));
   CHECK(ctl({"hold"}).status.success());
   CHECK(saw(daemon, "flying -> flying: operator_hold", 10s));
   const auto unknown = ctl({"mission", "nosuch"});

@@ -119,6 +119,21 @@ TEST_CASE("control_protocol: random bytes never throw and never pass as a comman
   SUCCEED();
 }
 
+TEST_CASE("control_protocol: a verdict reply - accepted or refused with the reason") {
+  const std::string accepted = reply_verdict(false, "none");
+  CHECK(accepted.find('\n') == accepted.size() - 1);
+  const auto a = nlohmann::json::parse(accepted);
+  CHECK(a["ok"] == true);
+  CHECK(a["verdict"] == "accepted");
+  const std::string refused = reply_verdict(true, "operator_emergency");
+  CHECK(refused.find('\n') == refused.size() - 1);
+  const auto r = nlohmann::json::parse(refused);
+  CHECK(r["ok"] == false);
+  CHECK(r["verdict"] == "refused");
+  CHECK(r["reason"] == "operator_emergency");
+  CHECK(r["error"] == "operator_emergency");
+}
+
 TEST_CASE("control_protocol: replies are one JSON line") {
   const auto ok = nlohmann::json::parse(reply_ok());
   CHECK(ok["ok"] == true);

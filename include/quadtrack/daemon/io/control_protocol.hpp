@@ -5,6 +5,9 @@
 //            {"cmd":"mission","name":"square"} {"cmd":"emergency"} {"cmd":"reset"}
 //            ("status" also takes an optional "json":true; unknown fields are refused).
 // Replies:   {"ok":true} | {"ok":true,"status":{...}} | {"ok":false,"error":"..."}
+//            flight requests: the supervisor's verdict, {"ok":true,"verdict":"accepted"}
+//            or {"ok":false,"verdict":"refused","reason":"operator_emergency",
+//            "error":"operator_emergency"} (quadtrackctl exits 1 on a refusal).
 //
 // parse_request() runs on the service thread for bytes that came from a socket:
 // it never throws, and every malformed line gets a reason (a static string).
@@ -62,5 +65,7 @@ std::string format_request(const OperatorRequest& request);
 std::string reply_ok();
 std::string reply_ok(const DaemonStatus& status);  // {"ok":true,"status":{to_json(status)}}
 std::string reply_error(std::string_view reason);  // reason is escaped (any bytes are safe)
+// A flight request's verdict: accepted, or refused with the supervisor's reason.
+std::string reply_verdict(bool refused, std::string_view reason);
 
 }  // namespace quadtrack::daemon
