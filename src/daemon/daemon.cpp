@@ -384,7 +384,7 @@ struct Daemon::Impl {
       report_transition();
       record_flight_edges();
     }
-    if (out.airborne) log_row(in.now, latency, compute);
+    if (out.airborne) log_row(out.now, latency, compute);
     if (out.supervisor.request_refused)
       spdlog::warn("request {} refused: {}", to_string(in.request),
                    to_string(out.supervisor.refused_because));
@@ -397,14 +397,14 @@ struct Daemon::Impl {
     if ((in.shutdown && out.supervisor.may_exit) ||
         (settings.exit_when_landed && out.supervisor.flight_ended))
       exit_now.store(true);
-    arm_deadline(in.now);
+    arm_deadline(out.now);
   }
 
   // Flight log: a file per flight, from take-off to landed (flushed on failsafe).
   void record_flight_edges() {
     const SupervisorState to = out.supervisor.state;
     const bool was_airborne = airborne.load(std::memory_order_relaxed);
-    if (out.airborne && !was_airborne) flight_log.begin_flight(in.now, out.mission);
+    if (out.airborne && !was_airborne) flight_log.begin_flight(out.now, out.mission);
     if (!out.airborne && was_airborne) flight_log.end_flight();
     if (to == SupervisorState::kFailsafe) flight_log.flush();
   }

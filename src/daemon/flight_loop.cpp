@@ -70,7 +70,13 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   ++counters_.ticks;
   ++(in.cause == TickCause::kPose ? counters_.pose_ticks : counters_.deadline_ticks);
 
-  const TimePoint started = in.started == TimePoint{} ? in.now : in.started;
+  // Time never goes back for the controllers, the supervisor and the log.
+  const TimePoint now = has_last_tick_ && in.now < last_now_ ? last_now_ : in.now;
+  if (now != in.now) ++counters_.late_ticks;
+  last_now_ = now;
+  out.now = now;
+
+  const TimePoint started = in.started == TimePoint{} ? now : in.started;
   out.interval_s = 0;
   out.jitter_s = 0;
   out.deadline_miss = false;
@@ -94,15 +100,15 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
     last_pose_ = in.pose;
     has_pose_ = true;
   }
-  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, in.now) : -1.0;
-  out.navdata_age_s = s.has_navdata ? seconds_since(s.navdata_time, in.now) : -1.0;
+  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, now) : -1.0;
+  out.navdata_age_s = s.has_navdata ? seconds_since(s.navdata_time, now) : -1.0;
   const bool new_navdata =
       s.has_navdata && s.navdata.has_demo && s.navdata_time != last_navdata_time_;
   if (new_navdata) last_navdata_time_ = s.navdata_time;
   out.battery_pct = s.has_navdata && s.navdata.has_demo ? s.navdata.demo.battery_pct : 0.0;
 
   // Controller, with the supervisor's demand of the previous tick.
-  const double t = seconds_since(origin_, in.now);
+  const double t = seconds_since(origin_, now);
   control::ControllerInput ci;
   ci.t_s = t;
   ci.has_pose = in.has_pose;
@@ -138,7 +144,7 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
       static_cast<std::size_t>(in.mission) < missions_.size())
     candidate = static_cast<std::size_t>(in.mission);
   SupervisorInput si;
-  si.now = in.now;
+  si.now = now;
   si.link_ready = s.link == ardrone::LinkState::kReady;
   si.drone = drone_state(s.has_navdata, s.navdata);
   si.has_navdata = s.has_navdata;

@@ -16,14 +16,14 @@ bool FlightCsv::add(const ReplayTick& tick) {
     ok_ = std::fprintf(out_, "%s\n", daemon::flight_log_header()) > 0;
   }
   const daemon::FlightLoopOutput& out = *tick.out;
-  if (out.airborne && !airborne_) flight_start_ = tick.in->now;
+  if (out.airborne && !airborne_) flight_start_ = tick.out->now;
   airborne_ = out.airborne;
   if (!out.airborne) return ok_;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   daemon::FlightLogRow row;
   row.record = out.control;
   row.record.solve_us = kNaN;
-  row.time = tick.in->now;
+  row.time = tick.out->now;
   daemon::set_text(row.state, daemon::to_string(out.supervisor.state));
   row.pose_age_ms = out.pose_age_s * 1e3;
   row.navdata_age_ms = out.navdata_age_s * 1e3;

@@ -370,7 +370,7 @@ struct Replayer::Impl {
     // Daemon::Impl::arm_deadline, with the session as the tick began.
     idle_wait = daemon::idle_deadline(out, session.status());
     deadline_armed = true;
-    deadline = now + (idle_wait ? daemon::kIdleDeadline : deadline_period);
+    deadline = out.now + (idle_wait ? daemon::kIdleDeadline : deadline_period);
     ++counters.ticks;
     ++(pose != nullptr ? counters.pose_ticks : counters.deadline_ticks);
     if (out.airborne) ++counters.airborne_ticks;

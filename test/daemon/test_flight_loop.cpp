@@ -303,6 +303,46 @@ TEST_CASE("flight loop: timing figures from when ticks started - control from th
   CHECK(out.control.t == Approx(seconds_since(w.loop->origin(), t + 10ms)));
 }
 
+TEST_CASE("flight loop: a tick handed over with an earlier time runs at the previous tick's time") {
+  // After a stall the daemon can run an expired deadline tick (at its
+  // deadline) before a pose that arrived earlier on the other socket. The
+  // controllers, the supervisor and the flight log must not see time go back.
+  World w(true);
+  REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));
+  const double t_before = w.out.control.t;
+  const TimePoint deadline = w.now + 15ms;
+  FlightLoopInput in;
+  in.session = &w.session.status();
+  in.cause = TickCause::kDeadline;
+  in.now = deadline;
+  w.loop->update(in, w.out);
+  CHECK(w.out.now == deadline);
+  CHECK(w.out.control.t > t_before);
+  const double t_deadline = w.out.control.t;
+  // The pose received 5 ms before that deadline, handed over after it.
+  const auto& x = w.drone.vehicle().truth().state;
+  in.cause = TickCause::kPose;
+  in.now = deadline - 5ms;
+  in.has_pose = true;
+  in.pose.position = {x(model::kX), x(model::kY), x(model::kZ)};
+  in.pose.yaw = x(model::kPsi);
+  in.pose.receive_time = in.now;
+  in.pose.sequence = ++w.sequence;
+  w.loop->update(in, w.out);
+  CHECK(w.out.now == deadline);
+  CHECK(w.out.control.t == t_deadline);
+  CHECK(w.loop->counters().late_ticks == 1);
+  CHECK(w.state() == SupervisorState::kFlying);
+  CHECK(w.out.result == SupervisorResult::kSteady);
+  for (int k = 0; k < 4; ++k) CHECK(std::isfinite(w.out.command.u(k)));
+  // In order again: nothing more is late.
+  w.now = deadline;
+  w.step();
+  CHECK(w.out.now == w.now);
+  CHECK(w.out.control.t > t_deadline);
+  CHECK(w.loop->counters().late_ticks == 1);
+}
+
 TEST_CASE("flight loop: the controllers' clock starts at the first pose - nothing earlier counts") {
   // Two loops fed the same poses and navdata from the first pose on; before
   // it, one has another origin and more (deadline) ticks at other times. From

@@ -86,6 +86,9 @@ struct FlightLoopInput {
 };
 
 struct FlightLoopOutput {
+  // The tick's time: `in.now`, or the previous tick's if that was later (ticks
+  // are never earlier than the one before; see FlightLoopCounters::late_ticks).
+  TimePoint now{};
   ardrone::SessionCommand command;                                        // for Session::send_now
   ardrone::FlightRequest flight_request = ardrone::FlightRequest::kNone;  // for Session::request
   SupervisorResult result = SupervisorResult::kSteady;
@@ -112,6 +115,11 @@ struct FlightLoopCounters {
   std::uint64_t deadline_misses = 0;
   std::uint64_t transitions = 0;
   std::uint64_t refused_requests = 0;
+  // Ticks handed over with a time before the previous tick's, run at the
+  // previous tick's time. The daemon can do that after a stall: a datagram on
+  // one socket runs the expired deadline tick (InputOrder) before a pose that
+  // arrived earlier on the other socket has been read.
+  std::uint64_t late_ticks = 0;
 };
 
 // After the tick `out`, with the session as it was at its start: is the
@@ -152,6 +160,7 @@ class FlightLoop {
   std::size_t active_ = 0;
   TimePoint origin_;
   FlightLoopCounters counters_;
+  TimePoint last_now_{};  // the previous tick's time (FlightLoopOutput::now)
   bool has_last_tick_ = false;
   TimePoint last_tick_{};
   bool has_pose_ = false;
