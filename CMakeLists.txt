@@ -22,6 +22,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(QUADTRACK_NATIVE)
   add_compile_options(-march=native)
 endif()
+# libFuzzer instrumentation for every target (QUADTRACK_FUZZ, clang++ only): test/fuzz.
+include(cmake/fuzz.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)

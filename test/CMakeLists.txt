@@ -146,3 +146,7 @@ if(QUADTRACK_PYTHON3)
                    --sim $<TARGET_FILE:quadtrack-sim> --daemon $<TARGET_FILE:quadtrackd>)
   set_tests_properties(scenarios-ci PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
+
+# Fuzz targets: the replay of their kept corpus and crashes (fuzz-regress.*), and with
+# QUADTRACK_FUZZ=ON the libFuzzer programs (tools/fuzz, docs/fuzzing.md).
+add_subdirectory(fuzz)

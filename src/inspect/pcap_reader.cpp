@@ -2,6 +2,8 @@
 
 #include <pcap/pcap.h>
 
+#include <cstdio>
+
 namespace quadtrack::inspect {
 namespace {
 
@@ -36,10 +38,34 @@ std::unique_ptr<PcapReader> PcapReader::open(const std::string& path, std::strin
     error = errbuf;
     return nullptr;
   }
+  return adopt(pcap);
+}
+
+std::unique_ptr<PcapReader> PcapReader::open_memory(std::span<const std::uint8_t> bytes,
+                                                    std::string& error) {
+  // Read-only use of the buffer: fmemopen's "rb" never writes to it.
+  std::FILE* file = bytes.empty()
+                        ? nullptr
+                        : ::fmemopen(const_cast<std::uint8_t*>(bytes.data()), bytes.size(), "rb");
+  if (file == nullptr) {
+    error = "empty capture";
+    return nullptr;
+  }
+  char errbuf[PCAP_ERRBUF_SIZE] = {};
+  pcap_t* pcap = pcap_fopen_offline_with_tstamp_precision(file, PCAP_TSTAMP_PRECISION_NANO, errbuf);
+  if (pcap == nullptr) {
+    std::fclose(file);  // pcap_close() closes it only once the capture is open
+    error = errbuf;
+    return nullptr;
+  }
+  return adopt(pcap);
+}
+
+std::unique_ptr<PcapReader> PcapReader::adopt(void* pcap) {
   std::unique_ptr<PcapReader> reader(new PcapReader());
   reader->handle_ = std::make_unique<Handle>();
-  reader->handle_->pcap = pcap;
-  reader->link_type_ = pcap_datalink(pcap);
+  reader->handle_->pcap = static_cast<pcap_t*>(pcap);
+  reader->link_type_ = pcap_datalink(reader->handle_->pcap);
   return reader;
 }
 

@@ -57,6 +57,7 @@ void add(vrpn::Counters& sum, const vrpn::Counters& c) {
   sum.redescriptions += c.redescriptions;
   sum.udp_lost += c.udp_lost;
   sum.udp_out_of_order += c.udp_out_of_order;
+  sum.udp_resyncs += c.udp_resyncs;
   for (std::size_t i = 0; i < sum.rejected.by_reason.size(); ++i)
     sum.rejected.by_reason[i] += c.rejected.by_reason[i];
 }
@@ -126,6 +127,8 @@ VrpnCapture::Link* VrpnCapture::classify(const CapturedPacket& packet, bool& for
     auto victim =
         std::find_if(links_.begin(), links_.end(), [](const auto& l) { return l->closed; });
     if (victim == links_.end()) victim = links_.begin();
+    // Its messages and rejections stay in the totals (counters() sums the kept links).
+    for (const auto& dir : (*victim)->side) add(counters_.decoder, dir.decoder.counters());
     links_.erase(victim);
     ++counters_.links_forgotten;
   }

@@ -48,6 +48,10 @@ class PcapReader {
  public:
   // Opens the file; returns nullptr and sets `error` on failure.
   static std::unique_ptr<PcapReader> open(const std::string& path, std::string& error);
+  // The same for a capture in memory (the fuzz target: no file per input);
+  // `bytes` must outlive the reader.
+  static std::unique_ptr<PcapReader> open_memory(std::span<const std::uint8_t> bytes,
+                                                 std::string& error);
   ~PcapReader();
   PcapReader(const PcapReader&) = delete;
   PcapReader& operator=(const PcapReader&) = delete;
@@ -62,6 +66,7 @@ class PcapReader {
 
  private:
   PcapReader() = default;
+  static std::unique_ptr<PcapReader> adopt(void* pcap);  // a pcap_t*
   struct Handle;
   std::unique_ptr<Handle> handle_;
   int link_type_ = 0;

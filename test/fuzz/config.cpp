@@ -1,0 +1,83 @@
+// Fuzz target: the config loader and the daemon's whole validation, as
+// `quadtrackd --check-config` runs it (Config, DaemonSettings::from_config,
+// reject_unknown for every daemon section), on a YAML text. Leading lines
+// "#set key=value" (YAML comments) are also applied as --set overrides.
+// Checks: the config loads, or fails with a ConfigError whose message is one
+// line that starts with the key it names; no other exception escapes (the
+// daemon would die instead of exiting 78). A config that loads loads again
+// from its own dump.
+#include "quadtrack/config/config.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fuzz_check.hpp"
+#include "quadtrack/daemon/daemon_settings.hpp"
+
+namespace {
+
+using quadtrack::config::Config;
+using quadtrack::config::ConfigError;
+
+// The leading "#set key=value" lines of the text.
+std::vector<std::string> overrides(std::string_view text) {
+  constexpr std::string_view kPrefix = "#set ";
+  std::vector<std::string> sets;
+  while (text.starts_with(kPrefix)) {
+    const auto end = text.find('\n');
+    sets.emplace_back(text.substr(kPrefix.size(), end == std::string_view::npos
+                                                      ? std::string_view::npos
+                                                      : end - kPrefix.size()));
+    if (end == std::string_view::npos) break;
+    text.remove_prefix(end + 1);
+  }
+  return sets;
+}
+
+// --check-config: everything quadtrackd validates before it starts (not the
+// flight-log directory, which it creates on disk).
+void check_config(const Config& config) {
+  (void)quadtrack::daemon::DaemonSettings::from_config(config);
+  for (const char* section : quadtrack::daemon::kDaemonSections) config.reject_unknown({section});
+}
+
+void check_error(const ConfigError& error) {
+  const std::string_view what = error.what();
+  FUZZ_CHECK(!error.key().empty());
+  FUZZ_CHECK(what.find('\n') == std::string_view::npos &&
+             what.find('\r') == std::string_view::npos);
+  const std::string prefix = quadtrack::config::detail::one_line(error.key()) + ": ";
+  FUZZ_CHECK(what.starts_with(prefix) && what.size() > prefix.size());
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  std::string dump;
+  try {
+    Config config = Config::from_string(text, "fuzz.yaml");
+    for (const auto& assignment : overrides(text)) config.set_assignment(assignment);
+    check_config(config);
+    dump = config.dump();
+  } catch (const ConfigError& error) {
+    check_error(error);
+    return 0;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "not a ConfigError: %s\n", error.what());
+    FUZZ_CHECK(!"only ConfigError may escape the config loader");
+  } catch (...) {
+    FUZZ_CHECK(!"only ConfigError may escape the config loader");
+  }
+  try {
+    check_config(Config::from_string(dump, "fuzz-dump.yaml"));
+  } catch (const ConfigError& error) {
+    std::fprintf(stderr, "the dump of a valid config fails: %s\n", error.what());
+    FUZZ_CHECK(!"a valid config's dump loads");
+  }
+  return 0;
+}

@@ -1,0 +1,7 @@
+missions:
+  up:
+    type: hover
+  follow:
+    type: follow
+supervisor:
+  takeoff_timeout_ms: 8000

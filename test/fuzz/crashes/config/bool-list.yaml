@@ -1,0 +1,3 @@
+control:
+  nmpc:
+    feedforward_input: [true]

@@ -1,0 +1,1 @@
+#set control.nmpc=&x {b: *x}

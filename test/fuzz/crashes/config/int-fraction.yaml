@@ -1,0 +1,3 @@
+control:
+  nmpc:
+    steps: 2.5

@@ -1,0 +1,3 @@
+control:
+  nmpc:
+    steps: {a: 1}

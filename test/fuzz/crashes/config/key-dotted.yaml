@@ -1,0 +1,1 @@
+control.nmpc.steps: 20

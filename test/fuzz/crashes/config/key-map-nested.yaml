@@ -1,0 +1,3 @@
+control:
+  nmpc:
+    {x: 1}: 2

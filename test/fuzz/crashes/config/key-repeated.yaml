@@ -1,0 +1,4 @@
+control:
+  nmpc:
+    steps: 20
+    steps: 30

@@ -1,0 +1,3 @@
+control:
+  nmpc:
+    jacobian: "ana\nlytic\u0007"
