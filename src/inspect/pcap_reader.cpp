@@ -126,8 +126,16 @@ bool PcapReader::next(CapturedPacket& packet) {
     const std::uint8_t* l4 = ip + ip_header;
     const std::size_t l4_length = ip_total - ip_header;
     packet.frame = frame_;
-    packet.ts_sec = header->ts.tv_sec;
-    packet.ts_nsec = header->ts.tv_usec;  // nanoseconds at this precision
+    // Nanoseconds at this precision. A file may hold a sub-second field of a
+    // second or more, or a negative one: carried, so that 0 <= ts_nsec < 10^9.
+    constexpr std::int64_t kNsPerS = 1000000000;
+    const std::int64_t fraction = header->ts.tv_usec;
+    packet.ts_sec = header->ts.tv_sec + fraction / kNsPerS;
+    packet.ts_nsec = fraction % kNsPerS;
+    if (packet.ts_nsec < 0) {
+      packet.ts_nsec += kNsPerS;
+      --packet.ts_sec;
+    }
     packet.source.ipv4 = be32(ip + 12);
     packet.destination.ipv4 = be32(ip + 16);
     if (protocol == 17 && l4_length >= 8) {

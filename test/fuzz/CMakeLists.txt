@@ -21,12 +21,9 @@ foreach(target ${QUADTRACK_FUZZ_TARGETS})
 
   add_executable(quadtrack-fuzz-replay-${target} replay_main.cpp ${source})
   target_link_libraries(quadtrack-fuzz-replay-${target} PRIVATE ${quadtrack_fuzz_deps_${target}})
-  # Every kept input: the corpus must exist and hold files; crashes/<target> when there is one.
-  set(inputs ${corpus})
-  if(IS_DIRECTORY ${crashes})
-    list(APPEND inputs ${crashes})
-  endif()
-  add_test(NAME fuzz-regress.${target} COMMAND quadtrack-fuzz-replay-${target} ${inputs})
+  # Every kept input: the corpus must exist and hold files; crashes/<target> where there is one.
+  add_test(NAME fuzz-regress.${target}
+           COMMAND quadtrack-fuzz-replay-${target} ${corpus} --optional ${crashes})
   set_tests_properties(fuzz-regress.${target} PROPERTIES TIMEOUT 300)
 
   if(QUADTRACK_FUZZ)

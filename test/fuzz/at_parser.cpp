@@ -96,6 +96,9 @@ void check_round_trip(const AtCommand& c) {
         (c.type == AtCommandType::kConfigIds &&
          !(is_hex8(c.config_session()) && is_hex8(c.config_profile()) &&
            is_hex8(c.config_application()))) ||
+        (c.type == AtCommandType::kConfig &&
+         (c.config_key().empty() || c.config_key().find('\0') != std::string_view::npos ||
+          c.config_value().find('\0') != std::string_view::npos)) ||
         ((c.type == AtCommandType::kPcmd || c.type == AtCommandType::kPcmdMag) &&
          !finite(c.pcmd_mag())) ||
         c.text.size() + 16 > kMaxAtDatagramBytes;  // a longer spelling may not fit

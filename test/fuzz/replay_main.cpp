@@ -1,9 +1,11 @@
 // Replays kept inputs through one fuzz target's LLVMFuzzerTestOneInput in the
 // normal (gcc) build, without libFuzzer: quadtrack-fuzz-replay-<target>
-// FILE|DIR ...; a directory stands for the files in it (not recursive). Each
-// directory must hold at least one file, and at least one input must run: an
-// empty or missing corpus fails the ctest entry instead of passing it. A
-// broken invariant traps (the entry fails with the input named on stderr).
+// [--optional DIR] FILE|DIR ...; a directory stands for the files in it (not
+// recursive). Each directory must hold at least one file, and at least one
+// input must run: an empty or missing corpus fails the ctest entry instead of
+// passing it. `--optional DIR` may be missing (crashes/<target>: only targets
+// where a crash was found have one). A broken invariant traps (the entry
+// fails with the input named on stderr).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <string_view>
 #include <vector>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
@@ -30,13 +33,15 @@ bool read_file(const std::filesystem::path& path, std::vector<std::uint8_t>& byt
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s FILE|DIR ...\n", argv[0]);
+    std::fprintf(stderr, "usage: %s [--optional DIR] FILE|DIR ...\n", argv[0]);
     return 64;
   }
   std::vector<fs::path> inputs;
   for (int i = 1; i < argc; ++i) {
-    const fs::path arg = argv[i];
+    const bool optional = std::string_view(argv[i]) == "--optional" && i + 1 < argc;
+    const fs::path arg = argv[optional ? ++i : i];
     std::error_code error;
+    if (optional && !fs::exists(arg, error)) continue;
     if (fs::is_directory(arg, error)) {
       std::vector<fs::path> files;
       for (const auto& entry : fs::directory_iterator(arg, error))

@@ -17,6 +17,8 @@ namespace {
 
 using namespace quadtrack::fuzz;
 
+constexpr std::int32_t kMaxIds = 64;
+
 struct Tally {
   std::uint64_t accepted = 0;
   std::uint64_t rejected = 0;
@@ -65,8 +67,9 @@ void decode_udp(vrpn::LinkDecoder& decoder, std::span<const std::uint8_t> datagr
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  // One decoder for the whole run, reset per input: the tables are allocated once.
-  static vrpn::LinkDecoder decoder;
+  // One decoder for the whole run, reset per input: the tables are allocated
+  // once. 64 ids a table (the client has 512): reset() clears every entry.
+  static vrpn::LinkDecoder decoder(vrpn::DecoderSettings{kMaxIds});
   decoder.reset();
   const vrpn::Counters before = decoder.counters();
   Tally tally;

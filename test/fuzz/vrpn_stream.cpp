@@ -35,7 +35,9 @@ struct Event {
 };
 
 struct Reader {
-  explicit Reader(bool cookie) : stream(decoder, vrpn::StreamSettings{cookie}) {}
+  // 64 ids a table (the client has 512): reset() clears every entry.
+  explicit Reader(bool cookie)
+      : decoder(vrpn::DecoderSettings{64}), stream(decoder, vrpn::StreamSettings{cookie}) {}
   vrpn::LinkDecoder decoder;
   vrpn::StreamReader stream;
 };

@@ -5,6 +5,9 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -190,4 +193,46 @@ TEST_CASE("pcap reader keeps nanosecond timestamps - and reads microsecond files
                                   {1700000000, 123456000}, {1700000002, 999999000}});
   std::remove(nano.c_str());
   std::remove(micro.c_str());
+}
+
+TEST_CASE("pcap reader carries a sub-second field of a second or more into the seconds") {
+  // Nothing stops a file from holding usec >= 10^6 or a negative one (the pcap
+  // fuzz target wrote such); consumers print ts_nsec as the digits after the point.
+  const std::string micro = temp_path("micro-overflow.pcap");
+  write_udp_pcap(micro, PCAP_TSTAMP_PRECISION_MICRO, {{1700000000, 1500000}, {1700000000, -1}});
+  CHECK(read_stamps(micro) == std::vector<std::pair<std::int64_t, std::int64_t>>{
+                                  {1700000001, 500000000}, {1699999999, 999999000}});
+  const std::string nano = temp_path("nano-overflow.pcap");
+  write_udp_pcap(nano, PCAP_TSTAMP_PRECISION_NANO, {{1700000000, 2000000001}});
+  CHECK(read_stamps(nano) == std::vector<std::pair<std::int64_t, std::int64_t>>{{1700000002, 1}});
+  std::remove(micro.c_str());
+  std::remove(nano.c_str());
+}
+
+TEST_CASE("pcap reader reads a capture in memory as from its file") {
+  const std::string path = QUADTRACK_DATA_DIR "/vrpn/f_raw_tcp.pcap";
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  REQUIRE(bytes.size() > 1000);
+  std::string error;
+  auto file = PcapReader::open(path, error);
+  auto memory = PcapReader::open_memory(bytes, error);
+  REQUIRE(file);
+  REQUIRE(memory);
+  CapturedPacket a, b;
+  std::size_t packets = 0;
+  while (file->next(a)) {
+    REQUIRE(memory->next(b));
+    CHECK((a.frame == b.frame && a.ts_sec == b.ts_sec && a.ts_nsec == b.ts_nsec &&
+           a.source == b.source && a.destination == b.destination &&
+           std::equal(a.payload.begin(), a.payload.end(), b.payload.begin(), b.payload.end())));
+    ++packets;
+  }
+  CHECK_FALSE(memory->next(b));
+  CHECK(packets > 100);
+  // A truncated header and no bytes at all: refused with a reason.
+  CHECK_FALSE(PcapReader::open_memory(std::span(bytes).first(10), error));
+  CHECK_FALSE(error.empty());
+  CHECK_FALSE(PcapReader::open_memory({}, error));
 }
