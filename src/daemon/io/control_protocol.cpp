@@ -95,6 +95,8 @@ ParseResult parse_request(std::string_view line) noexcept {
   while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
   if (line.size() > kMaxRequestBytes) return fail("request line too long");
   if (line.empty()) return fail("empty request");
+  // nlohmann's parser takes a NUL as the end of input: `{"cmd":"land"}\0junk` would pass.
+  if (line.find('\0') != std::string_view::npos) return fail("request contains a NUL byte");
   try {
     // allow_exceptions = false: a syntax error yields a discarded value instead of a throw.
     const nlohmann::json j = nlohmann::json::parse(line.begin(), line.end(), nullptr, false);

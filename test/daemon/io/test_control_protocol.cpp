@@ -56,7 +56,10 @@ TEST_CASE("control_protocol: malformed requests get a reason") {
       {"not json", "malformed"},
       {R"({"cmd":"status"} trailing)", "malformed"},
       {"{\"cmd\":\"st\xff\xfe\"}", "malformed"},  // not UTF-8
-      {std::string("{\"cmd\":\"status\"\0}", 17), "malformed"},
+      {std::string("{\"cmd\":\"status\"\0}", 17), "NUL"},
+      // nlohmann takes a NUL as the end of input: without the check this parses as land.
+      {std::string("{\"cmd\":\"land\"}\0{\"cmd\":\"takeoff\"}", 32), "NUL"},
+      {std::string("{\"cmd\":\"land\"}\0", 15), "NUL"},
       {"[1,2,3]", "not a JSON object"},
       {"\"status\"", "not a JSON object"},
       {"null", "not a JSON object"},
