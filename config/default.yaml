@@ -186,7 +186,7 @@ daemon:
   socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
   control:
     max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
-    idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected
+    idle_timeout_s: 10     # s, [0.01, 3600]; a request not complete this long after connect or the last reply: disconnected
   autostart: false         # true | false; take off once mocap and navdata are healthy, fly `mission`, land
   exit_when_landed: false  # true | false; exit 0 once landed after a flight
   shutdown_timeout_ms: 20000  # ms, [100, 600000]; SIGTERM in flight: wait this long for landed, then exit 75

@@ -5,12 +5,14 @@
 //
 // The socket is --socket, else $QUADTRACK_SOCKET, else /run/quadtrack/ctl.sock.
 // Exit: 0 done; 1 the daemon answered with an error; 64 usage; 69 the daemon
-// is not running (or does not answer); 77 no permission on the socket.
+// is not running (or does not answer, or stays busy: too many clients for 3 s,
+// retried with back-off); 77 no permission on the socket.
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -123,6 +125,17 @@ bool parse_args(int argc, char** argv, Args& args) {
   return false;
 }
 
+// The daemon served as many clients as it takes: it read nothing, so trying
+// again is safe for every request (even takeoff or emergency).
+constexpr int kBusy = -1;
+constexpr int kBusyRetryMs = 3000;
+
+bool is_busy_reply(const std::string& reply) {
+  const auto j = nlohmann::json::parse(reply, nullptr, false);
+  return j.is_object() && j.value("ok", true) == false &&
+         j.value("error", "") == "too many clients";
+}
+
 // Sends one request line and reads one reply line. Returns an exit code
 // (0 with `reply` filled) and prints the reason on failure.
 int exchange(const std::string& path, const std::string& request, std::string& reply) {
@@ -138,9 +151,13 @@ int exchange(const std::string& path, const std::string& request, std::string& r
   }
   address.sun_family = AF_UNIX;
   std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
+  // A blocking connect to a full backlog waits for room: bound it (EAGAIN after).
+  const timeval connect_timeout{1, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &connect_timeout, sizeof connect_timeout);
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
     const int error = errno;
     ::close(fd);
+    if (error == EAGAIN) return kBusy;  // the daemon's backlog is full: it is not running late
     if (error == EACCES || error == EPERM) {
       std::fprintf(stderr, "quadtrackctl: no permission to use %s (%s): are you in its group?\n",
                    path.c_str(), std::strerror(error));
@@ -151,14 +168,14 @@ int exchange(const std::string& path, const std::string& request, std::string& r
     return kExitUnavailable;
   }
   std::size_t sent = 0;
+  int send_error = 0;
   while (sent < request.size()) {
     const ssize_t n = ::send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      std::fprintf(stderr, "quadtrackctl: cannot send to %s: %s\n", path.c_str(),
-                   std::strerror(errno));
-      ::close(fd);
-      return kExitUnavailable;
+      // The daemon may have answered and closed first ("too many clients"): read that.
+      send_error = n < 0 ? errno : EPIPE;
+      break;
     }
     sent += static_cast<std::size_t>(n);
   }
@@ -170,7 +187,7 @@ int exchange(const std::string& path, const std::string& request, std::string& r
     if (newline != std::string::npos) {
       reply.resize(newline);
       ::close(fd);
-      return 0;
+      return is_busy_reply(reply) ? kBusy : 0;
     }
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
                           deadline - std::chrono::steady_clock::now())
@@ -186,6 +203,12 @@ int exchange(const std::string& path, const std::string& request, std::string& r
     }
     const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
     if (n < 0 && errno == EINTR) continue;
+    if ((n <= 0 || reply.size() > kMaxReplyBytes) && send_error != 0) {
+      std::fprintf(stderr, "quadtrackctl: cannot send to %s: %s\n", path.c_str(),
+                   std::strerror(send_error));
+      ::close(fd);
+      return kExitUnavailable;
+    }
     if (n <= 0 || reply.size() > kMaxReplyBytes) {
       std::fprintf(stderr, "quadtrackctl: quadtrackd closed the connection without a reply\n");
       ::close(fd);
@@ -249,7 +272,21 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   std::string reply;
-  const int rc = exchange(args.socket, quadtrack::daemon::format_request(args.request), reply);
+  const std::string request = quadtrack::daemon::format_request(args.request);
+  // Busy (a flood of connections, or other operators): retry for a bounded time.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyRetryMs);
+  int rc = kBusy;
+  for (int pause_ms = 10;; pause_ms = std::min(pause_ms * 2, 200)) {
+    reply.clear();
+    rc = exchange(args.socket, request, reply);
+    if (rc != kBusy || std::chrono::steady_clock::now() >= give_up) break;
+    ::usleep(static_cast<useconds_t>(pause_ms) * 1000);
+  }
+  if (rc == kBusy) {
+    std::fprintf(stderr, "quadtrackctl: quadtrackd is busy (too many clients) on %s for %d ms\n",
+                 args.socket.c_str(), kBusyRetryMs);
+    return kExitUnavailable;
+  }
   if (rc != 0) return rc;
   const auto j = nlohmann::json::parse(reply, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("ok") || !j["ok"].is_boolean()) {

@@ -102,6 +102,9 @@ class ControlClient : public std::enable_shared_from_this<ControlClient> {
   // A line of kMaxRequestBytes plus "\r\n" fits; anything longer is refused.
   static constexpr std::size_t kBufferBytes = kMaxRequestBytes + 2;
 
+  // The deadline for the next complete request: set on connect and after each
+  // reply, never by a read, so a slow client (a byte at a time) cannot hold a
+  // slot longer than a silent one.
   void touch() {
     deadline_ = std::chrono::steady_clock::now() +
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -158,16 +161,30 @@ class ControlClient : public std::enable_shared_from_this<ControlClient> {
     write(true);
   }
 
+  void answer_and_close_incomplete() {
+    ++server_->bad_requests_;
+    reply_ = reply_error("incomplete request: end of stream before the newline");
+    used_ = 0;
+    write(true);
+  }
+
   void read() {
     socket_.async_read_some(asio::buffer(buffer_.data() + used_, buffer_.size() - used_),
                             [self = shared_from_this()](asio::error_code error, std::size_t n) {
                               if (self->closed_) return;
-                              if (error) {  // end of file or reset: the client is gone
-                                self->close();
+                              if (error) {
+                                // End of stream after part of a line: answer it (the
+                                // client may still read after shutting down its side).
+                                if (error == asio::error::eof && self->used_ > 0) {
+                                  self->answer_and_close_incomplete();
+                                  return;
+                                }
+                                self->close();  // reset, or a clean end: the client is gone
                                 return;
                               }
+                              // No touch(): a request must be complete within the
+                              // timeout however slowly it trickles in.
                               self->used_ += n;
-                              self->touch();
                               self->next();
                             });
   }

@@ -87,6 +87,9 @@ class RawClient {
 
   bool connected() const { return connected_; }
 
+  // Ends the sending side (end of stream for the server); replies can still be read.
+  void shutdown_write() { ::shutdown(fd_, SHUT_WR); }
+
   // Sends all bytes (false if the peer closed first).
   bool send(const std::string& bytes) {
     std::size_t sent = 0;
@@ -143,5 +146,20 @@ class RawClient {
   bool connected_ = false;
   std::string buffer_;
 };
+
+// A non-blocking connect, as a flood makes them: the descriptor, or -1 (refused,
+// or the backlog is full). The caller closes it.
+inline int connect_nonblocking(const std::string& path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (fd < 0) return -1;
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
 
 }  // namespace quadtrack::test

@@ -2,7 +2,10 @@
 // 0660) on the service thread's io_context, one JSON request per line, one
 // reply line per request (control_protocol.hpp). Each client has a line
 // limit, an idle timeout, and one request in flight; malformed, oversized or
-// unknown requests get an error reply; beyond max_clients a connection gets
+// unknown requests get an error reply (so does a partial line ended by end of
+// stream); the idle timeout runs from the connection or the last reply and is
+// not extended by reads, so a client trickling a request in a byte at a time
+// is closed like a silent one; beyond max_clients a connection gets
 // {"ok":false,"error":"too many clients"} and is closed. Nothing a client
 // sends can crash the server or stall it or the other clients.
 //
@@ -34,7 +37,9 @@ namespace quadtrack::daemon {
 struct ControlSocketSettings {
   std::string path = "/run/quadtrack/ctl.sock";  // daemon.socket
   int max_clients = 8;                           // daemon.control.max_clients, [1, 1024]
-  double idle_timeout_s = 10.0;                  // daemon.control.idle_timeout_s, [0.01, 3600]
+  // daemon.control.idle_timeout_s, [0.01, 3600]: each request must be complete
+  // (and its reply read) within this of connecting or of the previous reply.
+  double idle_timeout_s = 10.0;
 
   // Reads and validates daemon.socket and daemon.control.*; throws
   // config::ConfigError naming the key.
@@ -53,9 +58,9 @@ struct ControlSocketCounters {
   std::uint64_t accepted = 0;      // connections served
   std::uint64_t refused = 0;       // connections over max_clients
   std::uint64_t requests = 0;      // well-formed requests handed to the handler
-  std::uint64_t bad_requests = 0;  // malformed / unknown: answered with an error
+  std::uint64_t bad_requests = 0;  // malformed / unknown / cut by end of stream: an error reply
   std::uint64_t oversized = 0;     // lines over kMaxRequestBytes (answered, then closed)
-  std::uint64_t idle_closed = 0;   // clients closed by the idle timeout
+  std::uint64_t idle_closed = 0;   // clients closed by the idle (slow-client) timeout
   std::uint64_t handler_errors = 0;
 };
 
