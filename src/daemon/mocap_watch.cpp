@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "quadtrack/common/printable.hpp"
+
 namespace quadtrack::daemon {
 
 std::uint64_t connection_attempts(const mocap::ClientCounters& c) {
@@ -20,9 +22,9 @@ std::string ignored_list(const mocap::IgnoredTrackers& ignored) {
   std::string list;
   for (std::size_t i = 0; i < ignored.count; ++i) {
     if (!list.empty()) list += ", ";
-    list += '\'';  // appended piece by piece (`"literal" + std::string` trips g++ 12's -Wrestrict)
-    list += ignored.entries[i].name;
-    list += "' sensor ";
+    // Names come from the server: escaped, so a peer cannot forge a log line.
+    list += printable_quoted(ignored.entries[i].name, mocap::IgnoredTrackers::kNameBytes - 1);
+    list += " sensor ";
     list += std::to_string(ignored.entries[i].sensor);
   }
   if (ignored.more) list += ", ...";

@@ -74,6 +74,22 @@ TEST_CASE("mocap watch: linked without a report for the tracker for 2 s names wh
   CHECK(empty.no_report.find("reports no tracker at all") != std::string::npos);
 }
 
+TEST_CASE("mocap watch: a sender name with a newline and ESC is escaped in the warning") {
+  Watch w;
+  mocap::IgnoredTrackers ignored;
+  // What a hostile server could name a tracker: a forged log line and a terminal escape.
+  std::strcpy(ignored.entries[0].name, "x\n2026-01-01 [error] forged\x1b[2J'q'\\");
+  ignored.count = 1;
+  w.at(0s, kLinked, 1, false, 0, &ignored);
+  w.at(3s, kLinked, 1, false, 0, &ignored);
+  INFO(w.no_report);
+  CHECK(w.no_report.find('\n') == std::string::npos);
+  CHECK(w.no_report.find('\x1b') == std::string::npos);
+  CHECK(w.no_report.find("'x\\x0a2026-01-01 [error] forged\\x1b[2J\\x27q\\x27\\x5c' sensor 0") !=
+        std::string::npos);
+  for (const char c : w.no_report) CHECK((c >= 0x20 && c < 0x7f));
+}
+
 TEST_CASE(
     "mocap watch: still unreachable after N attempts - rate-limited - counted from the last link") {
   Watch w;

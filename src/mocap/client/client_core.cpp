@@ -265,8 +265,11 @@ void ClientCore::on_accepted(tcp::socket socket) {
   const auto peer = socket.remote_endpoint(error);
   if (error || peer.address() != asio::ip::address(server_address_)) {
     ++counters_.rejected_source;
-    spdlog::warn("mocap: refused a call-back connection from {}",
-                 error ? std::string("?") : peer.address().to_string());
+    // Logged at the 1st, 2nd, 4th, 8th, ...: a flood of peers cannot flood the log.
+    const std::uint64_t n = ++refused_callbacks_;
+    if ((n & (n - 1)) == 0)
+      spdlog::warn("mocap: refused a call-back connection from {} ({} so far)",
+                   error ? std::string("?") : peer.address().to_string(), n);
     socket.close(error);
     publish_counters();
     accept_next();

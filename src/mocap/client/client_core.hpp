@@ -127,7 +127,8 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   std::array<std::uint8_t, 32> request_{};
 
   std::vector<std::unique_ptr<SubscriptionState>> subscriptions_;
-  ClientCounters counters_;  // io thread's own; published to counters_slot_
+  ClientCounters counters_;              // io thread's own; published to counters_slot_
+  std::uint64_t refused_callbacks_ = 0;  // call-back peers not from the server (log rate)
   LatestValue<ClientCounters> counters_slot_;
   IgnoredTrackers ignored_;  // io thread's own; published to ignored_slot_ when it changes
   LatestValue<IgnoredTrackers> ignored_slot_;

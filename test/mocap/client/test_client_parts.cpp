@@ -12,6 +12,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/mocap/client/backoff.hpp"
 #include "quadtrack/mocap/client/client_settings.hpp"
+#include "quadtrack/mocap/client/tcp_write_queue.hpp"
 #include "quadtrack/mocap/client/tracker_address.hpp"
 #include "quadtrack/sim/vrpn_server_frame.hpp"
 #include "quadtrack/sim/vrpn_server_settings.hpp"
@@ -271,4 +272,22 @@ TEST_CASE("the shipped configs' mocap and sim.vrpn sections parse - with no unkn
     CHECK(client.server.name == server.trackers.at(0).name);
     CHECK(server.address == "127.0.0.1");
   }
+}
+
+TEST_CASE("the TCP write queue never grows past its capacity - a full queue refuses") {
+  // The server's pings make the client queue pongs: a server that never reads
+  // must meet a bound (the client drops the link on a refusal: write_overflow).
+  mocap::TcpWriteQueue queue(64);
+  const std::vector<std::uint8_t> message(40, 0xab);
+  CHECK(queue.append(message));
+  CHECK_FALSE(queue.append(message));  // 80 > 64: refused whole, nothing appended
+  CHECK(queue.pending() == 40);
+  const auto first = queue.begin_write();
+  CHECK(first.size() == 40);
+  CHECK(queue.append(message));  // pending again while the first write is in flight
+  CHECK_FALSE(queue.append(message));
+  CHECK(queue.begin_write().empty());  // one write in flight at a time
+  queue.end_write();
+  CHECK(queue.begin_write().size() == 40);
+  CHECK(queue.capacity() == 64);
 }

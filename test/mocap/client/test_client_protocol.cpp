@@ -275,4 +275,12 @@ TEST_CASE("call-back: a connection from another address is refused - the server'
   CHECK(messages.front().kind == MessageKind::kUdpDescription);
   CHECK(messages.front().name == "127.0.0.1");
   CHECK(messages.front().id == client.udp_port());
+
+  // Linked: the listener is closed, so a second peer (even from the server's address)
+  // cannot connect at all.
+  asio::ip::tcp::socket second(io);
+  asio::error_code refused;
+  second.connect({kLoop, parsed.port}, refused);
+  CHECK(refused == asio::error::connection_refused);
+  CHECK(client.state() == mocap::LinkState::kLinked);
 }
