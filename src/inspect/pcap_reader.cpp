@@ -2,6 +2,8 @@
 
 #include <pcap/pcap.h>
 
+#include <cstdio>
+
 namespace quadtrack::inspect {
 namespace {
 
@@ -36,10 +38,34 @@ std::unique_ptr<PcapReader> PcapReader::open(const std::string& path, std::strin
     error = errbuf;
     return nullptr;
   }
+  return adopt(pcap);
+}
+
+std::unique_ptr<PcapReader> PcapReader::open_memory(std::span<const std::uint8_t> bytes,
+                                                    std::string& error) {
+  // Read-only use of the buffer: fmemopen's "rb" never writes to it.
+  std::FILE* file = bytes.empty()
+                        ? nullptr
+                        : ::fmemopen(const_cast<std::uint8_t*>(bytes.data()), bytes.size(), "rb");
+  if (file == nullptr) {
+    error = "empty capture";
+    return nullptr;
+  }
+  char errbuf[PCAP_ERRBUF_SIZE] = {};
+  pcap_t* pcap = pcap_fopen_offline_with_tstamp_precision(file, PCAP_TSTAMP_PRECISION_NANO, errbuf);
+  if (pcap == nullptr) {
+    std::fclose(file);  // pcap_close() closes it only once the capture is open
+    error = errbuf;
+    return nullptr;
+  }
+  return adopt(pcap);
+}
+
+std::unique_ptr<PcapReader> PcapReader::adopt(void* pcap) {
   std::unique_ptr<PcapReader> reader(new PcapReader());
   reader->handle_ = std::make_unique<Handle>();
-  reader->handle_->pcap = pcap;
-  reader->link_type_ = pcap_datalink(pcap);
+  reader->handle_->pcap = static_cast<pcap_t*>(pcap);
+  reader->link_type_ = pcap_datalink(reader->handle_->pcap);
   return reader;
 }
 
@@ -100,8 +126,16 @@ bool PcapReader::next(CapturedPacket& packet) {
     const std::uint8_t* l4 = ip + ip_header;
     const std::size_t l4_length = ip_total - ip_header;
     packet.frame = frame_;
-    packet.ts_sec = header->ts.tv_sec;
-    packet.ts_nsec = header->ts.tv_usec;  // nanoseconds at this precision
+    // Nanoseconds at this precision. A file may hold a sub-second field of a
+    // second or more, or a negative one: carried, so that 0 <= ts_nsec < 10^9.
+    constexpr std::int64_t kNsPerS = 1000000000;
+    const std::int64_t fraction = header->ts.tv_usec;
+    packet.ts_sec = header->ts.tv_sec + fraction / kNsPerS;
+    packet.ts_nsec = fraction % kNsPerS;
+    if (packet.ts_nsec < 0) {
+      packet.ts_nsec += kNsPerS;
+      --packet.ts_sec;
+    }
     packet.source.ipv4 = be32(ip + 12);
     packet.destination.ipv4 = be32(ip + 16);
     if (protocol == 17 && l4_length >= 8) {
