@@ -22,6 +22,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(QUADTRACK_NATIVE)
   add_compile_options(-march=native)
 endif()
+# ASan+UBSan or TSan on every target (QUADTRACK_SANITIZE; tools/check --sanitize).
+include(cmake/sanitize.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
