@@ -63,8 +63,7 @@ struct World {
     connect_session();
   }
   ~World() {
-    session_runner.reset();  // stop the session's thread before destroying the session
-    session.reset();
+    disconnect_session();
     drone_runner.join();
   }
 
@@ -80,10 +79,12 @@ struct World {
     session->start();
     session_runner->run();
   }
+  // The session's thread stops first, then the session goes (its destructor still
+  // uses its sockets and timer), then the io_context that owns their services.
   void disconnect_session() {
-    session_runner->join();
-    session_runner.reset();
+    if (session_runner) session_runner->join();
     session.reset();
+    session_runner.reset();
   }
 
   // Polls `done` every 10 ms for at most `timeout`, feeding `command` to the
