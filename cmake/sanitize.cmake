@@ -14,6 +14,15 @@ if(QUADTRACK_SANITIZE)
   # -UNDEBUG: the asserts run too.
   add_compile_options(-fsanitize=${QUADTRACK_SANITIZE} -fno-omit-frame-pointer -O1 -g1 -UNDEBUG)
   add_link_options(-fsanitize=${QUADTRACK_SANITIZE})
+  if(QUADTRACK_SANITIZE MATCHES "address")
+    # Asio's known ASan false positive (alloc-dealloc-mismatch, operator new vs free):
+    # Asio 1.22 sets ASIO_HAS_STD_ALIGNED_ALLOC from a libstdc++ macro that exists only
+    # once a standard header was included, so a file that includes asio first gets
+    # operator new/delete for handler memory and the others aligned_alloc/free; the
+    # linker keeps one copy of each inline function (upstream issues #999, #1082). One
+    # value for every file, the one most files already had.
+    add_compile_definitions(ASIO_HAS_STD_ALIGNED_ALLOC=1)
+  endif()
   if(QUADTRACK_SANITIZE MATCHES "undefined")
     # A UBSan report fails the test (it only prints and goes on otherwise).
     add_compile_options(-fno-sanitize-recover=undefined)
