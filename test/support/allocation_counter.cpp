@@ -5,6 +5,26 @@
 #include <cstdlib>
 #include <new>
 
+#include "support/skip.hpp"
+
+// clang links its TSan runtime statically, with its own operator new/delete: two
+// definitions of each would not link. There the allocation tests skip (the release
+// and ASan builds run them); gcc's TSan runtime is a shared library, so it counts.
+#if defined(__clang__) && defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define QUADTRACK_RUNTIME_OWNS_NEW 1
+#endif
+#endif
+
+#ifdef QUADTRACK_RUNTIME_OWNS_NEW
+namespace {
+[[noreturn]] void no_counter() {
+  quadtrack::test::skip_test("clang's TSan runtime replaces operator new: nothing to count with");
+}
+}  // namespace
+long quadtrack::test::allocation_count() { no_counter(); }
+long quadtrack::test::thread_allocation_count() { no_counter(); }
+#else
 namespace {
 std::atomic<long> g_allocations{0};
 thread_local long t_allocations = 0;  // constant-initialised: safe inside operator new
@@ -58,3 +78,4 @@ void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+#endif  // QUADTRACK_RUNTIME_OWNS_NEW
