@@ -24,6 +24,8 @@ if(QUADTRACK_NATIVE)
 endif()
 # ASan+UBSan or TSan on every target (QUADTRACK_SANITIZE; tools/check --sanitize).
 include(cmake/sanitize.cmake)
+# libFuzzer instrumentation for every target (QUADTRACK_FUZZ, clang++ only): test/fuzz.
+include(cmake/fuzz.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
