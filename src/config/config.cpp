@@ -351,6 +351,8 @@ void Config::set(const std::string& dotted_key, const std::string& value) {
 }
 
 void Config::set_assignment(const std::string& assignment) {
+  // An empty one has no key to name: the message names the option.
+  if (assignment.empty()) throw ConfigError("--set", "empty override, expected key=value");
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0)
     throw ConfigError(assignment, "override must be key=value");

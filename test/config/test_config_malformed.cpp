@@ -245,3 +245,11 @@ TEST_CASE("numbers are checked against both limits and must be finite") {
   CHECK_THROWS_WITH(Config::from_string("n: 3").get_int("n", 0, -2, 2),
                     "n: 3 is out of range [-2, 2]");
 }
+
+TEST_CASE("an empty --set names the option and not an empty key") {
+  // Found by the config fuzz target: `--set ''` failed with ": override must be key=value".
+  Config cfg;
+  CHECK_THROWS_WITH(cfg.set_assignment(""), "--set: empty override, expected key=value");
+  CHECK_THROWS_WITH(cfg.set_assignment("=1"), "=1: override must be key=value");
+  CHECK_THROWS_WITH(cfg.set_assignment("a.b"), "a.b: override must be key=value");
+}
