@@ -99,6 +99,9 @@ TEST_CASE("an absurd state is a fault - never a command") {
       GENERATE(estimation::EstimatorType::kDifferencing, estimation::EstimatorType::kKalman);
   const bool kalman = settings.estimator.type == estimation::EstimatorType::kKalman;
   INFO(estimation::to_string(settings.estimator.type));
+  // The controller's fault handling, not the estimator's: its jump gate would
+  // (rightly) refuse the sane poses after the absurd first one.
+  settings.estimator.jump_gate.enabled = false;
   Controller controller(settings, square());
   const State x(1e300, 0, 1.0, 0, 1e300, 0);  // finite, so the estimator takes it
   for (int k = 0; k < 5; ++k) {

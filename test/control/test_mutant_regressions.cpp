@@ -89,6 +89,7 @@ TEST_CASE("reset forgets the last tick time: the next tick integrates the nomina
 
 TEST_CASE("reset clears a latched solver fault") {
   ControllerSettings settings;
+  settings.estimator.jump_gate.enabled = false;  // the absurd pose first, then sane ones
   Controller controller(settings, standing_still());
   // An absurd (finite) state faults every continuation step and latches.
   ControllerInput absurd = at(0.0);
