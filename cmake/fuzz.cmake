@@ -27,6 +27,8 @@ if(QUADTRACK_FUZZ)
     string(REPLACE ";" "," quadtrack_fuzz_sanitizers "${quadtrack_fuzz_sanitizers}")
     add_compile_options(-fsanitize=${quadtrack_fuzz_sanitizers})
     add_link_options(-fsanitize=${quadtrack_fuzz_sanitizers})
+    # Asio's alloc-dealloc mismatch under ASan, handled as in cmake/sanitize.cmake.
+    add_compile_definitions(ASIO_HAS_STD_ALIGNED_ALLOC=1)
     if(quadtrack_fuzz_sanitizers MATCHES "undefined")
       add_compile_options(-fno-sanitize-recover=undefined)
     endif()
