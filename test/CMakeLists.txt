@@ -1,6 +1,6 @@
 include(Catch)
 add_library(quadtrack_test_main STATIC test_main.cpp support/allocation_counter.cpp support/process.cpp
-  support/sim_serve.cpp support/skip.cpp support/test_names.cpp)
+  support/property.cpp support/sim_serve.cpp support/skip.cpp support/test_names.cpp)
 target_link_libraries(quadtrack_test_main PUBLIC Catch2::Catch2)
 target_include_directories(quadtrack_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(quadtrack_test_main PUBLIC
@@ -113,6 +113,8 @@ endif()
 
 # quadtrackd --record flying against quadtrack-sim serve, then quadtrack-replay (processes).
 quadtrack_add_tests(replay/integration quadtrack_replay)
+# The accelerated soak: 30 simulated minutes of the daemon on a virtual clock.
+quadtrack_add_tests(soak quadtrack_replay)
 if(TARGET quadtrack-test-replay-integration)
   add_dependencies(quadtrack-test-replay-integration quadtrackd quadtrack-sim quadtrack-replay)
 endif()
@@ -145,4 +147,12 @@ if(QUADTRACK_PYTHON3)
            COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scenarios
                    --sim $<TARGET_FILE:quadtrack-sim> --daemon $<TARGET_FILE:quadtrackd>)
   set_tests_properties(scenarios-ci PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  # tools/soak scaled down: 75 s of quadtrackd against quadtrack-sim serve with
+  # one land / take-off cycle, the same resource and flight-log checks.
+  add_test(NAME soak-short
+           COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/soak --minutes 1.25
+                   --cycle-minutes 0.6 --sample-s 2 --warmup-s 30
+                   --sim $<TARGET_FILE:quadtrack-sim> --daemon $<TARGET_FILE:quadtrackd>
+                   --ctl $<TARGET_FILE:quadtrackctl>)
+  set_tests_properties(soak-short PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()

@@ -197,6 +197,7 @@ struct Daemon::Impl {
   std::uint64_t poses = 0;
   double mission_sum_d2 = 0, mission_max_d = 0;  // over the ticks flown on the mission
   std::uint64_t mission_ticks = 0;
+  std::uint64_t airborne_ticks = 0;  // = flight-log rows written + dropped
   TimePoint last_publish{};
   char reason[96] = {};
   char follow_reason[64] = {};  // the follow mission's last event
@@ -384,7 +385,10 @@ struct Daemon::Impl {
       report_transition();
       record_flight_edges();
     }
-    if (out.airborne) log_row(in.now, latency, compute);
+    if (out.airborne) {
+      ++airborne_ticks;
+      log_row(in.now, latency, compute);
+    }
     if (out.supervisor.request_refused)
       spdlog::warn("request {} refused: {}", to_string(in.request),
                    to_string(out.supervisor.refused_because));
@@ -481,6 +485,7 @@ struct Daemon::Impl {
     s.compute_us_max = compute_us.max();
     s.deadline_misses = loop->counters().deadline_misses;
     s.ticks = loop->counters().ticks;
+    s.airborne_ticks = airborne_ticks;
     s.poses = poses;
     s.commands_sent = commands_sent;
     s.at_datagrams = session_status.counters.at_datagrams_sent;

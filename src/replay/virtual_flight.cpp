@@ -157,7 +157,9 @@ class VirtualDaemon {
     navdata_.pop_front();
     record(TapTransport::kUdp, TapDirection::kIn, drone_navdata(), {kLocal, kLocalNavdata}, t,
            n.bytes);
+    begin_work(t);
     session_.core().on_navdata(n.bytes, t);
+    end_work(t);
     ++result_.navdata;
     busy_until_ = t;
   }
@@ -212,6 +214,7 @@ class VirtualDaemon {
     if (pose != nullptr) in_.pose = *pose;
     in_.session = &session_.status();
     in_.after_idle_wait = idle_wait_;
+    begin_work(now);
     loop_->update(in_, out_);
     const bool idle = daemon::idle_deadline(out_, session_.status());
     ++result_.ticks;
@@ -220,6 +223,7 @@ class VirtualDaemon {
     if (out_.airborne) flew_ = true;
     session_.request(out_.flight_request);
     session_.set_command(out_.command, send);
+    end_work(now);
     if (session_.sends_now()) {
       session_tick(send);
       next_session_ = send + settings_.session.period();
@@ -230,6 +234,13 @@ class VirtualDaemon {
     arm_deadline(now);
   }
 
+  void begin_work(TimePoint t) {
+    if (vs_.observer != nullptr) vs_.observer->begin(t);
+  }
+  void end_work(TimePoint t) {
+    if (vs_.observer != nullptr) vs_.observer->end(t);
+  }
+
   void arm_deadline(TimePoint from) {
     deadline_ = from + (idle_wait_ ? daemon::kIdleDeadline : deadline_period_);
   }
@@ -237,7 +248,9 @@ class VirtualDaemon {
   // Session::tick, and its datagrams sent.
   void session_tick(TimePoint t) {
     for (; next_drone_ <= t; next_drone_ += drone_period_) run_drone(next_drone_);
+    begin_work(t);
     session_.tick(t, out_session_);
+    end_work(t);
     ++result_.session_ticks;
     static constexpr std::uint8_t kTrigger[4] = {1, 0, 0, 0};
     if (out_session_.send_trigger) {

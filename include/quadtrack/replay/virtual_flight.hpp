@@ -13,10 +13,22 @@
 #include <cstdint>
 #include <string>
 
+#include "quadtrack/common/clock.hpp"
 #include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/config/config.hpp"
 
 namespace quadtrack::replay {
+
+// Told around each piece of the daemon's own work (a flight-loop tick with the
+// command handed to the session, a session tick, a navdata datagram handled),
+// not the simulated drone's or the VRPN server's: a test counts allocations
+// there, or samples memory at a virtual time. Called on the flight's thread.
+class DaemonWorkObserver {
+ public:
+  virtual ~DaemonWorkObserver() = default;
+  virtual void begin(TimePoint t) noexcept = 0;
+  virtual void end(TimePoint t) noexcept = 0;
+};
 
 struct VirtualFlightSettings {
   double duration_s = 30;           // virtual time after the session's start
@@ -27,6 +39,7 @@ struct VirtualFlightSettings {
   int slow_handler_every = 0;       // every n-th pose tick (0: never) takes slow_handler_s
   double slow_handler_s = 2e-3;     // (what arrives meanwhile waits)
   double navdata_delay_s = 150e-6;  // the drone's send -> the daemon's socket
+  DaemonWorkObserver* observer = nullptr;  // not owned; may be null
 };
 
 struct VirtualFlightResult {

@@ -55,6 +55,7 @@ std::string to_json(const DaemonStatus& s) {
   j["compute_us_max"] = number(s.compute_us_max);
   j["deadline_misses"] = s.deadline_misses;
   j["ticks"] = s.ticks;
+  j["airborne_ticks"] = s.airborne_ticks;
   j["poses"] = s.poses;
   j["commands_sent"] = s.commands_sent;
   j["at_datagrams"] = s.at_datagrams;

@@ -28,6 +28,9 @@ TEST_CASE("daemon_status: to_json carries the fields of status --json") {
   s.compute_us_p99 = 90;
   s.deadline_misses = 3;
   s.ticks = 6000;
+  s.airborne_ticks = 4000;
+  s.flight_log_rows = 3990;
+  s.flight_log_dropped = 10;
   s.at_datagrams = 501;
   s.mocap_datagrams = 800;
 
@@ -52,6 +55,9 @@ TEST_CASE("daemon_status: to_json carries the fields of status --json") {
   CHECK(j["compute_us_p99"] == Approx(90));
   CHECK(j["deadline_misses"] == 3);
   CHECK(j["ticks"] == 6000);
+  CHECK(j["airborne_ticks"] == 4000);  // tools/soak: rows written + dropped
+  CHECK(j["flight_log_rows"] == 3990);
+  CHECK(j["flight_log_dropped"] == 10);
   CHECK(j["at_datagrams"] == 501);  // what --record's pcap holds, for comparison
   CHECK(j["mocap_datagrams"] == 800);
   CHECK(j["send_errors"] == 0);

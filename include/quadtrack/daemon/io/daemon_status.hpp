@@ -41,6 +41,7 @@ struct DaemonStatus {
 
   std::uint64_t deadline_misses = 0;     // ticks later than the deadline
   std::uint64_t ticks = 0;               // control-loop ticks
+  std::uint64_t airborne_ticks = 0;      // ticks while airborne: each offers a flight-log row
   std::uint64_t poses = 0;               // mocap poses received
   std::uint64_t commands_sent = 0;       // AT command datagrams sent by the loop
   std::uint64_t at_datagrams = 0;        // AT datagrams the session sent (loop and keep-alive)
