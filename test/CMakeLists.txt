@@ -156,3 +156,7 @@ if(QUADTRACK_PYTHON3)
                    --ctl $<TARGET_FILE:quadtrackctl>)
   set_tests_properties(soak-short PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
+
+# Fuzz targets: the replay of their kept corpus and crashes (fuzz-regress.*), and with
+# QUADTRACK_FUZZ=ON the libFuzzer programs (tools/fuzz, docs/fuzzing.md).
+add_subdirectory(fuzz)
