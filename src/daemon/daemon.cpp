@@ -213,6 +213,7 @@ struct Daemon::Impl {
   std::uint64_t mission_ticks = 0;
   std::uint64_t poses_refused_logged = 0;  // the jump gate's count at its last log line
   TimePoint last_refusal_log{};
+  std::uint64_t airborne_ticks = 0;  // = flight-log rows written + dropped
   TimePoint last_publish{};
   char reason[96] = {};
   char follow_reason[64] = {};  // the follow mission's last event
@@ -410,7 +411,10 @@ struct Daemon::Impl {
       report_transition();
       record_flight_edges();
     }
-    if (out.airborne) log_row(out.now, latency, compute);
+    if (out.airborne) {
+      ++airborne_ticks;
+      log_row(out.now, latency, compute);
+    }
     if (in.request != SupervisorRequest::kNone) {
       verdicts.store(RequestVerdict{request_seen, out.supervisor.request_refused,
                                     out.supervisor.refused_because});
@@ -538,6 +542,7 @@ struct Daemon::Impl {
     s.compute_us_max = compute_us.max();
     s.deadline_misses = loop->counters().deadline_misses;
     s.ticks = loop->counters().ticks;
+    s.airborne_ticks = airborne_ticks;
     s.poses = poses;
     s.poses_refused = loop->counters().poses_refused;
     s.commands_sent = commands_sent;
