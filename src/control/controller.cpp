@@ -103,6 +103,15 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   out = ControllerOutput{};
   out.tick = tick_++;
   out.t = t;
+  if (!std::isfinite(t)) {
+    // No usable time: nothing can be predicted, sampled (a mission sampled at
+    // NaN is undefined behaviour: UBSan found it) or integrated. Hover; the
+    // state waits for the next tick with a finite time.
+    out.mode = in.flying ? ControlMode::kHover : ControlMode::kIdle;
+    out.result = in.flying ? ControlResult::kEstimateFault : ControlResult::kIdle;
+    last_u_.setZero();
+    return out.result;
+  }
   out.mission_t = t - mission_t0_;
   // dt of this tick: the nominal period first, then the measured one (bounded,
   // so a stalled caller does not make one huge integration step).

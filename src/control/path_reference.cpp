@@ -73,7 +73,8 @@ ReferenceSample PathReference::sample(double t) const {
   const double a = std::min(1.0, (tl - leg.t_start) / leg.duration);
   s.w = leg.from + a * (leg.to - leg.from);
   s.w_dot = (leg.to - leg.from) / leg.duration;
-  s.segment = static_cast<int>(lap) * n + i;
+  // The segment number wraps after a million laps (an int must hold it).
+  s.segment = static_cast<int>(std::fmod(lap, 1e6)) * n + i;
   return s;
 }
 

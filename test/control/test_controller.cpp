@@ -130,6 +130,26 @@ TEST_CASE("an absurd state is a fault - never a command") {
   CHECK(out.u(model::kUf) < 0);  // back toward the square's corner at x = 0
 }
 
+TEST_CASE("a non-finite tick time hovers - and the next finite tick flies again") {
+  Controller controller(ControllerSettings{}, square());
+  const State x(0.5, 0, 1.0, 0, 0, 0);
+  ControllerOutput out;
+  for (int k = 0; k < 5; ++k) out = tick(controller, pose_input(x, k * 0.01));
+  REQUIRE(out.result == ControlResult::kOk);
+  for (const double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    ControllerInput in = pose_input(x, 0.05);
+    in.t_s = bad;
+    out = tick(controller, in);
+    CHECK(out.result == ControlResult::kEstimateFault);
+    CHECK(out.mode == ControlMode::kHover);
+    CHECK(out.u.isZero());
+  }
+  for (int k = 5; k < 8 && out.result != ControlResult::kOk; ++k)
+    out = tick(controller, pose_input(x, k * 0.01));
+  CHECK(out.result == ControlResult::kOk);
+  CHECK(out.u.allFinite());
+}
+
 TEST_CASE("a stale or missing estimate hovers - not flying is idle") {
   ControllerSettings settings;
   settings.estimator.pose_timeout_s = 0.1;
