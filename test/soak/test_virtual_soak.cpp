@@ -16,6 +16,16 @@
 
 using namespace quadtrack;
 
+#if defined(__SANITIZE_ADDRESS__)
+#define QUADTRACK_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define QUADTRACK_UNDER_ASAN 1
+#endif
+#endif
+#ifndef QUADTRACK_UNDER_ASAN
+#define QUADTRACK_UNDER_ASAN 0
+#endif
 namespace {
 
 long rss_kib() {
@@ -108,6 +118,13 @@ TEST_CASE(
     hi = std::max(hi, rss[i]);
   }
   INFO("RSS after 2 min: " << lo << " .. " << hi << " KiB");
+#if QUADTRACK_UNDER_ASAN
+  // ASan keeps freed memory in its quarantine (up to 256 MB), so the RSS of an
+  // ASan build grows with whatever the simulated drone frees: not a figure of
+  // the daemon. The allocation count above is the check there.
+  WARN("ASan build: RSS not judged (quarantine); " << lo << " .. " << hi << " KiB");
+#else
   CHECK(hi - lo <= 256);
   CHECK(rss.back() - rss[15] <= 256);
+#endif
 }
