@@ -63,6 +63,7 @@ struct RequestVerdict {
   std::uint64_t id = 0;
   bool refused = false;
   TransitionReason reason = TransitionReason::kNone;
+  char detail[400] = {};  // what the refusal found, if it says more than its reason
 };
 
 // How long the service thread waits for a verdict: a tick is 10 ms (100 ms
@@ -337,7 +338,8 @@ struct Daemon::Impl {
     const TimePoint until = Clock::now() + kVerdictWait;
     RequestVerdict v;
     while (Clock::now() < until) {
-      if (verdicts.load(v) && v.id == id) return reply_verdict(v.refused, to_string(v.reason));
+      if (verdicts.load(v) && v.id == id)
+        return reply_verdict(v.refused, to_string(v.reason), v.detail);
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     return reply_error("no verdict from the flight loop within 1 s (is it stalled?)");
@@ -388,6 +390,7 @@ struct Daemon::Impl {
 
     loop->update(in, out);
     in.has_extra.fill(false);
+    if (out.frame_event) spdlog::warn("frame check: {}", out.frame_message);
     report_pose_gate();
     if (out.follow) report_follow();
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
@@ -416,11 +419,16 @@ struct Daemon::Impl {
       log_row(out.now, latency, compute);
     }
     if (in.request != SupervisorRequest::kNone) {
-      verdicts.store(RequestVerdict{request_seen, out.supervisor.request_refused,
-                                    out.supervisor.refused_because});
+      RequestVerdict v;
+      v.id = request_seen;
+      v.refused = out.supervisor.request_refused;
+      v.reason = out.supervisor.refused_because;
+      set_text(v.detail, out.supervisor.request_refused ? out.frame_message : "");
+      verdicts.store(v);
       if (out.supervisor.request_refused) {
-        spdlog::warn("request {} refused: {}", to_string(in.request),
-                     to_string(out.supervisor.refused_because));
+        spdlog::warn("request {} refused: {}{}{}", to_string(in.request),
+                     to_string(out.supervisor.refused_because),
+                     v.detail[0] != '\0' ? ": " : "", v.detail);
       } else if (out.result != SupervisorResult::kTransition) {
         // Accepted without a transition to show it (a mission during the
         // take-off, a land while landing): the journal says so too.

@@ -216,7 +216,9 @@ TEST_CASE("flight loop properties: random requests and faults - finite commands 
   int ends[kSupervisorStateCount] = {};
   for (int i = 0; i < cases && failed < 3; ++i) {
     const std::uint64_t seed = quadtrack::test::case_seed(seed0, i);
-    const CaseResult r = run_case(seed, base, 1500);
+    // 22 s: the take-off's frame probe (about 3.5 s of hover and small moves) leaves
+    // most of it to the controller.
+    const CaseResult r = run_case(seed, base, 2200);
     commands += r.commands;
     pcmds += r.pcmds;
     motion += r.motion;

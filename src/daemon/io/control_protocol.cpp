@@ -122,13 +122,13 @@ std::string reply_ok(const DaemonStatus& status) {
   return "{\"ok\":true,\"status\":" + to_json(status) + "}\n";
 }
 
-std::string reply_verdict(bool refused, std::string_view reason) {
+std::string reply_verdict(bool refused, std::string_view reason, std::string_view detail) {
   if (!refused) return "{\"ok\":true,\"verdict\":\"accepted\"}\n";
   nlohmann::json j;
   j["ok"] = false;
   j["verdict"] = "refused";
   j["reason"] = std::string(reason);
-  j["error"] = std::string(reason);
+  j["error"] = detail.empty() ? std::string(reason) : std::string(reason) + ": " + std::string(detail);
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 

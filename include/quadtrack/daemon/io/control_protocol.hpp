@@ -66,6 +66,7 @@ std::string reply_ok();
 std::string reply_ok(const DaemonStatus& status);  // {"ok":true,"status":{to_json(status)}}
 std::string reply_error(std::string_view reason);  // reason is escaped (any bytes are safe)
 // A flight request's verdict: accepted, or refused with the supervisor's reason.
-std::string reply_verdict(bool refused, std::string_view reason);
+// `detail`: what a refusal found beyond its reason (the frame check's line), in "error".
+std::string reply_verdict(bool refused, std::string_view reason, std::string_view detail = {});
 
 }  // namespace quadtrack::daemon
