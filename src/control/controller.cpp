@@ -86,6 +86,7 @@ Controller::Controller(const ControllerSettings& settings, std::unique_ptr<Refer
 
 void Controller::reset() {
   estimator_.reset();
+  has_measured_ = false;
   reset_control();
 }
 
@@ -147,15 +148,29 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
     tick.target = in.target;
     mission_->advance(tick);
   }
+  // The estimate is of t + lead (latency compensation): the reference and the
+  // preview are taken at that time too, or the vehicle trails w by v * lead.
+  const double lead = settings_.estimator.latency_compensation_s;
   if (in.hold) {
     out.reference = ReferenceSample{};
     out.reference.w = in.hold_target;
     out.reference.segment = -1;  // its own segment: entering hold resets the integrator
   } else {
-    out.reference = mission_->sample(out.mission_t);
+    out.reference = mission_->sample(out.mission_t + lead);
   }
   const Target position = out.x.head<4>();
-  out.d_m = (out.reference.w.head<3>() - position.head<3>()).norm();
+  // d (eq. 10) is the last measured pose against w at its time, not the
+  // prediction against w(t + lead): the prediction is only as good as the model.
+  if (estimation::accepted(estimate.pose_result)) {
+    measured_ = in.pose;
+    has_measured_ = true;
+  }
+  if (has_measured_) {
+    const Target w = in.hold ? in.hold_target : mission_->sample(measured_.t_s - mission_t0_).w;
+    out.d_m = Eigen::Vector3d(w(0) - measured_.x, w(1) - measured_.y, w(2) - measured_.z).norm();
+  } else {
+    out.d_m = (out.reference.w.head<3>() - position.head<3>()).norm();
+  }
 
   const bool active = in.flying && estimate_ok;
   tpc_.update({out.reference, position, dt, active}, out.tpc);
@@ -184,7 +199,7 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   previewed_ = settings_.preview && !in.hold && mission_->known_in_advance();
   if (previewed_) {
     PreviewInput preview_in;
-    preview_in.mission_t = out.mission_t;
+    preview_in.mission_t = out.mission_t + lead;
     preview_in.horizon_s = solver_.horizon_at(cold_start ? 0.0 : t - solver_t0_);
     preview_in.shift = out.tpc.shift;
     preview_in.x_des = out.tpc.x_des;

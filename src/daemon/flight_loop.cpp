@@ -159,6 +159,11 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   si.pose_age_s = out.pose_age_s;
   si.position = last_pose_.position;
   si.yaw_rad = last_pose_.yaw;
+  si.has_velocity = s.has_navdata && s.navdata.has_demo;
+  if (si.has_velocity) {
+    const auto& demo = s.navdata.demo;
+    si.velocity = {demo.vx_mm_s * 1e-3, demo.vy_mm_s * 1e-3, demo.vz_mm_s * 1e-3};
+  }
   si.battery_pct = s.has_navdata && s.navdata.has_demo ? s.navdata.demo.battery_pct : 100.0;
   si.controller = flies(demand_) ? controller_verdict(out.control) : ControllerVerdict::kOk;
   si.mission_finished = demand_ == ControlDemand::kMission && out.control.reference.finished;

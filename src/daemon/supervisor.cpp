@@ -465,9 +465,13 @@ void Supervisor::update_flying(const SupervisorInput& in, const Health& h, Super
     const bool timed_out =
         seconds_since(approach_since_, in.now) >= settings_.mission_start_timeout_s;
     // Mocap and navdata are healthy and the drone flies here: every fault and
-    // a drone not flying returned above, so reaching the start point is enough.
-    if (distance <= settings_.mission_start_radius_m ||
-        (timed_out && distance <= settings_.mission_start_wide_radius_m)) {
+    // a drone not flying returned above, so reaching the start point, slowly, is enough.
+    const double speed =
+        std::sqrt(in.velocity[0] * in.velocity[0] + in.velocity[1] * in.velocity[1] +
+                  in.velocity[2] * in.velocity[2]);
+    const bool slow = !in.has_velocity || speed <= settings_.mission_start_speed_m_s;
+    if (slow && (distance <= settings_.mission_start_radius_m ||
+                 (timed_out && distance <= settings_.mission_start_wide_radius_m))) {
       mission_pending_ = false;
       mission_running_ = true;
       out.start_mission = true;

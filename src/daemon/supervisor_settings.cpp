@@ -33,6 +33,8 @@ SupervisorSettings SupervisorSettings::from_config(const config::Config& c) {
   s.land_retry_s = ms(c, "supervisor.land_retry_ms", s.land_retry_s, 100, 120000);
   s.mission_start_radius_m =
       c.get_double("supervisor.mission_start_radius_m", s.mission_start_radius_m, 0.01, 100);
+  s.mission_start_speed_m_s =
+      c.get_double("supervisor.mission_start_speed_m_s", s.mission_start_speed_m_s, 0.01, 10);
   s.mission_start_timeout_s =
       ms(c, "supervisor.mission_start_timeout_ms", s.mission_start_timeout_s, 1000, 600000);
   s.mission_start_wide_radius_m = c.get_double("supervisor.mission_start_wide_radius_m",

@@ -3,54 +3,58 @@
 #include <algorithm>
 #include <cmath>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/plant/integration.hpp"
 
 namespace quadtrack::plant {
+namespace {
 
-PlantSettings PlantSettings::from_config(const config::Config& config, const std::string& prefix) {
-  const PlantSettings d;
-  PlantSettings s;
-  s.rate_hz = config.get_double(prefix + ".rate_hz", d.rate_hz, 10, 100000);
-  s.model = model::ModelParameters::from_config(config, prefix + ".model");
-  s.input_lag_s = config.get_double(prefix + ".input_lag_s", d.input_lag_s, 0, 10);
-  s.actuation_delay_s = config.get_double(prefix + ".actuation_delay_s", d.actuation_delay_s, 0, 2);
-  s.position_noise_m = config.get_double(prefix + ".position_noise_m", d.position_noise_m, 0, 1);
-  s.yaw_noise_rad = config.get_double(prefix + ".yaw_noise_rad", d.yaw_noise_rad, 0, 1);
-  s.noise_seed = static_cast<std::uint64_t>(
-      config.get_int(prefix + ".noise_seed", static_cast<int>(d.noise_seed), 0, 1 << 30));
-  return s;
+// The coefficients flown: the gain scale, and the drone's limits against those
+// the model was identified at (a larger euler_angle_max tilts further per PCMD).
+model::ModelParameters flown(const PlantSettings& s, const PlantLimits& limits) {
+  model::ModelParameters p = s.model;
+  p.velocity_gain *=
+      s.velocity_gain_scale * limits.euler_angle_max / s.identified_limits.euler_angle_max;
+  p.climb_gain *= limits.control_vz_max / s.identified_limits.control_vz_max;
+  p.yaw_rate_gain *= limits.control_yaw / s.identified_limits.control_yaw;
+  return p;
 }
+
+}  // namespace
 
 Plant::Plant(const PlantSettings& settings, const State& initial)
-    : settings_(settings), model_(settings.model), state_(initial), rng_(settings.noise_seed) {
-  const auto delay_steps =
-      static_cast<std::size_t>(std::lround(settings_.actuation_delay_s * settings_.rate_hz));
-  delay_line_.assign(delay_steps, Control::Zero());
-}
+    : settings_(settings),
+      limits_(settings.identified_limits),
+      model_(flown(settings, limits_)),
+      state_(initial),
+      actuation_(settings.actuation_delay_s, settings.input_lag_s, settings.rate_hz),
+      sensors_(settings.sensors(), settings.rate_hz) {}
 
 void Plant::reset(const State& initial) {
   state_ = initial;
-  applied_.setZero();
-  std::fill(delay_line_.begin(), delay_line_.end(), Control::Zero());
-  delay_head_ = 0;
+  actuation_.reset();
   time_ = 0.0;
   pending_dt_ = 0.0;
+}
+
+void Plant::set_limits(const PlantLimits& limits) {
+  limits_ = limits;
+  model_ = model::QuadrotorModel(flown(settings_, limits_));
 }
 
 void Plant::step(const Control& u, double dt) {
   if (!(dt > 0.0)) return;
   const Control commanded = u.cwiseMax(-1.0).cwiseMin(1.0);
-  const double h = 1.0 / settings_.rate_hz;
-  pending_dt_ += dt;
-  // Whole substeps at the plant rate, then the remainder, so any dt is exact.
-  while (pending_dt_ >= h * (1.0 - 1e-9)) {
-    substep(commanded, h);
-    pending_dt_ -= h;
-  }
-  if (pending_dt_ > 1e-12) {
-    substep(commanded, pending_dt_);
-    pending_dt_ = 0.0;
-  }
+  advance_in_steps(pending_dt_, dt, 1.0 / settings_.rate_hz,
+                   [&](double h) { substep(commanded, h); });
+}
+
+void Plant::hover(double dt) {
+  const double gain = model_.parameters().velocity_gain;
+  const double k = settings_.hover_brake_per_s;
+  Control u = Control::Zero();
+  u(model::kUf) = std::clamp(-k * state_(model::kVx) / gain, -1.0, 1.0);
+  u(model::kUs) = std::clamp(-k * state_(model::kVy) / gain, -1.0, 1.0);
+  step(u, dt);
 }
 
 State Plant::derivative(const State& x, const Control& u) const {
@@ -66,36 +70,26 @@ State Plant::derivative(const State& x, const Control& u) const {
 }
 
 void Plant::substep(const Control& commanded, double h) {
-  Control delayed = commanded;
-  if (!delay_line_.empty()) {
-    delayed = delay_line_[delay_head_];
-    delay_line_[delay_head_] = commanded;
-    delay_head_ = (delay_head_ + 1) % delay_line_.size();
-  }
-  if (settings_.input_lag_s > 0.0) {
-    // Exact discretisation of du/dt = (u_cmd - u) / tau over h.
-    const double a = std::exp(-h / settings_.input_lag_s);
-    applied_ = a * applied_ + (1.0 - a) * delayed;
-  } else {
-    applied_ = delayed;
-  }
-  const State k1 = derivative(state_, applied_);
-  const State k2 = derivative(state_ + 0.5 * h * k1, applied_);
-  const State k3 = derivative(state_ + 0.5 * h * k2, applied_);
-  const State k4 = derivative(state_ + h * k3, applied_);
-  state_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const Control& applied = actuation_.advance({commanded, false}, h).u;
+  state_ = rk4_step(state_, h, [&](const State& x) { return derivative(x, applied); });
   time_ += h;
 }
 
 Pose Plant::measure_pose() {
-  Pose pose{state_(model::kX), state_(model::kY), state_(model::kZ), state_(model::kPsi)};
-  if (settings_.position_noise_m > 0.0) {
-    pose.x += settings_.position_noise_m * normal_(rng_);
-    pose.y += settings_.position_noise_m * normal_(rng_);
-    pose.z += settings_.position_noise_m * normal_(rng_);
-  }
-  if (settings_.yaw_noise_rad > 0.0) pose.psi += settings_.yaw_noise_rad * normal_(rng_);
-  return pose;
+  return sensors_.pose(
+      {state_(model::kX), state_(model::kY), state_(model::kZ), state_(model::kPsi)});
+}
+
+NavdataReading Plant::measure_navdata() {
+  const Control& a = actuation_.acting().u;
+  NavdataReading r;
+  r.tilt_forward_rad = a(model::kUf) * limits_.euler_angle_max;
+  r.tilt_left_rad = a(model::kUs) * limits_.euler_angle_max;
+  r.psi_rad = state_(model::kPsi);
+  r.vx_m_s = state_(model::kVx);
+  r.vy_m_s = state_(model::kVy);
+  r.vz_m_s = model_.parameters().climb_gain * a(model::kUz);
+  return sensors_.navdata(r);
 }
 
 }  // namespace quadtrack::plant

@@ -616,6 +616,41 @@ TEST_CASE(
   CHECK(b.out.demand == ControlDemand::kMission);
 }
 
+TEST_CASE("supervisor: within the start radius but still climbing - the mission waits until slow") {
+  const bool has_velocity = GENERATE(true, false);
+  INFO((has_velocity ? "navdata velocity" : "no navdata velocity"));
+  Bench b;
+  SupervisorInput in = healthy(DroneState::kLanded);
+  in.mission_start = control::Target(0, 0, 1.5, 0);
+  // Climbing through the start point: 0.1 m below it at 0.3 m/s (issue 19).
+  in.has_velocity = has_velocity;
+  in.velocity = {0.0, 0.0, 0.3};
+  b.step(in);
+  in.autostart = true;
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kTakingOff);
+  in.drone = DroneState::kFlying;
+  in.position = {0, 0, 1.4};
+  int started = 0;
+  for (int i = 0; i < 200; ++i) started += b.step(in).start_mission ? 1 : 0;  // 2 s
+  if (!has_velocity) {
+    // Without navdata's velocity the distance alone decides (as before).
+    CHECK(started == 1);
+    return;
+  }
+  CHECK(started == 0);
+  CHECK(b.out.demand == ControlDemand::kHold);
+  CHECK(b.out.on_mission);
+  in.velocity = {0.08, 0.0, -0.05};  // settled: 0.094 m/s, under the 0.1 m/s default
+  in.position = {0, 0, 1.48};
+  b.step(in);
+  CHECK(b.out.start_mission);
+  CHECK(b.out.reason == TransitionReason::kMissionStarted);
+  CHECK(b.out.demand == ControlDemand::kMission);
+  const auto config = config::Config::from_string("supervisor: {mission_start_speed_m_s: 0.05}");
+  CHECK(SupervisorSettings::from_config(config).mission_start_speed_m_s == 0.05);
+}
+
 TEST_CASE("supervisor: the wide start is reported as mission_started_wide") {
   SupervisorInput in;
   Bench b = approaching(false, {0, 0.4, 1.5}, in);

@@ -121,7 +121,10 @@ struct ControllerOutput {
   model::State x = model::State::Zero();      // estimated state
   model::State x_des = model::State::Zero();  // the NMPC's target
   model::Control u = model::Control::Zero();  // the command
-  double d_m = 0;                             // eq. (10): |w - x| over x, y, z
+  // eq. (10): |w - p| over x, y, z, p the last accepted mocap pose and w at its
+  // time (before any pose: the estimate against `reference`). `reference` is
+  // w(t + latency_compensation_s): the time the estimate is predicted to.
+  double d_m = 0;
   NmpcStatus nmpc_status = NmpcStatus::kNotInitialized;
   double solve_us = 0;
   double residual = 0;
@@ -176,6 +179,8 @@ class Controller {
   model::Control last_u_ = model::Control::Zero();  // the last command output (sent)
   std::uint64_t tick_ = 0;
   bool previewed_ = false;
+  bool has_measured_ = false;
+  estimation::PoseMeasurement measured_;  // the last accepted pose, for d
 };
 
 }  // namespace quadtrack::control

@@ -120,6 +120,10 @@ struct SupervisorInput {
   double pose_age_s = 0;
   std::array<double, 3> position{0, 0, 0};  // latest mocap position (world, m)
   double yaw_rad = 0;
+  // The drone's velocity as navdata reports it (m/s, any frame: only its norm
+  // is used); without it a mission starts on the distance alone.
+  bool has_velocity = false;
+  std::array<double, 3> velocity{0, 0, 0};
   double battery_pct = 100;  // from navdata
   ControllerVerdict controller = ControllerVerdict::kOk;
   bool mission_finished = false;  // the controller's reference is past its end

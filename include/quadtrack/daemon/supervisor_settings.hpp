@@ -43,6 +43,9 @@ struct SupervisorSettings {
   // A mission (autostart or operator) begins once the drone is within this
   // distance of the mission's start point; until then it holds there.
   double mission_start_radius_m = 0.15;
+  // ... and moves slower than this (navdata's speed): a drone still climbing
+  // to the start point would overshoot it with the mission already running.
+  double mission_start_speed_m_s = 0.1;
   // Not there within mission_start_timeout_s of setting out for it (a steady
   // wind the position loop cannot cancel: it would hold short of the point for
   // ever): within mission_start_wide_radius_m the mission starts from where the

@@ -1,79 +1,56 @@
-// The simulated vehicle: the model of eq. (3) integrated with RK4, plus the
-// mismatch a real AR.Drone shows (a first-order lag on the velocity response,
-// an actuation delay) and mocap measurement noise. Both the in-process flight
-// simulator and the fake drone endpoint fly this one plant.
+// The paper plant (`plant.type: paper`): the model of eq. (3) integrated with
+// RK4, plus the mismatch knobs (velocity gain scale, a first-order lag on the
+// inputs, an actuation delay) and mocap noise. It is the controller's own
+// prediction model; attitude_plant.hpp is the one that is not.
 #pragma once
 
-#include <cstdint>
-#include <random>
-#include <string>
-#include <vector>
-
-#include "quadtrack/model/quadrotor_model.hpp"
+#include "quadtrack/plant/actuation.hpp"
+#include "quadtrack/plant/sensors.hpp"
+#include "quadtrack/plant/vehicle_plant.hpp"
 
 namespace quadtrack::plant {
 
-using model::Control;
-using model::State;
-
-struct PlantSettings {
-  double rate_hz = 500.0;          // RK4 integration rate
-  model::ModelParameters model;    // the plant's own coefficients (default: the paper's)
-  double input_lag_s = 0.0;        // first-order lag on the applied inputs (0 = none)
-  double actuation_delay_s = 0.0;  // pure delay between command and actuation
-  double position_noise_m = 0.0;   // std. dev. of mocap position noise
-  double yaw_noise_rad = 0.0;      // std. dev. of mocap yaw noise
-  std::uint64_t noise_seed = 1;
-
-  // Reads `<prefix>.rate_hz`, `<prefix>.model.*`, ... (prefix "plant").
-  static PlantSettings from_config(const config::Config& config, const std::string& prefix);
-};
-
-struct Pose {
-  double x = 0, y = 0, z = 0, psi = 0;
-};
-
-class Plant {
+class Plant final : public VehiclePlant {
  public:
   explicit Plant(const PlantSettings& settings, const State& initial = State::Zero());
 
-  void reset(const State& initial);
-  // Applies `u` (clamped to [-1, 1], as the drone clamps PCMD) for `dt` seconds.
-  void step(const Control& u, double dt);
-
-  const State& state() const { return state_; }
-  // The inputs currently acting on the vehicle (after delay and lag).
-  const Control& applied_input() const { return applied_; }
-  double time() const { return time_; }
-  // What the motion-capture system would report now (noisy position and yaw).
-  Pose measure_pose();
-  // Sets the true state directly (the ground or an altitude limit stops the vehicle).
-  void set_state(const State& state) { state_ = state; }
-  // Wind: the air moves at (x, y) m/s in the world frame. The velocity damping
-  // of eq. (3) acts on the velocity relative to the air, so an uncommanded
-  // vehicle drifts with the wind.
-  void set_wind(double x_m_s, double y_m_s) {
+  void reset(const State& initial) override;
+  void step(const Control& u, double dt) override;
+  // Brakes the vehicle-frame velocity at hover_brake_per_s (through the delay, as a PCMD).
+  void hover(double dt) override;
+  // Scales the gains by (limit / identified_limits), as the drone's CONFIG does.
+  void set_limits(const PlantLimits& limits) override;
+  // The velocity damping of eq. (3) acts on the velocity relative to the air,
+  // so an uncommanded vehicle drifts with the wind.
+  void set_wind(double x_m_s, double y_m_s) override {
     wind_x_ = x_m_s;
     wind_y_ = y_m_s;
   }
 
-  const PlantSettings& settings() const { return settings_; }
+  const State& state() const override { return state_; }
+  void set_state(const State& state) override { state_ = state; }
+  const Control& applied_input() const override { return actuation_.acting().u; }
+  double time() const override { return time_; }
+  Pose measure_pose() override;
+  // Tilt as the applied input times euler_angle_max; true velocities and yaw.
+  NavdataReading measure_navdata() override;
+  const PlantSettings& settings() const override { return settings_; }
+  // The coefficients flown now (after the gain scale and the limits).
+  const model::ModelParameters& parameters() const { return model_.parameters(); }
 
  private:
   void substep(const Control& commanded, double h);
   State derivative(const State& x, const Control& u) const;
 
   PlantSettings settings_;
+  PlantLimits limits_;
   model::QuadrotorModel model_;
   State state_;
-  Control applied_ = Control::Zero();
-  std::vector<Control> delay_line_;  // ring buffer, sized at construction
-  std::size_t delay_head_ = 0;
+  Actuation actuation_;
+  Sensors sensors_;
   double time_ = 0.0;
   double pending_dt_ = 0.0;             // time not yet integrated (dt not a multiple of 1/rate)
   double wind_x_ = 0.0, wind_y_ = 0.0;  // m/s, world frame
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
 };
 
 }  // namespace quadtrack::plant

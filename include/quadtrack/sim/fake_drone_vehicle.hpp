@@ -4,8 +4,10 @@
 // the last accepted REF/PCMD and the CONFIG limits.
 #pragma once
 
+#include <memory>
+
 #include "quadtrack/model/quadrotor_model.hpp"
-#include "quadtrack/plant/plant.hpp"
+#include "quadtrack/plant/vehicle_plant.hpp"
 #include "quadtrack/sim/fake_drone_settings.hpp"
 
 namespace quadtrack::sim {
@@ -46,7 +48,8 @@ struct VehicleTruth {
   VehicleMode mode = VehicleMode::kLanded;
   double battery_pct = 100.0;
   bool low_battery = false;
-  double climb_rate = 0.0;  // m/s, dz/dt
+  double climb_rate = 0.0;        // m/s, dz/dt
+  plant::NavdataReading navdata;  // what the drone's sensors report (tilt, yaw, velocities)
 };
 
 class FakeVehicle {
@@ -60,7 +63,7 @@ class FakeVehicle {
   void set_limits(const FakeDroneLimits& limits);
   // Faults: the air's velocity (world frame, m/s); the battery drops by `pct`;
   // set down where it is, landed (a power cycle).
-  void set_wind(double x_m_s, double y_m_s) { plant_.set_wind(x_m_s, y_m_s); }
+  void set_wind(double x_m_s, double y_m_s) { plant_->set_wind(x_m_s, y_m_s); }
   void sag_battery(double pct);
   void set_down();
 
@@ -71,12 +74,11 @@ class FakeVehicle {
 
  private:
   void fly(const VehicleInput& input, double dt);
-  model::Control hover_input() const;
   void clamp_altitude();
 
   FakeVehicleSettings settings_;
   FakeDroneLimits limits_;
-  plant::Plant plant_;
+  std::unique_ptr<plant::VehiclePlant> plant_;  // plant.type
   VehicleTruth truth_;
   double mode_time_s_ = 0.0;  // time spent in the current mode
   double fall_speed_ = 0.0;   // m/s, while falling in emergency

@@ -1,8 +1,9 @@
-// The in-process closed loop: the Controller against the simulated plant,
-// stepped at the control rate as fast as the machine runs. Each tick the
-// plant's (noisy) mocap pose and its vehicle-frame velocity (as navdata would
-// report it) go in, the command comes out and the plant integrates it. A
-// follow mission also gets a simulated target's pose each tick (`sim.target`).
+// The in-process closed loop: the Controller against the simulated plant
+// (`plant.type`: paper or attitude), stepped at the control rate as fast as the
+// machine runs. Each tick the plant's mocap pose and its navdata velocity go
+// in, the command comes out and the plant flies it: a PCMD when the tick is
+// kOk, else the drone's own hover (flag 0), as the daemon sends. A follow
+// mission also gets a simulated target's pose each tick (`sim.target`).
 #pragma once
 
 #include <memory>
@@ -11,7 +12,7 @@
 
 #include "quadtrack/control/controller.hpp"
 #include "quadtrack/control/mission.hpp"
-#include "quadtrack/plant/plant.hpp"
+#include "quadtrack/plant/vehicle_plant.hpp"
 #include "quadtrack/sim/flight_summary.hpp"
 #include "quadtrack/sim/target_path.hpp"
 
@@ -39,10 +40,12 @@ struct FlightResult {
 class FlightSimulator {
  public:
   FlightSimulator(const FlightSettings& flight, const control::ControllerSettings& controller,
-                  const plant::PlantSettings& plant, std::unique_ptr<control::Reference> mission);
+                  const plant::PlantSettings& plant, std::unique_ptr<control::Reference> mission,
+                  const plant::PlantLimits& limits = {});
 
-  // Everything from one config: `sim.flight`, `control`, `model`, `plant`, `mission`
-  // and `sim.target` (required, enabled, for mission.type follow).
+  // Everything from one config: `sim.flight`, `control`, `model`, `plant`, `mission`,
+  // `sim.target` (required, enabled, for mission.type follow) and the limits the
+  // daemon's session would send the drone (`drone.limits.*`).
   // Throws config::ConfigError naming the first bad key.
   static FlightSimulator from_config(const config::Config& config);
 
@@ -56,13 +59,13 @@ class FlightSimulator {
   void set_target(const TargetPathSettings& target, const control::FollowSettings& follow);
 
   control::Controller& controller() { return controller_; }
-  plant::Plant& plant() { return plant_; }
+  plant::VehiclePlant& plant() { return *plant_; }
   const TargetPath* target() const { return target_.get(); }
 
  private:
   FlightSettings settings_;
   control::Controller controller_;
-  plant::Plant plant_;
+  std::unique_ptr<plant::VehiclePlant> plant_;
   std::unique_ptr<TargetPath> target_;
   control::FollowSettings follow_;
 };

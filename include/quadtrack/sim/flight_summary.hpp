@@ -22,6 +22,13 @@ struct FlightSummary {
   std::uint64_t solver_faults = 0;        // ticks with ControlResult::kSolverFault
   std::uint64_t not_converged_ticks = 0;  // ticks with ControlResult::kSolverNotConverged
   std::uint64_t estimate_faults = 0;
+  std::uint64_t fault_episodes = 0;  // times a tick turned to a fault (hover) after kOk or at start
+  double saturated_fraction = 0;     // of ticks with some |u_i| > 0.98
+  // Swings of u_f or u_s from above +0.5 to below -0.5 (or back) per second, over
+  // the second half of the flight: a sustained oscillation shows as ~2x its frequency.
+  double swing_rate_hz = 0;
+  // The vehicle's true position against w (FlightSimulator; d_m is from the measured pose).
+  double true_rms_d_m = 0, true_max_d_m = 0;
   // A follow mission against a simulated target (FlightSimulator with a target):
   bool follow = false;
   double target_rms_d_m = 0, target_max_d_m = 0;  // |drone - (target + offset)|, true positions

@@ -274,7 +274,6 @@ std::uint32_t FakeDrone::state_word() const {
 
 ardrone::NavdataDemo FakeDrone::demo_block() const {
   const VehicleTruth& t = vehicle_.truth();
-  const double euler_max = vehicle_.limits().euler_angle_max;
   const bool commanded = has_sequence_;
   CtrlState major = CtrlState::kDefault;
   std::uint16_t minor = 0;
@@ -301,16 +300,16 @@ ardrone::NavdataDemo FakeDrone::demo_block() const {
   }
   constexpr double kMdegPerRad = 180000.0 / std::numbers::pi;
   // Heading: clockwise, wrapped to (-180, 180] degrees.
-  const double psi = -std::remainder(t.state(model::kPsi), 2.0 * std::numbers::pi);
+  const double psi = -std::remainder(t.navdata.psi_rad, 2.0 * std::numbers::pi);
   ardrone::NavdataDemo d;
   d.ctrl_state = ardrone::make_ctrl_state(major, minor);
   d.battery_pct = static_cast<std::uint32_t>(std::lround(t.battery_pct));
-  d.theta_mdeg = static_cast<float>(-t.applied(model::kUf) * euler_max * kMdegPerRad);
-  d.phi_mdeg = static_cast<float>(-t.applied(model::kUs) * euler_max * kMdegPerRad);
+  d.theta_mdeg = static_cast<float>(-t.navdata.tilt_forward_rad * kMdegPerRad);
+  d.phi_mdeg = static_cast<float>(-t.navdata.tilt_left_rad * kMdegPerRad);
   d.psi_mdeg = static_cast<float>(psi * kMdegPerRad);
   d.altitude_mm = static_cast<std::int32_t>(std::lround(t.state(model::kZ) * 1000.0));
-  d.vx_mm_s = static_cast<float>(t.state(model::kVx) * 1000.0);
-  d.vy_mm_s = static_cast<float>(-t.state(model::kVy) * 1000.0);
+  d.vx_mm_s = static_cast<float>(t.navdata.vx_m_s * 1000.0);
+  d.vy_mm_s = static_cast<float>(-t.navdata.vy_m_s * 1000.0);
   d.vz_mm_s = static_cast<float>(t.climb_rate * 1000.0);
   d.num_frames = navdata_sequence_;
   return d;

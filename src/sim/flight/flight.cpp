@@ -19,10 +19,13 @@ FlightSettings FlightSettings::from_config(const config::Config& c, const std::s
 FlightSimulator::FlightSimulator(const FlightSettings& flight,
                                  const control::ControllerSettings& controller,
                                  const plant::PlantSettings& plant,
-                                 std::unique_ptr<control::Reference> mission)
+                                 std::unique_ptr<control::Reference> mission,
+                                 const plant::PlantLimits& limits)
     : settings_(flight),
       controller_(controller, std::move(mission)),
-      plant_(plant, flight.initial_state) {}
+      plant_(plant::make_plant(plant, flight.initial_state)) {
+  plant_->set_limits(limits);
+}
 
 FlightSimulator FlightSimulator::from_config(const config::Config& c) {
   auto flight = FlightSettings::from_config(c, "sim.flight");
@@ -31,7 +34,9 @@ FlightSimulator FlightSimulator::from_config(const config::Config& c) {
   const auto mission = control::MissionSettings::from_config(c, "mission");
   flight.duration_s = mission.duration_s;
   const auto target = TargetPathSettings::from_config(c, "sim.target");
-  FlightSimulator simulator(flight, controller, plant, control::make_reference(mission, "mission"));
+  const auto limits = plant::PlantLimits::from_config(c, "drone.limits");
+  FlightSimulator simulator(flight, controller, plant, control::make_reference(mission, "mission"),
+                            limits);
   if (mission.type == control::MissionType::kFollow) {
     if (!target.enabled)
       throw config::ConfigError("sim.target.enabled",
@@ -70,11 +75,13 @@ FlightResult FlightSimulator::run(double duration_s) {
   struct {
     double sum_d2 = 0, max_d = 0, sum_speed = 0, excess = 0, outside_s = 0;
   } follow;
+  double true_sum_d2 = 0, true_max_d = 0;
   for (std::size_t k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const plant::Pose pose = plant_.measure_pose();
+    const plant::Pose pose = plant_->measure_pose();
     in.pose = {t, pose.x, pose.y, pose.z, pose.psi};
-    in.velocity = {t, plant_.state()(model::kVx), plant_.state()(model::kVy)};
+    const plant::NavdataReading navdata = plant_->measure_navdata();
+    in.velocity = {t, navdata.vx_m_s, navdata.vy_m_s};
     in.t_s = t;
     if (target_) {
       const TargetTruth& truth = target_->advance(t);
@@ -82,19 +89,32 @@ FlightResult FlightSimulator::run(double duration_s) {
       in.has_target = seen.has_value();
       if (seen) in.target = {t, *seen};
       // The true distance to where the drone should be.
-      const double d = (plant_.state().head<3>() - offset_target(truth.pose, follow_)).norm();
+      const double d = (plant_->state().head<3>() - offset_target(truth.pose, follow_)).norm();
       follow.sum_d2 += d * d;
       follow.max_d = std::max(follow.max_d, d);
       follow.sum_speed += truth.velocity.head<3>().norm();
       if (!follow_.fence.contains(offset_target(truth.pose, follow_))) follow.outside_s += dt;
-      const Eigen::Vector3d p = plant_.state().head<3>();
+      const Eigen::Vector3d p = plant_->state().head<3>();
       const Eigen::Vector3d clamped = p.cwiseMax(follow_.fence.min).cwiseMin(follow_.fence.max);
       if (follow_.fence.enabled) follow.excess = std::max(follow.excess, (p - clamped).norm());
     }
-    controller_.update(in, result.rows.emplace_back());
-    plant_.step(result.rows.back().u, dt);
+    const control::ControllerOutput& row = result.rows.emplace_back();
+    // The true tracking error of this tick: w(t) (mission time is t here)
+    // against where the vehicle is, not where mocap saw it.
+    const double true_d =
+        (controller_.mission().sample(t).w.head<3>() - plant_->state().head<3>()).norm();
+    true_sum_d2 += true_d * true_d;
+    true_max_d = std::max(true_max_d, true_d);
+    // The daemon sends a PCMD only for a kOk tick, else flag 0 (adapters.cpp).
+    if (controller_.update(in, result.rows.back()) == control::ControlResult::kOk) {
+      plant_->step(row.u, dt);
+    } else {
+      plant_->hover(dt);
+    }
   }
   result.summary = summarize(result.rows);
+  result.summary.true_rms_d_m = std::sqrt(true_sum_d2 / static_cast<double>(ticks));
+  result.summary.true_max_d_m = true_max_d;
   if (target_) {
     FlightSummary& s = result.summary;
     const auto n = static_cast<double>(ticks);

@@ -24,7 +24,22 @@ FlightSummary summarize(const std::vector<control::ControllerOutput>& rows) {
   solve_us.reserve(rows.size());
   residual.reserve(rows.size());
   double sum_sq = 0;
+  std::uint64_t saturated = 0;
+  bool in_fault = false;
+  int swing_sign[2] = {0, 0};
+  std::uint64_t swings = 0;
+  const double half_t = 0.5 * (rows.front().t + rows.back().t);
   for (const auto& r : rows) {
+    if (r.u.cwiseAbs().maxCoeff() > 0.98) ++saturated;
+    const bool fault = control::is_fault(r.result);
+    if (fault && !in_fault) ++s.fault_episodes;
+    in_fault = fault;
+    for (int axis = 0; axis < 2; ++axis) {
+      const double u = r.u(axis);
+      const int sign = u > 0.5 ? 1 : (u < -0.5 ? -1 : 0);
+      if (sign != 0 && sign == -swing_sign[axis] && r.t >= half_t) ++swings;
+      if (sign != 0) swing_sign[axis] = sign;
+    }
     sum_sq += r.d_m * r.d_m;
     s.max_d_m = std::max(s.max_d_m, r.d_m);
     s.max_abs_u = std::max(s.max_abs_u, r.u.cwiseAbs().maxCoeff());
@@ -37,6 +52,9 @@ FlightSummary summarize(const std::vector<control::ControllerOutput>& rows) {
       residual.push_back(r.residual);
     }
   }
+  s.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(rows.size());
+  const double half_s = rows.back().t - half_t;
+  s.swing_rate_hz = half_s > 0 ? static_cast<double>(swings) / half_s : 0.0;
   s.final_d_m = rows.back().d_m;
   s.rms_d_m = std::sqrt(sum_sq / static_cast<double>(rows.size()));
   s.solve_us_p50 = quantile(solve_us, 0.5);
@@ -49,20 +67,24 @@ FlightSummary summarize(const std::vector<control::ControllerOutput>& rows) {
 }
 
 std::string to_json(const FlightSummary& s) {
-  char buffer[768];
+  char buffer[1024];
   std::snprintf(buffer, sizeof buffer,
                 "{\"ticks\":%llu,\"duration_s\":%.3f,\"final_d_m\":%.5f,\"rms_d_m\":%.5f,"
                 "\"max_d_m\":%.5f,\"max_abs_u\":%.5f,\"solve_us_p50\":%.2f,"
                 "\"solve_us_p99\":%.2f,\"solve_us_max\":%.2f,\"residual_p50\":%.3g,"
                 "\"residual_p99\":%.3g,\"residual_max\":%.3g,\"hover_ticks\":%llu,"
-                "\"solver_faults\":%llu,\"not_converged_ticks\":%llu,\"estimate_faults\":%llu}",
+                "\"solver_faults\":%llu,\"not_converged_ticks\":%llu,\"estimate_faults\":%llu,"
+                "\"fault_episodes\":%llu,\"saturated_fraction\":%.5f,\"swing_rate_hz\":%.4f,"
+                "\"true_rms_d_m\":%.5f,\"true_max_d_m\":%.5f}",
                 static_cast<unsigned long long>(s.ticks), s.duration_s, s.final_d_m, s.rms_d_m,
                 s.max_d_m, s.max_abs_u, s.solve_us_p50, s.solve_us_p99, s.solve_us_max,
                 s.residual_p50, s.residual_p99, s.residual_max,
                 static_cast<unsigned long long>(s.hover_ticks),
                 static_cast<unsigned long long>(s.solver_faults),
                 static_cast<unsigned long long>(s.not_converged_ticks),
-                static_cast<unsigned long long>(s.estimate_faults));
+                static_cast<unsigned long long>(s.estimate_faults),
+                static_cast<unsigned long long>(s.fault_episodes), s.saturated_fraction,
+                s.swing_rate_hz, s.true_rms_d_m, s.true_max_d_m);
   std::string json = buffer;
   if (s.follow) {
     std::snprintf(buffer, sizeof buffer,
