@@ -25,12 +25,10 @@ import math
 import os
 import sys
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+# matplotlib is imported only to render (pyplot()): a CSV refused before that costs no import.
+plt = None
 
 # What every flight CSV has (control/flight_record.hpp); the rest is optional.
 REQUIRED = ("t", "mission_t", "mode", "segment", "w_x", "w_y", "w_z", "x", "y", "z", "d",
@@ -151,7 +149,7 @@ def print_table(table, out):
 # --- panels: each draws one axes for every flight -----------------------------
 
 def colors():
-    return plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return pyplot().rcParams["axes.prop_cycle"].by_key()["color"]
 
 
 def panel_d(ax, flights, time):
@@ -315,9 +313,22 @@ def draw_rows(fig, grid, first_row, rows, flights, time):
             col += span
 
 
+def pyplot():
+    """matplotlib.pyplot on the Agg backend, imported on first use."""
+    global plt
+    if plt is None:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot
+        plt = matplotlib.pyplot
+    return plt
+
+
 def render(flights, table, out, pdf, title, time):
+    pyplot()
     book = pages(flights, table)
     if pdf:
+        from matplotlib.backends.backend_pdf import PdfPages
         with PdfPages(out) as doc:
             for name, rows in book:
                 fig = plt.figure(figsize=(16, 4.2 * len(rows)))
