@@ -113,7 +113,7 @@ mission:
     predict_s: 0.0         # s, [0, 1]; predict the target this far ahead at its estimated velocity (the known latency)
     stale_s: 0.2           # s, [0.005, 10]; no target pose this long: hold the last safe point...
     lost_grace_s: 2.0      # s, [0, 600]; ...and land if it is still stale this much longer; back before that: resume
-    fence_margin_m: 0.3    # m, [0, 10], under half the fence's extent; the reference stays this far inside geofence.*
+    fence_margin_m: 0.5    # m, [0, 10], under half the fence's extent; the reference stays this far inside geofence.* (room to stop: the fence acts on position + velocity x geofence.braking_time_ms)
     filter:                # the target's constant-velocity Kalman filter (its velocity feeds control.nmpc.feedforward_*)
       position_noise_m: 0.003  # m, [1e-6, 1]; mocap position noise of the target
       yaw_noise_rad: 0.01      # rad, [1e-6, 1]

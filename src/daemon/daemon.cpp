@@ -390,7 +390,12 @@ struct Daemon::Impl {
 
     loop->update(in, out);
     in.has_extra.fill(false);
-    if (out.frame_event) spdlog::warn("frame check: {}", out.frame_message);
+    if (out.frame_event) {
+      if (out.frame.probe == ProbeState::kPassed)
+        spdlog::info("frame check: {}", out.frame_message);
+      else
+        spdlog::warn("frame check: {}", out.frame_message);
+    }
     report_pose_gate();
     if (out.follow) report_follow();
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);

@@ -199,8 +199,8 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   si.frame_probe_done = out.frame.probe_done;
   si.frame_probe_failed = out.frame.probe_failed;
   si.frame_mismatch = out.frame.mismatch;
-  si.has_velocity = out.frame.has_velocity;
-  si.velocity = out.frame.velocity;
+  si.has_mocap_velocity = out.frame.has_velocity;
+  si.mocap_velocity = out.frame.velocity;
   out.result = supervisor_.update(si, out.supervisor);
   const SupervisorOutput& so = out.supervisor;
   if (out.result == SupervisorResult::kTransition) ++counters_.transitions;

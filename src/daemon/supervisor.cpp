@@ -160,7 +160,8 @@ Supervisor::Health Supervisor::assess(const SupervisorInput& in) const {
   h.battery = !(in.battery_pct < settings_.battery_land_pct);
   // Without a fresh pose the position is unknown: mocap_stale covers that case.
   h.inside = !settings_.geofence.enabled || !h.mocap ||
-             settings_.geofence.contains_predicted(in.position, in.has_velocity, in.velocity);
+             settings_.geofence.contains_predicted(in.position, in.has_mocap_velocity,
+                                                   in.mocap_velocity);
   // The airborne fault that decides, most urgent first.
   if (!h.battery) {
     h.fault = TransitionReason::kBatteryLow;

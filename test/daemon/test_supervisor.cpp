@@ -1046,18 +1046,18 @@ TEST_CASE("supervisor frame: the geofence acts on the predicted position") {
   b.step(healthy(DroneState::kFlying));
   auto in = healthy(DroneState::kFlying);
   in.position = {2.0, 0, 1};
-  in.has_velocity = true;
-  in.velocity = {-3.0, 0, 0};  // heading in: fine
+  in.has_mocap_velocity = true;
+  in.mocap_velocity = {-3.0, 0, 0};  // heading in: fine
   b.step(in);
   CHECK(b.out.state == SupervisorState::kFlying);
-  in.velocity = {1.9, 0, 0};  // stops at 2.95 m
+  in.mocap_velocity = {1.9, 0, 0};  // stops at 2.95 m
   b.step(in);
   CHECK(b.out.state == SupervisorState::kFlying);
-  in.has_velocity = false;  // unknown: the position alone
-  in.velocity = {3.0, 0, 0};
+  in.has_mocap_velocity = false;  // unknown: the position alone
+  in.mocap_velocity = {3.0, 0, 0};
   b.step(in);
   CHECK(b.out.state == SupervisorState::kFlying);
-  in.has_velocity = true;  // 2 + 3 x 0.5 = 3.5 m: beyond the fence while still inside it
+  in.has_mocap_velocity = true;  // 2 + 3 x 0.5 = 3.5 m: beyond the fence while still inside it
   b.step(in);
   CHECK(b.out.state == SupervisorState::kFailsafe);
   CHECK(b.out.reason == TransitionReason::kGeofence);

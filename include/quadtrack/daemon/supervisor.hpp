@@ -142,8 +142,8 @@ struct SupervisorInput {
   bool frame_probe_failed = false;  // taking off: the probe found the frame wrong
   bool frame_mismatch = false;      // flying: the in-flight monitor's latched verdict
   // The mocap's velocity (world, m/s): the geofence acts on position + velocity x braking time.
-  bool has_velocity = false;
-  std::array<double, 3> velocity{0, 0, 0};
+  bool has_mocap_velocity = false;
+  std::array<double, 3> mocap_velocity{0, 0, 0};
 };
 
 struct SupervisorOutput {
