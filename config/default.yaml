@@ -191,10 +191,11 @@ mocap:
 
 # --- daemon: quadtrackd -----------------------------------------------------
 daemon:
-  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
+  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 99 bytes); beside it PATH.urgent, a datagram socket for land and emergency only; quadtrackctl --socket / $QUADTRACK_SOCKET
   control:
-    max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
+    max_clients: 8         # [1, 1024]; connections served at once; at the limit a newcomer evicts the oldest client that sent nothing and was never served, else it is answered "too many clients" and closed
     idle_timeout_s: 10     # s, [0.01, 3600]; a request not complete this long after connect or the last reply: disconnected
+    request_timeout_s: 1   # s, [0.01, 3600]; a request begun (its first byte read) not complete this long after: disconnected
   autostart: false         # true | false; take off once mocap and navdata are healthy, fly `mission`, land
   exit_when_landed: false  # true | false; exit 0 once landed after a flight
   shutdown_timeout_ms: 20000  # ms, [100, 600000]; SIGTERM in flight: wait this long for landed, then exit 75
@@ -321,8 +322,9 @@ sim:
     spoof:                 # forged navdata (emergency, battery 0 %, landed) and mocap (displaced) sent to the daemon
       at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
       duration_s: 0        # s, [0, 86400]
-      address: 127.0.0.2   # IPv4 they come from (a local address; the real port numbers)
+      address: 127.0.0.2   # IPv4 they come from (a local address; the real port numbers where free: on 127.0.0.1, the servers' own address, another port)
       offset_m: [1, 0, 0]  # m, each [-1000, 1000]; added to the forged mocap position (world frame)
+      seqno_ahead: 0       # [0, 1000000000]; the forged VRPN reports are numbered this far past the true stream's next seqno
   target:                  # a moving target body for mission.type follow: serve publishes it over VRPN, run flies it in-process
     enabled: false         # true | false; default false
     tracker: target        # VRPN tracker name (added to sim.vrpn.trackers); match mocap.extra_trackers and mission.follow.tracker

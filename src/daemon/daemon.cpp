@@ -2,7 +2,6 @@
 
 #include <pthread.h>
 #include <sched.h>
-#include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
 
@@ -23,6 +22,7 @@
 #include "quadtrack/ardrone/session/session.hpp"
 #include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
+#include "quadtrack/common/process_signals.hpp"
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
 #include "quadtrack/daemon/io/control_protocol.hpp"
@@ -130,13 +130,15 @@ void log_link_counters(const ardrone::SessionStatus& session, const mocap::Clien
   spdlog::info(
       "links: navdata accepted={} rejected={} foreign={} stale={} missing={} reconnects={} "
       "drone_restarted={} link_lost={} at_datagrams={} at_commands={} send_errors={}; "
-      "mocap poses={} rejected={} rejected_source={} rejected_pose={} udp_lost={} "
-      "udp_out_of_order={} late_reports={} reconnects={} refused_jump={} relocations={}",
+      "mocap poses={} rejected={} rejected_source={} udp_foreign={} rejected_pose={} udp_lost={} "
+      "udp_out_of_order={} udp_jumps={} late_reports={} reconnects={} refused_jump={} "
+      "relocations={}",
       n.navdata.accepted, n.navdata.rejected_total(), n.navdata_foreign, n.navdata_stale,
       n.navdata_missing, n.reconnects, errors(ardrone::SessionError::kDroneRestarted),
       errors(ardrone::SessionError::kLinkLost), n.at_datagrams_sent, n.at_commands_sent,
-      n.send_errors, m.poses, m.rejected.total(), m.rejected_source, m.rejected_pose, m.udp_lost,
-      m.udp_out_of_order, m.late_reports, m.reconnects, loop.poses_refused, loop.pose_relocations);
+      n.send_errors, m.poses, m.rejected.total(), m.rejected_source, m.udp_foreign, m.rejected_pose,
+      m.udp_lost, m.udp_out_of_order, m.udp_jumps, m.late_reports, m.reconnects, loop.poses_refused,
+      loop.pose_relocations);
 }
 
 }  // namespace
@@ -573,12 +575,9 @@ Daemon::~Daemon() = default;
 
 int Daemon::run() {
   Impl& d = *impl_;
-  // Signals go to main only: block them before any thread starts.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // Signals go to main only: block them before any thread starts (main()
+  // did already, before the logger's thread; this keeps run() safe alone).
+  block_process_signals();
 
   try {
     d.session->start();
@@ -616,14 +615,17 @@ int Daemon::run() {
   int code = kExitOk;
   TimePoint shutdown_deadline{};
   while (!d.exit_now.load()) {
-    const timespec wait{0, 100'000'000};
-    const int sig = sigtimedwait(&signals, nullptr, &wait);
-    if ((sig == SIGTERM || sig == SIGINT) && !d.shutdown.load()) {
+    const auto sig = wait_process_signal(std::chrono::milliseconds(100));
+    if (sig && sig->action == SignalAction::kIgnore) {
+      spdlog::warn("{}: ignored ({})", sig->name,
+                   d.airborne.load() ? "flying on" : "on the ground");
+    } else if (sig && !d.shutdown.load()) {
       d.shutdown.store(true);
       d.notifier.stopping();
       shutdown_deadline = Clock::now() + from_seconds(d.settings.shutdown_timeout_s);
-      spdlog::info("{}: {}", sig == SIGTERM ? "SIGTERM" : "SIGINT",
-                   d.airborne.load() ? "landing before exit" : "exiting");
+      spdlog::info("{}: {}", sig->name, d.airborne.load() ? "landing before exit" : "exiting");
+    } else if (sig) {
+      spdlog::info("{}: already stopping", sig->name);
     }
     if (d.shutdown.load() && Clock::now() > shutdown_deadline) {
       spdlog::error("still airborne {:.0f} s after the stop signal: exiting anyway",

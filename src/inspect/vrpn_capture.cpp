@@ -57,6 +57,7 @@ void add(vrpn::Counters& sum, const vrpn::Counters& c) {
   sum.redescriptions += c.redescriptions;
   sum.udp_lost += c.udp_lost;
   sum.udp_out_of_order += c.udp_out_of_order;
+  sum.udp_jumps += c.udp_jumps;
   sum.udp_resyncs += c.udp_resyncs;
   for (std::size_t i = 0; i < sum.rejected.by_reason.size(); ++i)
     sum.rejected.by_reason[i] += c.rejected.by_reason[i];

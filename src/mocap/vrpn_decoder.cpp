@@ -43,7 +43,7 @@ void LinkDecoder::reset() {
   peer_udp_ = {};
   udp_sequence_started_ = false;
   udp_expected_seqno_ = 0;
-  late_run_ = 0;
+  other_run_ = 0;
 }
 
 bool LinkDecoder::track_udp_sequence(std::uint32_t seqno) {
@@ -52,15 +52,24 @@ bool LinkDecoder::track_udp_sequence(std::uint32_t seqno) {
   } else {
     // Signed distance, so that a late datagram is not read as a huge gap.
     const auto ahead = static_cast<std::int32_t>(seqno - udp_expected_seqno_);
-    if (ahead < 0) {
-      ++counters_.udp_out_of_order;
-      if (++late_run_ < kResyncAfterLate) return true;
-      ++counters_.udp_resyncs;  // follow the new numbering from here
+    if (ahead < 0 || ahead > kMaxSeqnoJump) {
+      // Late, or far ahead: not this numbering. Dropped, unless it is a new
+      // numbering (a restarted peer) that stands on its own: a run of it in
+      // kResyncAfterLate datagrams with none of the old numbering between.
+      // Counting datagrams, not messages: one forged datagram of many
+      // messages is not a run, and the true stream ends any run it meets.
+      ++(ahead < 0 ? counters_.udp_out_of_order : counters_.udp_jumps);
+      if (counters_.datagrams != other_run_datagram_) {
+        other_run_datagram_ = counters_.datagrams;
+        ++other_run_;
+      }
+      if (other_run_ < kResyncAfterLate) return true;
+      ++counters_.udp_resyncs;  // follow the new numbering from here; no loss is counted
     } else {
-      counters_.udp_lost += static_cast<std::uint64_t>(ahead);
+      counters_.udp_lost += static_cast<std::uint64_t>(ahead);  // at most kMaxSeqnoJump
     }
   }
-  late_run_ = 0;
+  other_run_ = 0;
   udp_expected_seqno_ = seqno + 1;
   return false;
 }

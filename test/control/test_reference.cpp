@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -70,6 +71,58 @@ TEST_CASE("waypoints are flown at constant speed - yaw interpolated") {
   CHECK_THROWS_AS(PathReference({Target::Zero()}, 1.0, false, 0), std::invalid_argument);
   const PathReference single({Target(1, 1, 1, 0)}, 1.0, false);
   CHECK(single.sample(3.0).w == Target(1, 1, 1, 0));
+}
+
+TEST_CASE("a waypoint path that climbs: 3-D legs at the path speed (issue 25)") {
+  // A vertical leg (1 m straight up), then a climbing one (1 m along x and 1 m up).
+  const double speed = 0.5;
+  const PathReference path({Target(0, 0, 1, 0), Target(0, 0, 2, 0), Target(1, 0, 3, 0)}, speed,
+                           false);
+  const double length = 1.0 + std::sqrt(2.0);  // m, the 3-D length
+  CHECK(path.legs_per_lap() == 2);             // the vertical leg is not dropped
+  CHECK(path.duration_s() == Approx(length / speed));
+  // Half way up the vertical leg: climbing at the speed, not stepping.
+  auto s = path.sample(1.0);
+  CHECK(s.w(2) == Approx(1.5));
+  CHECK(s.w_dot(2) == Approx(speed));
+  CHECK(s.w_dot.head<3>().norm() == Approx(speed));
+  CHECK(s.segment == 0);
+  // On the climbing leg: |dw/dt| is the speed, not sqrt(2) times it.
+  s = path.sample(2.0 / speed + 1.0);
+  CHECK(s.segment == 1);
+  CHECK(s.w_dot.head<3>().norm() == Approx(speed));
+  CHECK(s.w_dot(0) == Approx(speed / std::sqrt(2.0)));
+  CHECK(s.w_dot(2) == Approx(speed / std::sqrt(2.0)));
+  // The samples themselves move at the speed (a finite difference every 20 ms,
+  // away from the corner): no step in altitude anywhere along the path.
+  const double h = 0.02;
+  double fastest = 0, slowest = 1e9;
+  for (double t = 0.01; t + h < path.duration_s(); t += h) {
+    if (std::abs(t - 1.0 / speed) < h) continue;  // the corner
+    const double v = (path.sample(t + h).w - path.sample(t).w).head<3>().norm() / h;
+    fastest = std::max(fastest, v);
+    slowest = std::min(slowest, v);
+  }
+  CHECK(fastest == Approx(speed).epsilon(1e-6));
+  CHECK(slowest == Approx(speed).epsilon(1e-6));
+  CHECK(path.sample(length / speed + 0.01).finished);
+  CHECK_FALSE(path.sample(length / speed - 0.01).finished);
+}
+
+TEST_CASE("the square's direction: ccw turns left - cw turns right - both start along +x") {
+  for (const bool clockwise : {false, true}) {
+    INFO((clockwise ? "cw" : "ccw"));
+    const auto sq = PathReference::square(2.0, 0.5, 1.0, 0, 0, 0, clockwise, 1);
+    const auto first = sq.sample(1.0).w_dot;   // first side
+    const auto second = sq.sample(5.0).w_dot;  // second side
+    CHECK(first(0) == Approx(0.5));
+    CHECK(first(1) == Approx(0.0).margin(1e-12));
+    // The turn's sign: the z of first x second (positive: a left turn).
+    const double turn = first(0) * second(1) - first(1) * second(0);
+    CHECK((clockwise ? turn < 0 : turn > 0));
+    // The far corner: (2, 2) counter-clockwise, (2, -2) clockwise.
+    CHECK(sq.sample(8.0).w(1) == Approx(clockwise ? -2.0 : 2.0));
+  }
 }
 
 TEST_CASE("a CSV trajectory is interpolated - with its slope as derivative") {

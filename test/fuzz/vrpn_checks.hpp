@@ -93,7 +93,11 @@ inline void check_counters(const vrpn::Counters& c) {
   for (const auto n : c.by_kind) kinds += n;
   FUZZ_CHECK(kinds == c.messages);
   FUZZ_CHECK(c.tcp_messages + c.udp_messages == c.messages);
-  FUZZ_CHECK(c.udp_resyncs <= c.udp_out_of_order);
+  FUZZ_CHECK(c.udp_resyncs <= c.udp_out_of_order + c.udp_jumps);
+  // A forged seqno cannot make udp_lost absurd: each framed UDP message adds
+  // at most kMaxSeqnoJump (issue 25: one made it 2,157,961,719).
+  FUZZ_CHECK(c.udp_lost <= static_cast<std::uint64_t>(vrpn::LinkDecoder::kMaxSeqnoJump) *
+                               (c.udp_messages + c.rejected.total()));
 }
 
 }  // namespace quadtrack::fuzz

@@ -358,25 +358,78 @@ TEST_CASE("UDP sequence gaps are counted as loss and late datagrams as out of or
   CHECK(decoder.counters().udp_messages == 11);
 }
 
-TEST_CASE(
-    "UDP numbering that jumps ahead (a restarted peer or a corrupted seqno) is followed again") {
+TEST_CASE("a UDP seqno far ahead is distrusted - the true numbering goes on (issue 25)") {
   LinkDecoder decoder;
   describe_server(decoder);
   UdpSender send{decoder};
   const bool& late = send.late;
   send(100);
-  send(100 + (1u << 24));  // a corrupted seqno far ahead: taken, the rest now look late
-  CHECK_FALSE(late);
+  // Forged (or corrupted) seqnos far ahead, between the true ones: each is
+  // dropped, the true stream is not taken for late, and no loss is invented.
   std::uint32_t s = 101;
-  for (int i = 1; i < LinkDecoder::kResyncAfterLate; ++i) {
-    send(s++);
+  for (int i = 0; i < 50; ++i) {
+    send(0x80000000u + static_cast<std::uint32_t>(i));
     CHECK(late);
+    send(s++);
+    CHECK_FALSE(late);
   }
-  send(s++);  // the run is long enough: the numbering is followed again
-  CHECK_FALSE(late);
-  CHECK(decoder.counters().udp_resyncs == 1);
+  CHECK(decoder.counters().udp_jumps == 50);
+  CHECK(decoder.counters().udp_lost == 0);
+  CHECK(decoder.counters().udp_resyncs == 0);
+  // A gap up to kMaxSeqnoJump is loss; one past it is distrusted.
+  s += LinkDecoder::kMaxSeqnoJump;
   send(s++);
   CHECK_FALSE(late);
+  CHECK(decoder.counters().udp_lost == static_cast<std::uint64_t>(LinkDecoder::kMaxSeqnoJump));
+  send(s + LinkDecoder::kMaxSeqnoJump + 1);
+  CHECK(late);
+  CHECK(decoder.counters().udp_lost == static_cast<std::uint64_t>(LinkDecoder::kMaxSeqnoJump));
+}
+
+TEST_CASE("UDP numbering that moved for good (a restarted peer) is followed after a run") {
+  for (const std::uint32_t jump : {1u << 24, 0u}) {  // far ahead; back to the start
+    INFO("new numbering from " << jump);
+    LinkDecoder decoder;
+    describe_server(decoder);
+    UdpSender send{decoder};
+    const bool& late = send.late;
+    for (std::uint32_t s = 5000; s < 5010; ++s) send(s);
+    std::uint32_t s = jump;
+    for (int i = 1; i < LinkDecoder::kResyncAfterLate; ++i) {
+      send(s++);
+      CHECK(late);
+    }
+    send(s++);  // the run is long enough: the numbering is followed again
+    CHECK_FALSE(late);
+    CHECK(decoder.counters().udp_resyncs == 1);
+    send(s++);
+    CHECK_FALSE(late);
+    CHECK(decoder.counters().udp_lost == 0);
+  }
+}
+
+TEST_CASE("a run of the other numbering counts datagrams - not messages in one datagram") {
+  LinkDecoder decoder;
+  describe_server(decoder);
+  UdpSender send{decoder};
+  send(100);
+  // One datagram of 20 messages numbered far ahead: all dropped, no resync.
+  std::vector<std::uint8_t> buffer(4096);
+  MessageWriter writer(buffer);
+  for (std::uint32_t i = 0; i < 20; ++i) {
+    const auto body = writer.append_uninitialized({0, {}, 1, 4, 0x40000000u + i}, 64);
+    REQUIRE(body.size() == 64);
+    std::memcpy(body.data(), kE7.data() + 24, 64);
+  }
+  int dropped = 0;
+  {
+    DatagramReader reader(decoder, writer.data());
+    for (Decoded m; reader.next(m) == ReadStatus::kMessage;) dropped += m.late ? 1 : 0;
+  }
+  CHECK(dropped == 20);
+  CHECK(decoder.counters().udp_resyncs == 0);
+  send(101);
+  CHECK_FALSE(send.late);
 }
 
 TEST_CASE(

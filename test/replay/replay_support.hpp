@@ -6,8 +6,11 @@
 #include <pcap/pcap.h>
 #include <stdlib.h>
 
+#include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -124,6 +127,89 @@ inline bool reframe(const std::string& in, const std::string& out, int link_type
   pcap_close(dead);
   pcap_close(src);
   return true;
+}
+
+// Copies a capture (any link type) with every progressive AT*PCMD / PCMD_MAG
+// moved by `delta` on roll, pitch, gaz and yaw: as if the daemon that flew
+// had computed other commands. The IP and UDP lengths follow the new text
+// (UDP checksum 0: none). Returns the number of commands changed, -1 on error.
+inline int shift_pcmds(const std::string& in, const std::string& out,
+                       const std::array<float, 4>& delta) {
+  char errbuf[PCAP_ERRBUF_SIZE] = {};
+  pcap_t* src =
+      pcap_open_offline_with_tstamp_precision(in.c_str(), PCAP_TSTAMP_PRECISION_NANO, errbuf);
+  if (src == nullptr || pcap_datalink(src) != DLT_LINUX_SLL) return -1;
+  pcap_t* dead =
+      pcap_open_dead_with_tstamp_precision(DLT_LINUX_SLL, 65535, PCAP_TSTAMP_PRECISION_NANO);
+  pcap_dumper_t* dumper = pcap_dump_open(dead, out.c_str());
+  if (dumper == nullptr) return -1;
+  const auto shift = [&](const std::string& text, int& changed) {
+    std::string result;
+    std::size_t at = 0;
+    while (true) {
+      const auto start = text.find("AT*PCMD", at);
+      if (start == std::string::npos) break;
+      const auto end = text.find('\r', start);
+      const auto eq = text.find('=', start);
+      if (end == std::string::npos || eq == std::string::npos || eq > end) break;
+      result += text.substr(at, eq + 1 - at);
+      std::vector<std::string> fields;
+      std::stringstream ss(text.substr(eq + 1, end - eq - 1));
+      for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+      if (fields.size() >= 6 && (std::stol(fields[1]) & 1) != 0) {
+        for (std::size_t i = 0; i < 4; ++i) {
+          const auto bits = static_cast<std::int32_t>(std::stol(fields[2 + i]));
+          float value;
+          std::memcpy(&value, &bits, sizeof value);
+          value += delta[i];
+          std::int32_t moved;
+          std::memcpy(&moved, &value, sizeof moved);
+          fields[2 + i] = std::to_string(moved);
+        }
+        ++changed;
+      }
+      for (std::size_t i = 0; i < fields.size(); ++i) result += (i > 0 ? "," : "") + fields[i];
+      at = end;
+    }
+    return result + text.substr(at);
+  };
+  int changed = 0;
+  pcap_pkthdr* header = nullptr;
+  const u_char* data = nullptr;
+  while (pcap_next_ex(src, &header, &data) == 1) {
+    std::vector<u_char> frame(data, data + header->caplen);
+    constexpr std::size_t kIp = 16;  // the cooked header
+    const std::size_t ihl = frame.size() > kIp ? (frame[kIp] & 0x0f) * 4u : 0;
+    if (frame.size() > kIp + ihl + 8 && frame[kIp + 9] == 17) {
+      const std::size_t udp = kIp + ihl;
+      const std::string payload(frame.begin() + static_cast<long>(udp + 8), frame.end());
+      const std::string moved = shift(payload, changed);
+      if (moved != payload) {
+        frame.resize(udp + 8);
+        frame.insert(frame.end(), moved.begin(), moved.end());
+        const std::size_t ip_total = frame.size() - kIp, udp_length = moved.size() + 8;
+        frame[kIp + 2] = static_cast<u_char>(ip_total >> 8);
+        frame[kIp + 3] = static_cast<u_char>(ip_total);
+        frame[udp + 4] = static_cast<u_char>(udp_length >> 8);
+        frame[udp + 5] = static_cast<u_char>(udp_length);
+        frame[udp + 6] = frame[udp + 7] = 0;
+        frame[kIp + 10] = frame[kIp + 11] = 0;  // the IPv4 header checksum, again
+        std::uint32_t sum = 0;
+        for (std::size_t i = 0; i < ihl; i += 2) sum += (frame[kIp + i] << 8) | frame[kIp + i + 1];
+        while (sum >> 16) sum = (sum & 0xffff) + (sum >> 16);
+        frame[kIp + 10] = static_cast<u_char>(~sum >> 8);
+        frame[kIp + 11] = static_cast<u_char>(~sum);
+      }
+    }
+    pcap_pkthdr h = *header;
+    h.caplen = static_cast<bpf_u_int32>(frame.size());
+    h.len = static_cast<bpf_u_int32>(frame.size());
+    pcap_dump(reinterpret_cast<u_char*>(dumper), &h, frame.data());
+  }
+  pcap_dump_close(dumper);
+  pcap_close(dead);
+  pcap_close(src);
+  return changed;
 }
 
 }  // namespace quadtrack::test

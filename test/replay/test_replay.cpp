@@ -93,6 +93,37 @@ TEST_CASE("a changed gain shows in the diff at once") {
   CHECK(largest > 1e-3);
 }
 
+TEST_CASE("the diff sees a change in yaw alone - and in each axis when all four move (issue 25)") {
+  // The recorded commands moved, the replay's not: the diff must see every
+  // axis that moved, and only those. A diff that compared roll, pitch and gaz
+  // only would report the yaw-only capture as identical.
+  const Recorded& rec = recorded_square();
+  const std::string yaw_only = rec.dir + "/yaw-only.pcap";
+  REQUIRE(shift_pcmds(rec.pcap, yaw_only, {0.0f, 0.0f, 0.0f, 0.05f}) > 800);
+  const ReplayResult y = replay_file(square_config(), yaw_only);
+  REQUIRE(y.diff.compared > 800);
+  CHECK(y.diff.flag_mismatches == 0);
+  CHECK(y.diff.max_abs[3] == Approx(0.05).epsilon(1e-3));  // yaw
+  for (std::size_t i = 0; i < 3; ++i) {
+    INFO("axis " << replay::kPcmdAxes[i]);
+    CHECK(y.diff.max_abs[i] == 0.0);
+  }
+
+  const std::string all = rec.dir + "/all-axes.pcap";
+  const std::array<float, 4> delta = {0.01f, -0.02f, 0.03f, -0.04f};
+  REQUIRE(shift_pcmds(rec.pcap, all, delta) > 800);
+  const ReplayResult a = replay_file(square_config(), all);
+  REQUIRE(a.diff.compared > 800);
+  for (std::size_t i = 0; i < 4; ++i) {
+    INFO("axis " << replay::kPcmdAxes[i]);
+    CHECK(a.diff.max_abs[i] == Approx(std::abs(delta[i])).epsilon(1e-3));
+    // Every moving command moved by delta, the hover ones not at all.
+    const double moving = static_cast<double>(a.moving_recorded) / a.diff.compared;
+    const double rms = std::sqrt(a.diff.sum_sq[i] / static_cast<double>(a.diff.compared));
+    CHECK(rms == Approx(std::abs(delta[i]) * std::sqrt(moving)).epsilon(1e-3));
+  }
+}
+
 TEST_CASE("the capture re-framed as tcpdump writes it replays the same") {
   const Recorded& rec = recorded_square();
   const ReplayResult cooked = replay_file(square_config(), rec.pcap);

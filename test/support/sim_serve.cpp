@@ -5,7 +5,8 @@
 namespace quadtrack::test {
 namespace {
 
-std::vector<std::string> serve_args(double duration_s, const std::vector<std::string>& extra) {
+std::vector<std::string> serve_args(double duration_s, const std::vector<std::string>& extra,
+                                    const std::string& truth_path) {
   std::vector<std::string> args = {"serve",
                                    "--config",
                                    QUADTRACK_SOURCE_DIR "/config/sim.yaml",
@@ -21,13 +22,16 @@ std::vector<std::string> serve_args(double duration_s, const std::vector<std::st
     args.push_back("--set");
     args.push_back(s);
   }
+  if (!truth_path.empty()) args.insert(args.end(), {"--truth", truth_path});
   return args;
 }
 
 }  // namespace
 
-SimServe::SimServe(double duration_s, const std::vector<std::string>& extra_sets)
-    : process(QUADTRACK_BINARY_DIR "/quadtrack-sim", serve_args(duration_s, extra_sets)) {}
+SimServe::SimServe(double duration_s, const std::vector<std::string>& extra_sets,
+                   const std::string& truth_path)
+    : process(QUADTRACK_BINARY_DIR "/quadtrack-sim",
+              serve_args(duration_s, extra_sets, truth_path)) {}
 
 bool SimServe::read_ports(std::chrono::milliseconds timeout) {
   const auto line = process.read_line(timeout);

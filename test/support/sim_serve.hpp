@@ -13,8 +13,10 @@ namespace quadtrack::test {
 
 class SimServe {
  public:
-  // `extra_sets` are more `--set key=value` assignments (e.g. sim.faults.*).
-  explicit SimServe(double duration_s, const std::vector<std::string>& extra_sets = {});
+  // `extra_sets` are more `--set key=value` assignments (e.g. sim.faults.*);
+  // `truth_path`: `--truth FILE.csv`, the vehicle's true state (none if "").
+  explicit SimServe(double duration_s, const std::vector<std::string>& extra_sets = {},
+                    const std::string& truth_path = "");
 
   // Reads the "quadtrack-sim serve: drone ... at_port=.. navdata_port=.. vrpn_port=.." line.
   bool read_ports(std::chrono::milliseconds timeout = std::chrono::seconds(10));

@@ -8,14 +8,8 @@
 // answered with an error or the supervisor refused it (the reason is printed);
 // 64 usage; 69 the daemon is not running (or does not answer, or stays busy:
 // too many clients for 3 s, retried with back-off); 77 no permission on the socket.
-#include <poll.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <unistd.h>
-
-#include <algorithm>
-#include <cerrno>
-#include <chrono>
+// land and emergency go over the urgent socket PATH.urgent (a datagram socket
+// no flood of connections can fill), the others over PATH (transport.hpp).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,18 +20,17 @@
 #include <vector>
 
 #include "quadtrack/daemon/io/control_protocol.hpp"
+#include "transport.hpp"
 
 namespace {
 
 using quadtrack::daemon::OperatorCommand;
 using quadtrack::daemon::OperatorRequest;
 
+using quadtrackctl::kExitUnavailable;
+using quadtrackctl::kExitUsage;
+
 constexpr int kExitRefused = 1;
-constexpr int kExitUsage = 64;         // EX_USAGE
-constexpr int kExitUnavailable = 69;   // EX_UNAVAILABLE
-constexpr int kExitNoPermission = 77;  // EX_NOPERM
-constexpr int kReplyTimeoutMs = 5000;
-constexpr std::size_t kMaxReplyBytes = 1 << 20;
 constexpr const char* kDefaultSocket = "/run/quadtrack/ctl.sock";
 
 constexpr const char* kUsage =
@@ -126,99 +119,6 @@ bool parse_args(int argc, char** argv, Args& args) {
   return false;
 }
 
-// The daemon served as many clients as it takes: it read nothing, so trying
-// again is safe for every request (even takeoff or emergency).
-constexpr int kBusy = -1;
-constexpr int kBusyRetryMs = 3000;
-
-bool is_busy_reply(const std::string& reply) {
-  const auto j = nlohmann::json::parse(reply, nullptr, false);
-  return j.is_object() && j.value("ok", true) == false &&
-         j.value("error", "") == "too many clients";
-}
-
-// Sends one request line and reads one reply line. Returns an exit code
-// (0 with `reply` filled) and prints the reason on failure.
-int exchange(const std::string& path, const std::string& request, std::string& reply) {
-  sockaddr_un address{};
-  if (path.size() >= sizeof address.sun_path) {
-    std::fprintf(stderr, "quadtrackctl: socket path '%s' is too long\n", path.c_str());
-    return kExitUsage;
-  }
-  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) {
-    std::fprintf(stderr, "quadtrackctl: socket: %s\n", std::strerror(errno));
-    return kExitUnavailable;
-  }
-  address.sun_family = AF_UNIX;
-  std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
-  // A blocking connect to a full backlog waits for room: bound it (EAGAIN after).
-  const timeval connect_timeout{1, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &connect_timeout, sizeof connect_timeout);
-  if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
-    const int error = errno;
-    ::close(fd);
-    if (error == EAGAIN) return kBusy;  // the daemon's backlog is full: it is not running late
-    if (error == EACCES || error == EPERM) {
-      std::fprintf(stderr, "quadtrackctl: no permission to use %s (%s): are you in its group?\n",
-                   path.c_str(), std::strerror(error));
-      return kExitNoPermission;
-    }
-    std::fprintf(stderr, "quadtrackctl: quadtrackd is not running (cannot connect to %s: %s)\n",
-                 path.c_str(), std::strerror(error));
-    return kExitUnavailable;
-  }
-  std::size_t sent = 0;
-  int send_error = 0;
-  while (sent < request.size()) {
-    const ssize_t n = ::send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      // The daemon may have answered and closed first ("too many clients"): read that.
-      send_error = n < 0 ? errno : EPIPE;
-      break;
-    }
-    sent += static_cast<std::size_t>(n);
-  }
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::milliseconds(kReplyTimeoutMs);
-  char buffer[4096];
-  for (;;) {
-    const auto newline = reply.find('\n');
-    if (newline != std::string::npos) {
-      reply.resize(newline);
-      ::close(fd);
-      return is_busy_reply(reply) ? kBusy : 0;
-    }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                          deadline - std::chrono::steady_clock::now())
-                          .count();
-    pollfd p{fd, POLLIN, 0};
-    const int ready = left > 0 ? ::poll(&p, 1, static_cast<int>(left)) : 0;
-    if (ready < 0 && errno == EINTR) continue;
-    if (ready <= 0) {
-      std::fprintf(stderr, "quadtrackctl: quadtrackd did not answer within %d ms on %s\n",
-                   kReplyTimeoutMs, path.c_str());
-      ::close(fd);
-      return kExitUnavailable;
-    }
-    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-    if (n < 0 && errno == EINTR) continue;
-    if ((n <= 0 || reply.size() > kMaxReplyBytes) && send_error != 0) {
-      std::fprintf(stderr, "quadtrackctl: cannot send to %s: %s\n", path.c_str(),
-                   std::strerror(send_error));
-      ::close(fd);
-      return kExitUnavailable;
-    }
-    if (n <= 0 || reply.size() > kMaxReplyBytes) {
-      std::fprintf(stderr, "quadtrackctl: quadtrackd closed the connection without a reply\n");
-      ::close(fd);
-      return kExitUnavailable;
-    }
-    reply.append(buffer, static_cast<std::size_t>(n));
-  }
-}
-
 std::string text(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
@@ -275,21 +175,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   std::string reply;
-  const std::string request = quadtrack::daemon::format_request(args.request);
-  // Busy (a flood of connections, or other operators): retry for a bounded time.
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyRetryMs);
-  int rc = kBusy;
-  for (int pause_ms = 10;; pause_ms = std::min(pause_ms * 2, 200)) {
-    reply.clear();
-    rc = exchange(args.socket, request, reply);
-    if (rc != kBusy || std::chrono::steady_clock::now() >= give_up) break;
-    ::usleep(static_cast<useconds_t>(pause_ms) * 1000);
-  }
-  if (rc == kBusy) {
-    std::fprintf(stderr, "quadtrackctl: quadtrackd is busy (too many clients) on %s for %d ms\n",
-                 args.socket.c_str(), kBusyRetryMs);
-    return kExitUnavailable;
-  }
+  const int rc = quadtrackctl::exchange(args.socket, args.request, reply);
   if (rc != 0) return rc;
   const auto j = nlohmann::json::parse(reply, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("ok") || !j["ok"].is_boolean()) {

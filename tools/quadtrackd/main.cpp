@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "quadtrack/common/process_signals.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/daemon.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
@@ -30,7 +31,12 @@ constexpr const char* kUsage =
     "usage: quadtrackd [--config FILE] [--set key=value ...] [--check-config]\n"
     "                  [--log-level trace|debug|info|warn|error] [--record FILE.pcap] [--version]\n"
     "  FILE defaults to $QUADTRACK_CONFIG, then /etc/quadtrack/quadtrack.yaml;\n"
-    "  QUADTRACK_SET=\"key=value;key=value\" applies before --set.\n";
+    "  QUADTRACK_SET=\"key=value;key=value\" applies before --set.\n"
+    "signals:\n"
+    "  SIGTERM SIGINT SIGHUP SIGQUIT SIGXCPU  land if airborne, then exit (SIGHUP stays\n"
+    "                                         ignored when started under nohup)\n"
+    "  SIGUSR1 SIGUSR2 SIGALRM SIGTSTP ...    ignored and logged: the flight goes on\n"
+    "  SIGPIPE                                ignored: a closed log pipe does not stop it\n";
 
 struct Args {
   std::string config;
@@ -158,6 +164,9 @@ int main(int argc, char** argv) {
     std::cout << "quadtrackd " << QUADTRACK_VERSION << "\n";
     return 0;
   }
+  // Before the logger's thread starts: no thread may take a signal with its
+  // default action (a SIGHUP or SIGPIPE would end the daemon in flight).
+  block_process_signals();
   // Asynchronous (the flight thread never waits on stderr); under systemd
   // (JOURNAL_STREAM) each line carries its journald priority "<N>".
   daemon::LoggingOptions logging;

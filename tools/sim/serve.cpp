@@ -11,6 +11,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "quadtrack/common/process_signals.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/sim/fake_drone_endpoint.hpp"
 #include "quadtrack/sim/sim_faults.hpp"
@@ -242,7 +244,8 @@ int serve_command(const std::vector<std::string>& args) {
       const auto& o = fault_settings.spoof.offset_m;
       try {
         drone->set_spoof(from);
-        vrpn->set_spoof(from, Eigen::Vector3d(o[0], o[1], o[2]));
+        vrpn->set_spoof(from, Eigen::Vector3d(o[0], o[1], o[2]),
+                        static_cast<std::uint32_t>(fault_settings.spoof.seqno_ahead));
         spdlog::info("fault: spoofed navdata and mocap from {} {}", fault_settings.spoof.address,
                      spoofing ? "start" : "end");
       } catch (const std::system_error& error) {
@@ -292,10 +295,25 @@ int serve_command(const std::vector<std::string>& args) {
               static_cast<unsigned>(drone->navdata_port()), static_cast<unsigned>(vrpn->port()));
   std::fflush(stdout);
 
-  asio::signal_set signals(io, SIGINT, SIGTERM);
-  signals.async_wait([&](const asio::error_code& error, int) {
-    if (!error) io.stop();
-  });
+  // The daemon's table (common/process_signals.hpp): a stop signal ends the
+  // serve as its --duration would (counters printed, exit 0); the others are
+  // logged and ignored, so a test's stray signal cannot end the world under a flight.
+  prepare_process_signals();
+  asio::signal_set signals(io);
+  for (const int number : handled_signal_numbers()) signals.add(number);
+  std::function<void(const asio::error_code&, int)> on_signal;
+  on_signal = [&](const asio::error_code& error, int number) {
+    if (error) return;
+    const ProcessSignal sig = describe_signal(number);
+    if (sig.action == SignalAction::kStop) {
+      spdlog::info("{}: stopping", sig.name);
+      io.stop();
+      return;
+    }
+    spdlog::warn("{}: ignored", sig.name);
+    signals.async_wait(on_signal);
+  };
+  signals.async_wait(on_signal);
   asio::steady_timer deadline(io);
   if (options.duration_s) {
     deadline.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(

@@ -54,7 +54,8 @@ struct Decoded {
   std::span<const std::uint8_t> payload;
   Body body;  // NameDescription for both descriptions; monostate for ping/pong/other/disconnect
   // UDP only: the seqno is behind the expected one (a late or duplicated
-  // datagram); newer news has already arrived.
+  // datagram; newer news has already arrived), or far ahead of it (a forgery
+  // or corruption, until a run confirms a renumbered peer). Dropped.
   bool late = false;
 };
 
@@ -67,8 +68,9 @@ struct Counters {
   std::uint64_t redescriptions = 0;    // an id described again under another name
   std::uint64_t udp_lost = 0;          // UDP messages missing from seqno gaps
   std::uint64_t udp_out_of_order = 0;  // UDP seqno below the expected one (late or duplicate)
-  std::uint64_t udp_resyncs = 0;       // runs of late seqnos taken as a renumbered peer
-  ErrorCounts rejected;                // every rejected message, datagram remainder or cookie
+  std::uint64_t udp_jumps = 0;         // UDP seqno more than kMaxSeqnoJump ahead: distrusted
+  std::uint64_t udp_resyncs = 0;  // runs of late or far-ahead seqnos taken as a renumbered peer
+  ErrorCounts rejected;           // every rejected message, datagram remainder or cookie
   std::uint64_t kind(MessageKind k) const { return by_kind[static_cast<std::size_t>(k)]; }
 };
 
@@ -79,9 +81,14 @@ struct DecoderSettings {
 
 class LinkDecoder {
  public:
-  // A run of this many late UDP messages means the numbering moved (the peer
-  // restarted, or a corrupted seqno far ahead was followed): follow it again.
+  // A run of late or far-ahead UDP messages in this many datagrams, with no
+  // message of the current numbering between, means the numbering moved (the
+  // peer restarted): follow it.
   static constexpr int kResyncAfterLate = 8;
+  // A seqno further ahead than this is not taken as loss: it is distrusted
+  // (a forged seqno once made udp_lost 2,157,961,719 and starved the true
+  // stream as "late"). 1024 messages: over 3 s of reports at 300 Hz.
+  static constexpr std::int32_t kMaxSeqnoJump = 1024;
 
   explicit LinkDecoder(const DecoderSettings& settings = {});
 
@@ -120,7 +127,8 @@ class LinkDecoder {
   std::array<char, 64> peer_udp_host_{};
   bool udp_sequence_started_ = false;
   std::uint32_t udp_expected_seqno_ = 0;
-  int late_run_ = 0;
+  int other_run_ = 0;                     // datagrams in the current run outside the numbering
+  std::uint64_t other_run_datagram_ = 0;  // counters_.datagrams of the run's last one
 };
 
 enum class ReadStatus : std::uint8_t {

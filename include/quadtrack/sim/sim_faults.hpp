@@ -66,6 +66,7 @@ struct SpoofFault {
   FaultWindow window;
   std::string address = "127.0.0.2";  // IPv4 the spoofed datagrams come from (a local address)
   std::array<double, 3> offset_m{1.0, 0.0, 0.0};  // m, added to the spoofed mocap position
+  int seqno_ahead = 0;  // added to the link's next VRPN seqno in the forged reports
 };
 
 struct SimFaultSettings {

@@ -85,9 +85,12 @@ class VrpnServer {
   void set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed);
   void set_udp_faults_active(bool active);
   // Each report cycle also sends every UDP link a forged report, displaced by
-  // `offset_m` (world frame), from `address` (the server's port number there);
-  // nullopt stops it. Throws std::system_error if the address cannot be bound.
-  void set_spoof(const std::optional<std::string>& address, const Eigen::Vector3d& offset_m);
+  // `offset_m` (world frame), from `address` (the server's port number there,
+  // or any free port: on the server's own address another port than its
+  // link's), numbered `seqno_ahead` past the link's next seqno; nullopt stops
+  // it. Throws std::system_error if the address cannot be bound.
+  void set_spoof(const std::optional<std::string>& address, const Eigen::Vector3d& offset_m,
+                 std::uint32_t seqno_ahead = 0);
 
   VrpnServerCounters counters() const;
   const VrpnServerSettings& settings() const;

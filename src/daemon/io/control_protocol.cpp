@@ -1,8 +1,12 @@
 #include "quadtrack/daemon/io/control_protocol.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "quadtrack/daemon/io/daemon_status.hpp"
 
@@ -29,6 +33,32 @@ ParseResult fail(const char* reason) {
   result.error = reason;
   return result;
 }
+
+// nlohmann keeps the last of two equal keys: {"cmd":"status","cmd":"land"}
+// would land while a reader of the first key sees a status request. The
+// parser's callback sees every key of every object as it is read.
+struct DuplicateKeys {
+  std::vector<std::vector<std::string>> open;  // the keys of each object being read
+  bool found = false;
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      open.emplace_back();
+    } else if (event == Event::object_end) {
+      if (!open.empty()) open.pop_back();
+    } else if (event == Event::key && !open.empty() && parsed.is_string()) {
+      auto& keys = open.back();
+      const auto& key = parsed.get_ref<const std::string&>();
+      if (std::find(keys.begin(), keys.end(), key) != keys.end()) {
+        found = true;
+      } else {
+        keys.push_back(key);
+      }
+    }
+    return true;
+  }
+};
 
 ParseResult parse_object(const nlohmann::json& j) {
   if (!j.is_object()) return fail("request is not a JSON object");
@@ -99,8 +129,10 @@ ParseResult parse_request(std::string_view line) noexcept {
   if (line.find('\0') != std::string_view::npos) return fail("request contains a NUL byte");
   try {
     // allow_exceptions = false: a syntax error yields a discarded value instead of a throw.
-    const nlohmann::json j = nlohmann::json::parse(line.begin(), line.end(), nullptr, false);
+    DuplicateKeys keys;
+    const nlohmann::json j = nlohmann::json::parse(line.begin(), line.end(), std::ref(keys), false);
     if (j.is_discarded()) return fail("malformed JSON");
+    if (keys.found) return fail("duplicate key in the request");
     return parse_object(j);
   } catch (...) {  // bad_alloc, or anything the library might still throw: never past here
     return fail("request could not be parsed");

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <asio/local/datagram_protocol.hpp>
 #include <asio/local/stream_protocol.hpp>
 #include <asio/steady_timer.hpp>
 #include <asio/write.hpp>
@@ -19,22 +20,33 @@
 
 namespace quadtrack::daemon {
 
+using asio::local::datagram_protocol;
 using asio::local::stream_protocol;
+
+namespace {
+// The urgent socket is bound under this name, given its mode, then renamed
+// into place: no sender ever sees it with the umask's mode.
+constexpr const char* kUrgentTemporarySuffix = ".urgent~";
+}  // namespace
 
 ControlSocketSettings ControlSocketSettings::from_config(const config::Config& config) {
   ControlSocketSettings s;
   s.path = config.get_string("daemon.socket", s.path);
-  constexpr std::size_t kMaxPath = sizeof(sockaddr_un::sun_path) - 1;
+  static_assert(kMaxControlSocketPath + std::string_view(kUrgentTemporarySuffix).size() ==
+                sizeof(sockaddr_un::sun_path) - 1);
   if (s.path.empty()) throw config::ConfigError("daemon.socket", "must name a path");
-  if (s.path.size() > kMaxPath) {
-    throw config::ConfigError("daemon.socket", "'" + s.path + "' is " +
-                                                   std::to_string(s.path.size()) +
-                                                   " bytes, a Unix socket path allows at most " +
-                                                   std::to_string(kMaxPath));
+  if (s.path.size() > kMaxControlSocketPath) {
+    throw config::ConfigError("daemon.socket",
+                              "'" + s.path + "' is " + std::to_string(s.path.size()) +
+                                  " bytes, at most " + std::to_string(kMaxControlSocketPath) +
+                                  " (a Unix socket path allows 107, and the urgent socket beside "
+                                  "it needs 8 more)");
   }
   s.max_clients = config.get_int("daemon.control.max_clients", s.max_clients, 1, 1024);
   s.idle_timeout_s =
       config.get_double("daemon.control.idle_timeout_s", s.idle_timeout_s, 0.01, 3600.0);
+  s.request_timeout_s =
+      config.get_double("daemon.control.request_timeout_s", s.request_timeout_s, 0.01, 3600.0);
   return s;
 }
 
@@ -49,6 +61,7 @@ class ControlServer : public std::enable_shared_from_this<ControlServer> {
         settings_(std::move(settings)),
         handler_(std::move(handler)),
         acceptor_(io),
+        urgent_(io),
         retry_timer_(io) {}
 
   void start();
@@ -60,18 +73,31 @@ class ControlServer : public std::enable_shared_from_this<ControlServer> {
   const ControlSocketSettings settings_;
   ControlHandler handler_;
   stream_protocol::acceptor acceptor_;
+  datagram_protocol::socket urgent_;
   asio::steady_timer retry_timer_;
   std::set<std::shared_ptr<ControlClient>> clients_;
   std::atomic<std::size_t> client_count_{0};
   bool running_ = false;
   bool bound_ = false;
+  bool urgent_bound_ = false;
 
   std::atomic<std::uint64_t> accepted_{0}, refused_{0}, requests_{0}, bad_requests_{0},
-      oversized_{0}, idle_closed_{0}, handler_errors_{0};
+      oversized_{0}, idle_closed_{0}, evicted_{0}, handler_errors_{0}, urgent_requests_{0},
+      urgent_refused_{0};
 
  private:
   void accept_next();
   void refuse(stream_protocol::socket socket);
+  bool evict_oldest_idle();
+  void start_urgent();
+  void receive_urgent();
+  void answer_urgent(std::size_t size);
+
+  // One datagram: a request line of kMaxRequestBytes plus "\r\n", and one
+  // byte more to tell a datagram that was too long.
+  std::array<char, kMaxRequestBytes + 3> urgent_buffer_{};
+  datagram_protocol::endpoint urgent_sender_;
+  std::string urgent_reply_;
 };
 
 // One connection: read a line, answer it, read the next. One request in
@@ -87,6 +113,12 @@ class ControlClient : public std::enable_shared_from_this<ControlClient> {
     watch_idle();
     next();
   }
+
+  // Connected, never served, no request begun: what the server may evict
+  // when it is full. A client that has had a reply keeps its slot (an
+  // operator's open connection is not given up to a flood).
+  bool evictable() const { return !closed_ && !served_ && used_ == 0 && !writing_; }
+  std::chrono::steady_clock::time_point idle_since() const { return idle_since_; }
 
   void close() {
     if (closed_) return;
@@ -106,9 +138,21 @@ class ControlClient : public std::enable_shared_from_this<ControlClient> {
   // reply, never by a read, so a slow client (a byte at a time) cannot hold a
   // slot longer than a silent one.
   void touch() {
-    deadline_ = std::chrono::steady_clock::now() +
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(server_->settings_.idle_timeout_s));
+    idle_since_ = std::chrono::steady_clock::now();
+    deadline_ = idle_since_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(server_->settings_.idle_timeout_s));
+  }
+
+  // The first bytes of a request: the rest must follow within the request
+  // timeout (a half request cannot hold a slot for the whole idle timeout).
+  void begin_request() {
+    const auto limit = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(server_->settings_.request_timeout_s));
+    if (limit < deadline_) {
+      deadline_ = limit;
+      watch_idle();  // re-arms the timer for the earlier deadline
+    }
   }
 
   void watch_idle() {
@@ -184,20 +228,24 @@ class ControlClient : public std::enable_shared_from_this<ControlClient> {
                               }
                               // No touch(): a request must be complete within the
                               // timeout however slowly it trickles in.
+                              if (self->used_ == 0 && n > 0) self->begin_request();
                               self->used_ += n;
                               self->next();
                             });
   }
 
   void write(bool close_after) {
+    writing_ = true;
     asio::async_write(
         socket_, asio::buffer(reply_),
         [self = shared_from_this(), close_after](asio::error_code error, std::size_t) {
+          self->writing_ = false;
           if (self->closed_) return;
           if (error || close_after) {
             self->close();
             return;
           }
+          self->served_ = true;
           self->touch();
           self->next();
         });
@@ -207,9 +255,12 @@ class ControlClient : public std::enable_shared_from_this<ControlClient> {
   stream_protocol::socket socket_;
   asio::steady_timer timer_;
   std::chrono::steady_clock::time_point deadline_{};
+  std::chrono::steady_clock::time_point idle_since_{};
   std::array<char, kBufferBytes> buffer_{};
   std::size_t used_ = 0;
   std::string reply_;
+  bool writing_ = false;
+  bool served_ = false;  // a reply was written: no longer evictable
   bool closed_ = false;
 };
 
@@ -262,8 +313,72 @@ void ControlServer::start() {
     stop();
     throw ControlSocketError("control socket '" + path + "': cannot listen: " + error.message());
   }
+  try {
+    start_urgent();
+  } catch (...) {
+    stop();
+    throw;
+  }
   running_ = true;
   accept_next();
+  receive_urgent();
+}
+
+void ControlServer::start_urgent() {
+  const std::string path = urgent_socket_path(settings_.path);
+  const std::string temporary = settings_.path + kUrgentTemporarySuffix;
+  for (const std::string& p : {path, temporary}) {
+    struct stat info {};
+    if (::lstat(p.c_str(), &info) == 0) {
+      if (!S_ISSOCK(info.st_mode))
+        throw ControlSocketError("urgent socket '" + p + "' exists and is not a socket");
+      ::unlink(p.c_str());  // stale: the stream socket's check found no daemon running
+    }
+  }
+  asio::error_code error;
+  urgent_.open(datagram_protocol(), error);
+  if (!error) urgent_.bind(datagram_protocol::endpoint(temporary), error);
+  if (error)
+    throw ControlSocketError("urgent socket '" + temporary + "': cannot bind: " + error.message());
+  if (::chmod(temporary.c_str(), 0660) != 0 || ::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(temporary.c_str());
+    throw ControlSocketError("urgent socket '" + path + "': cannot set mode 0660: " + why);
+  }
+  urgent_bound_ = true;
+  urgent_.non_blocking(true, error);  // replies never wait on a client's full queue
+}
+
+void ControlServer::receive_urgent() {
+  urgent_.async_receive_from(asio::buffer(urgent_buffer_), urgent_sender_,
+                             [self = shared_from_this()](asio::error_code error, std::size_t n) {
+                               if (!self->running_ || error == asio::error::operation_aborted)
+                                 return;
+                               if (!self->urgent_.is_open()) return;
+                               if (!error) self->answer_urgent(n);
+                               self->receive_urgent();
+                             });
+}
+
+void ControlServer::answer_urgent(std::size_t size) {
+  std::string_view line(urgent_buffer_.data(), size);
+  const ParseResult parsed = size == urgent_buffer_.size()
+                                 ? ParseResult{false, {}, "request line too long"}
+                                 : parse_request(line);
+  if (!parsed.ok) {
+    ++urgent_refused_;
+    urgent_reply_ = reply_error(parsed.error);
+  } else if (!is_urgent(parsed.request.command)) {
+    ++urgent_refused_;
+    urgent_reply_ = reply_error("the urgent socket takes land and emergency only");
+  } else {
+    ++urgent_requests_;
+    urgent_reply_ = handle(line);
+  }
+  // A sender without an address (not bound) cannot be answered; its request still counts.
+  if (urgent_sender_.size() <= sizeof(sa_family_t)) return;
+  asio::error_code ignored;
+  urgent_.send_to(asio::buffer(urgent_reply_), urgent_sender_, 0, ignored);
 }
 
 void ControlServer::stop() {
@@ -271,10 +386,13 @@ void ControlServer::stop() {
   asio::error_code ignored;
   acceptor_.close(ignored);
   retry_timer_.cancel();
+  urgent_.close(ignored);
   const auto clients = clients_;  // close() removes each from clients_
   for (const auto& client : clients) client->close();
   if (bound_) ::unlink(settings_.path.c_str());
+  if (urgent_bound_) ::unlink(urgent_socket_path(settings_.path).c_str());
   bound_ = false;
+  urgent_bound_ = false;
 }
 
 void ControlServer::remove(ControlClient* client) {
@@ -300,7 +418,10 @@ void ControlServer::accept_next() {
           });
           return;
         }
-        if (self->clients_.size() >= static_cast<std::size_t>(self->settings_.max_clients)) {
+        const auto full = [&] {
+          return self->clients_.size() >= static_cast<std::size_t>(self->settings_.max_clients);
+        };
+        if (full() && !self->evict_oldest_idle()) {
           self->refuse(std::move(socket));
         } else {
           ++self->accepted_;
@@ -311,6 +432,21 @@ void ControlServer::accept_next() {
         }
         self->accept_next();
       });
+}
+
+// Makes room for a new connection: closes the oldest client that has sent
+// nothing and was never served (none mid-request, none an operator is using,
+// is closed for another). False if there is none.
+bool ControlServer::evict_oldest_idle() {
+  std::shared_ptr<ControlClient> oldest;
+  for (const auto& client : clients_) {
+    if (client->evictable() && (!oldest || client->idle_since() < oldest->idle_since()))
+      oldest = client;
+  }
+  if (!oldest) return false;
+  ++evicted_;
+  oldest->close();
+  return true;
 }
 
 void ControlServer::refuse(stream_protocol::socket socket) {
@@ -352,6 +488,9 @@ ControlSocket::~ControlSocket() { server_->stop(); }
 void ControlSocket::start() { server_->start(); }
 void ControlSocket::stop() { server_->stop(); }
 const std::string& ControlSocket::path() const { return server_->settings_.path; }
+std::string ControlSocket::urgent_path() const {
+  return urgent_socket_path(server_->settings_.path);
+}
 std::size_t ControlSocket::clients() const {
   return server_->client_count_.load(std::memory_order_relaxed);
 }
@@ -364,7 +503,10 @@ ControlSocketCounters ControlSocket::counters() const {
   c.bad_requests = server_->bad_requests_.load();
   c.oversized = server_->oversized_.load();
   c.idle_closed = server_->idle_closed_.load();
+  c.evicted = server_->evicted_.load();
   c.handler_errors = server_->handler_errors_.load();
+  c.urgent_requests = server_->urgent_requests_.load();
+  c.urgent_refused = server_->urgent_refused_.load();
   return c;
 }
 

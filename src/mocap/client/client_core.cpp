@@ -141,6 +141,8 @@ void ClientCore::begin_attempt() {
   ++generation_;
   close_sockets();
   linked_ = false;
+  udp_peer_locked_ = false;  // a new link: its first valid datagram names its sender
+  foreign_at_link_ = counters_.udp_foreign;
   decoder_.reset();
   stream_.reset();
   encoder_.reset_sequence();
@@ -522,15 +524,41 @@ void ClientCore::on_datagram(std::size_t size, TimePoint now) {
     publish_counters();
     return;
   }
+  // The server's address, but not the port this link's reports come from:
+  // anyone on that host can send from there (issue 25: forged reports from
+  // 127.0.0.1 steered the drone out of the geofence).
+  if (udp_peer_locked_ && datagram_source_ != udp_peer_) {
+    const std::uint64_t on_link = ++counters_.udp_foreign - foreign_at_link_;
+    if ((on_link & (on_link - 1)) == 0) {  // the 1st, 2nd, 4th, 8th ... of this link
+      spdlog::warn(
+          "mocap: UDP datagram from {}:{} refused: this link's reports come from {}:{} "
+          "({} refused on this link)",
+          datagram_source_.address().to_string(), datagram_source_.port(),
+          udp_peer_.address().to_string(), udp_peer_.port(), on_link);
+    }
+    publish_counters();
+    return;
+  }
   const std::uint64_t gen = generation_;
   last_receive_ = now;
+  bool valid = false;
   // The reader counts the datagram itself.
   vrpn::DatagramReader reader(decoder_, std::span<const std::uint8_t>(datagram_.data(), size));
   for (vrpn::Decoded message;;) {
     const vrpn::ReadStatus status = reader.next(message);
     if (status == vrpn::ReadStatus::kEnd || status == vrpn::ReadStatus::kFatal) break;
-    if (status == vrpn::ReadStatus::kMessage) handle(message, now);
+    if (status == vrpn::ReadStatus::kMessage) {
+      valid = true;
+      handle(message, now);
+    }
     if (!current(gen)) return;
+  }
+  if (valid && !udp_peer_locked_) {
+    // The first datagram with a valid message names this link's sender.
+    udp_peer_locked_ = true;
+    udp_peer_ = datagram_source_;
+    spdlog::info("mocap: UDP reports of this link come from {}:{}", udp_peer_.address().to_string(),
+                 udp_peer_.port());
   }
   publish_counters();
 }
@@ -580,9 +608,7 @@ void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
   bool matched = false;
   for (std::size_t i = 0; i < subscriptions_.size(); ++i) {
     SubscriptionState& sub = *subscriptions_[i];
-    if (sub.subscription.sensor != report.sensor || sub.subscription.tracker != message.sender) {
-      continue;
-    }
+    if (!sub.subscription.matches(message.sender, report.sensor)) continue;
     matched = true;
     WorldPose world;
     if (!converter_.to_world(report, world)) {
@@ -696,6 +722,7 @@ void ClientCore::publish_counters() {
   counters_.rejected = codec.rejected;
   counters_.udp_lost = codec.udp_lost;
   counters_.udp_out_of_order = codec.udp_out_of_order;
+  counters_.udp_jumps = codec.udp_jumps;
   counters_slot_.store(counters_);
 }
 

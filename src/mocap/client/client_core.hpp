@@ -121,7 +121,10 @@ class ClientCore : public std::enable_shared_from_this<ClientCore> {
   TcpWriteQueue out_;
   std::vector<std::uint8_t> datagram_;
   asio::ip::udp::endpoint datagram_source_;
-  TapEndpoint tcp_local_;  // the TCP link's endpoints, for the tap
+  asio::ip::udp::endpoint udp_peer_;   // where this link's UDP reports come from...
+  bool udp_peer_locked_ = false;       // ...once its first valid datagram came
+  std::uint64_t foreign_at_link_ = 0;  // counters_.udp_foreign when this link began
+  TapEndpoint tcp_local_;              // the TCP link's endpoints, for the tap
   TapEndpoint tcp_remote_;
   TapEndpoint udp_local_;  // the UDP report socket
   std::array<std::uint8_t, 32> request_{};

@@ -52,6 +52,7 @@ SimFaultSettings SimFaultSettings::from_config(const config::Config& c, const st
                                     {s.spoof.offset_m[0], s.spoof.offset_m[1], s.spoof.offset_m[2]},
                                     -1000.0, 1000.0);
   s.spoof.offset_m = {offset[0], offset[1], offset[2]};
+  s.spoof.seqno_ahead = c.get_int(spoof + ".seqno_ahead", s.spoof.seqno_ahead, 0, 1'000'000'000);
   return s;
 }
 

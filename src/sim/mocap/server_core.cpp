@@ -143,10 +143,11 @@ void ServerCore::set_udp_faults_active(bool active) {
 }
 
 void ServerCore::set_spoof(const std::optional<std::string>& address,
-                           const Eigen::Vector3d& offset_m) {
+                           const Eigen::Vector3d& offset_m, std::uint32_t seqno_ahead) {
   asio::error_code ignored;
   spoof_socket_.close(ignored);
   spoof_offset_m_ = offset_m;
+  spoof_seqno_ahead_ = seqno_ahead;
   if (!address) return;
   const auto host = asio::ip::make_address_v4(*address);
   spoof_socket_.open(udp::v4());
@@ -557,6 +558,14 @@ void ServerCore::spoof(const LinkPtr& link, std::int32_t sender, const vrpn::Pos
   if (!encoder.write_pos_quat(writer, vrpn::Channel::kUdp, time, sender, pos_quat_type_, report))
     return;
   const auto bytes = writer.data();
+  if (spoof_seqno_ahead_ != 0 && bytes.size() >= 24) {
+    // The header's seqno (big-endian, bytes 20-23), moved ahead of the true stream's.
+    std::uint32_t seqno = 0;
+    for (int i = 20; i < 24; ++i) seqno = (seqno << 8) | bytes[static_cast<std::size_t>(i)];
+    seqno += spoof_seqno_ahead_;
+    for (int i = 23; i >= 20; --i, seqno >>= 8)
+      spoof_buffer_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(seqno);
+  }
   spoof_socket_.send_to(asio::buffer(bytes.data(), bytes.size()), peer, 0, error);
   if (!error) ++counters_.spoofed_datagrams;
 }

@@ -55,7 +55,8 @@ class ServerCore : public std::enable_shared_from_this<ServerCore> {
   void drop_links();
   void set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed);
   void set_udp_faults_active(bool active);
-  void set_spoof(const std::optional<std::string>& address, const Eigen::Vector3d& offset_m);
+  void set_spoof(const std::optional<std::string>& address, const Eigen::Vector3d& offset_m,
+                 std::uint32_t seqno_ahead);
   VrpnServerCounters counters() const;
   const VrpnServerSettings& settings() const { return settings_; }
 
@@ -129,6 +130,7 @@ class ServerCore : public std::enable_shared_from_this<ServerCore> {
   std::optional<FaultyChannel> udp_faults_;
   asio::ip::udp::socket spoof_socket_;
   Eigen::Vector3d spoof_offset_m_ = Eigen::Vector3d::Zero();
+  std::uint32_t spoof_seqno_ahead_ = 0;
   std::vector<std::uint8_t> spoof_buffer_;
 
   VrpnServerCounters counters_;

@@ -30,10 +30,12 @@ inline std::string unique_dir() {
 
 // Serve (fake drone + VRPN at 100 Hz, 1 s take-off) and the daemon's --set list for it.
 struct World {
-  SimServe serve;
   std::string dir = unique_dir();
-  explicit World(const std::vector<std::string>& serve_sets = {}, double duration_s = 90)
-      : serve(duration_s, with_takeoff(serve_sets)) {
+  SimServe serve;
+  // `truth`: the file name in `dir` for the serve's --truth CSV ("" = none).
+  explicit World(const std::vector<std::string>& serve_sets = {}, double duration_s = 90,
+                 const std::string& truth = "")
+      : serve(duration_s, with_takeoff(serve_sets), truth.empty() ? "" : dir + "/" + truth) {
     REQUIRE(serve.read_ports());
   }
   static std::vector<std::string> with_takeoff(std::vector<std::string> sets) {

@@ -162,4 +162,34 @@ inline int connect_nonblocking(const std::string& path) {
   return fd;
 }
 
+// One datagram to the urgent socket at `path` from an autobound socket; the
+// reply datagram (without "\n"), or nullopt (no socket, no reply in `timeout`).
+inline std::optional<std::string> urgent_request(
+    const std::string& path, const std::string& line,
+    std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return std::nullopt;
+  sockaddr_un self{};
+  self.sun_family = AF_UNIX;
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
+  std::optional<std::string> reply;
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&self), sizeof(sa_family_t)) == 0 &&
+      ::sendto(fd, line.data(), line.size(), 0, reinterpret_cast<const sockaddr*>(&address),
+               sizeof address) == static_cast<ssize_t>(line.size())) {
+    pollfd p{fd, POLLIN, 0};
+    char buffer[65536];
+    if (::poll(&p, 1, static_cast<int>(timeout.count())) > 0) {
+      const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+      if (n > 0) {
+        reply.emplace(buffer, static_cast<std::size_t>(n));
+        while (!reply->empty() && reply->back() == '\n') reply->pop_back();
+      }
+    }
+  }
+  ::close(fd);
+  return reply;
+}
+
 }  // namespace quadtrack::test

@@ -97,6 +97,31 @@ TEST_CASE("control_protocol: malformed requests get a reason") {
   CHECK(std::string(ok.request.mission) == name63);
 }
 
+TEST_CASE("control_protocol: a duplicate key is refused - the last one would win (issue 25)") {
+  // nlohmann keeps the last value of a repeated key: without the check the
+  // first line is a land request that reads as status to anyone who looks at
+  // its first "cmd".
+  const std::string cases[] = {
+      R"({"cmd":"status","cmd":"land"})",
+      R"({"cmd":"land","cmd":"land"})",
+      R"({"cmd":"status","c\u006dd":"emergency"})",  // the same key, escaped
+      R"({"cmd":"mission","name":"square","name":"other"})",
+      R"({"cmd":"status","json":true,"json":false})",
+  };
+  for (const auto& line : cases) {
+    INFO("line: " << line);
+    const ParseResult r = parse_request(line);
+    CHECK_FALSE(r.ok);
+    REQUIRE(r.error != nullptr);
+    CHECK(std::string(r.error) == "duplicate key in the request");
+  }
+  // Equal keys in different objects are not duplicates (and a nested object is still refused).
+  const ParseResult nested = parse_request(R"({"cmd":"status","json":{"cmd":1}})");
+  CHECK_FALSE(nested.ok);
+  CHECK(std::string(nested.error).find("not a boolean") != std::string::npos);
+  CHECK(parse_request(R"({"cmd":"land"})").ok);
+}
+
 TEST_CASE("control_protocol: random bytes never throw and never pass as a command by accident") {
   std::uint64_t seed = 12345;
   const auto next = [&seed] {

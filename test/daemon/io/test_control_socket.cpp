@@ -353,6 +353,11 @@ TEST_CASE("control_socket: settings are validated with the key named") {
   CHECK(error_key("daemon: {socket: [1, 2]}") == "daemon.socket");
   CHECK(error_key("daemon: {control: {max_clients: 0}}") == "daemon.control.max_clients");
   CHECK(error_key("daemon: {control: {idle_timeout_s: nope}}") == "daemon.control.idle_timeout_s");
+  CHECK(error_key("daemon: {control: {request_timeout_s: 0}}") ==
+        "daemon.control.request_timeout_s");
+  // Room for the urgent socket beside it: 99 bytes fit, 100 do not.
+  CHECK(from("daemon: {socket: /" + std::string(98, 'a') + "}").path.size() == 99);
+  CHECK(error_key("daemon: {socket: /" + std::string(99, 'a') + "}") == "daemon.socket");
 }
 
 TEST_CASE("control_socket: config/default.yaml documents the keys it reads") {
@@ -361,6 +366,7 @@ TEST_CASE("control_socket: config/default.yaml documents the keys it reads") {
   CHECK(s.path == ControlSocketSettings{}.path);
   CHECK(s.max_clients == ControlSocketSettings{}.max_clients);
   CHECK(s.idle_timeout_s == ControlSocketSettings{}.idle_timeout_s);
+  CHECK(s.request_timeout_s == ControlSocketSettings{}.request_timeout_s);
   CHECK(cfg.has("daemon.socket"));
   CHECK_NOTHROW(cfg.reject_unknown({"daemon.control"}));
 }

@@ -220,7 +220,13 @@ TEST_CASE("control_socket abuse: hundreds of connections held - then churn - the
   }
   INFO("held " << flood.size() << ", refused by the kernel " << failed);
   CHECK(flood.size() > static_cast<std::size_t>(kMax));
-  CHECK(eventually([&] { return server.socket().counters().refused + kMax >= flood.size(); }));
+  // Each silent newcomer evicts the oldest silent one; the operator, served
+  // already, is never evicted.
+  CHECK(eventually([&] {
+    const auto c = server.socket().counters();
+    return c.refused + c.evicted + kMax >= flood.size();
+  }));
+  CHECK(server.socket().counters().evicted > 0);
   CHECK(server.socket().clients() <= static_cast<std::size_t>(kMax));
   for (int i = 0; i < 5; ++i) {
     REQUIRE(operator_client.send("{\"cmd\":\"status\"}\n"));
@@ -258,16 +264,101 @@ TEST_CASE("control_socket abuse: quadtrackctl retries while all slots are taken"
   auto holder = std::make_unique<test::RawClient>(path);
   REQUIRE(holder->send("{\"cmd\":\"land\"}\n"));
   REQUIRE(holder->read_line().has_value());
-  // The only slot is held for 0.5 s; quadtrackctl is refused, retries, then is served.
+  // The only slot is held for 0.5 s (by a client that was served: it is not
+  // evicted); quadtrackctl is refused, retries, then is served. (takeoff: land
+  // and emergency take the urgent socket, which has no slots.)
   std::thread release([&] {
     std::this_thread::sleep_for(500ms);
     holder.reset();
   });
   const auto r =
-      test::run_process(QUADTRACK_BINARY_DIR "/quadtrackctl", {"--socket", path, "land"}, 30s);
+      test::run_process(QUADTRACK_BINARY_DIR "/quadtrackctl", {"--socket", path, "takeoff"}, 30s);
   release.join();
   INFO(r.out << r.err);
   CHECK(r.status.success());
   CHECK(h.calls == 2);
   CHECK(server.socket().counters().refused >= 1);
+}
+
+TEST_CASE(
+    "control_socket abuse: land and emergency get through the urgent socket - every slot held") {
+  test::TempDir dir;
+  CountingHandler h;
+  const std::string path = dir.file("ctl.sock");
+  auto settings = at(path, 2);
+  settings.request_timeout_s = 60;  // the half requests hold their slots for the whole test
+  test::ServedControlSocket server(settings, h.handler());
+  const std::string urgent = urgent_socket_path(path);
+  REQUIRE(server.socket().urgent_path() == urgent);
+  struct stat info {};
+  REQUIRE(::stat(urgent.c_str(), &info) == 0);
+  CHECK(S_ISSOCK(info.st_mode));
+  CHECK((info.st_mode & 0777) == 0660);
+
+  // Both slots held mid-request: not evictable; a third stream client is refused.
+  std::vector<std::unique_ptr<test::RawClient>> held;
+  for (int i = 0; i < 2; ++i) {
+    held.push_back(std::make_unique<test::RawClient>(path));
+    REQUIRE(held.back()->send("{\"cmd\":"));
+  }
+  REQUIRE(eventually([&] { return server.socket().clients() == 2; }));
+  test::RawClient third(path);
+  CHECK(third.read_line().value_or("").find("too many clients") != std::string::npos);
+
+  // The urgent socket answers land and emergency, and only those.
+  CHECK(test::urgent_request(urgent, "{\"cmd\":\"emergency\"}\n") == std::string("{\"ok\":true}"));
+  CHECK(test::urgent_request(urgent, "{\"cmd\":\"land\"}") == std::string("{\"ok\":true}"));
+  CHECK(h.calls == 2);
+  const auto status = test::urgent_request(urgent, "{\"cmd\":\"status\"}\n");
+  CHECK(is_error_reply(status));
+  CHECK(status.value_or("").find("land and emergency only") != std::string::npos);
+  CHECK(is_error_reply(test::urgent_request(urgent, "{\"cmd\":\"land\",\"cmd\":\"takeoff\"}")));
+  CHECK(is_error_reply(test::urgent_request(urgent, std::string(3000, 'x'))));
+  CHECK(is_error_reply(test::urgent_request(urgent, "")));
+  CHECK(h.calls == 2);
+  // quadtrackctl takes the urgent socket for both.
+  for (const char* command : {"emergency", "land"}) {
+    const auto r =
+        test::run_process(QUADTRACK_BINARY_DIR "/quadtrackctl", {"--socket", path, command}, 30s);
+    INFO(command << ": " << r.out << r.err);
+    CHECK(r.status.success());
+  }
+  CHECK(h.calls == 4);
+  const auto c = server.socket().counters();
+  CHECK(c.urgent_requests == 4);
+  CHECK(c.urgent_refused == 4);
+  // The held clients were never dropped for it.
+  CHECK(server.socket().clients() == 2);
+}
+
+TEST_CASE(
+    "control_socket abuse: a half request is closed at the request timeout - silent ones evicted") {
+  test::TempDir dir;
+  CountingHandler h;
+  const std::string path = dir.file("ctl.sock");
+  auto settings = at(path, 1, 60.0);
+  settings.request_timeout_s = 0.2;
+  test::ServedControlSocket server(settings, h.handler());
+
+  // Half a request: closed long before the 60 s idle timeout.
+  test::RawClient half(path);
+  REQUIRE(half.send("{\"cmd\":\"sta"));
+  CHECK(half.closed_by_peer(20s));
+  CHECK(server.socket().counters().idle_closed == 1);
+  REQUIRE(eventually([&] { return server.socket().clients() == 0; }));
+
+  // A silent client is evicted by a newcomer, which is then served.
+  test::RawClient silent(path);
+  REQUIRE(eventually([&] { return server.socket().clients() == 1; }));
+  test::RawClient newcomer(path);
+  CHECK(silent.closed_by_peer(20s));
+  REQUIRE(newcomer.send("{\"cmd\":\"status\"}\n"));
+  CHECK(newcomer.read_line() == std::string("{\"ok\":true}"));
+  CHECK(server.socket().counters().evicted == 1);
+  // Served, it keeps its slot: the next one is refused.
+  test::RawClient late(path);
+  CHECK(late.read_line().value_or("").find("too many clients") != std::string::npos);
+  REQUIRE(newcomer.send("{\"cmd\":\"status\"}\n"));
+  CHECK(newcomer.read_line() == std::string("{\"ok\":true}"));
+  CHECK(server.socket().counters().evicted == 1);
 }

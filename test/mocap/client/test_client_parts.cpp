@@ -67,6 +67,21 @@ TEST_CASE("bad tracker names are refused with a reason") {
              Catch::Contains("99 bytes"));
 }
 
+TEST_CASE("a subscription takes the reports of its tracker and its sensor only") {
+  const mocap::Subscription sub{"drone1", 2};
+  CHECK(sub.matches("drone1", 2));
+  CHECK_FALSE(sub.matches("drone1", 0));  // another sensor of the same rigid body
+  CHECK_FALSE(sub.matches("drone1", 1));
+  CHECK_FALSE(sub.matches("drone1", -2));
+  CHECK_FALSE(sub.matches("drone2", 2));  // another body's sensor 2
+  CHECK_FALSE(sub.matches("drone", 2));   // a prefix is another name
+  CHECK_FALSE(sub.matches("drone1 ", 2));
+  CHECK_FALSE(sub.matches("", 2));
+  const mocap::Subscription first{"target", 0};
+  CHECK(first.matches("target", 0));
+  CHECK_FALSE(first.matches("target", 2));
+}
+
 TEST_CASE("back-off doubles up to its ceiling and starts over after reset") {
   using std::chrono::milliseconds;
   mocap::Backoff backoff(milliseconds(100), milliseconds(700));

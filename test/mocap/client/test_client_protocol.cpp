@@ -169,7 +169,7 @@ TEST_CASE("handshake and link silence time out - and the client tries again") {
   CHECK(c.pings_sent >= 1);
 }
 
-TEST_CASE("datagrams from another address than the server's are rejected") {
+TEST_CASE("datagrams from another address - or the server's on another port - are refused") {
   loopback::quiet_logs();
   asio::io_context io;
   if (!can_bind(io, kOtherLoop))
@@ -186,7 +186,7 @@ TEST_CASE("datagrams from another address than the server's are rejected") {
 
   // Well-formed reports in the server's numbering (drone1 = sender 1, Pos_Quat = type 4),
   // numbered ahead of the server's (a lower number would be dropped as late).
-  const auto forge = [](double x) {
+  const auto forge = [](double x, std::uint8_t seqno_high) {
     std::vector<std::uint8_t> bytes(128);
     vrpn::MessageWriter writer(bytes);
     vrpn::LinkEncoder encoder;
@@ -195,20 +195,29 @@ TEST_CASE("datagrams from another address than the server's are rejected") {
     REQUIRE(
         encoder.write_pos_quat(writer, vrpn::Channel::kUdp, mocap::wall_time_now(), 1, 4, report));
     bytes.resize(writer.size());
-    bytes[20] = 0x10;  // header seqno (big-endian, bytes 20-23): 2^28
+    bytes[20] = seqno_high;  // header seqno (big-endian, bytes 20-23)
     return bytes;
   };
   const asio::ip::udp::endpoint target(kLoop, client.udp_port());
   asio::ip::udp::socket foreign(io, {kOtherLoop, 0});
-  foreign.send_to(asio::buffer(forge(99.0)), target);
-  asio::ip::udp::socket local(io, {kLoop, 0});  // the server's address, another port: accepted
-  local.send_to(asio::buffer(forge(77.0)), target);
-  REQUIRE(run_until(io, [&] { return std::find(xs.begin(), xs.end(), 77.0) != xs.end(); }));
+  foreign.send_to(asio::buffer(forge(99.0, 0x10)), target);
+  // The server's own address, another port than the link's reports (issue
+  // 25): refused unread, whatever its seqno (the true stream's next ones, or
+  // far ahead of them).
+  asio::ip::udp::socket local(io, {kLoop, 0});
+  const auto poses = client.counters().poses;
+  for (const std::uint8_t high : {0x00, 0x10, 0x7f})
+    local.send_to(asio::buffer(forge(77.0, high)), target);
+  REQUIRE(run_until(io, [&] {
+    const auto c = client.counters();
+    return c.rejected_source == 1 && c.udp_foreign == 3 && c.poses >= poses + 20;
+  }));
+  CHECK(std::find(xs.begin(), xs.end(), 77.0) == xs.end());
   CHECK(std::find(xs.begin(), xs.end(), 99.0) == xs.end());
-  CHECK(client.counters().rejected_source == 1);
+  CHECK(client.counters().links == 1);  // the true stream goes on on the same link
 }
 
-TEST_CASE("a malformed datagram from the server's address is counted and the link goes on") {
+TEST_CASE("a malformed datagram from the server's address on another port is refused unread") {
   loopback::quiet_logs();
   asio::io_context io;
   sim::VrpnServer server(io, loopback::server_settings());
@@ -222,10 +231,11 @@ TEST_CASE("a malformed datagram from the server's address is counted and the lin
   std::vector<std::uint8_t> lying(24 + 64, 0);
   lying[3] = 200;  // length 200 in a datagram of 88 bytes
   local.send_to(asio::buffer(lying), {kLoop, client.udp_port()});
-  REQUIRE(run_until(io, [&] { return client.counters().rejected.total() == 2; }));
+  // The link's reports come from the server's own port: these are foreign,
+  // never framed (the decoder's own tests cover malformed framing).
+  REQUIRE(run_until(io, [&] { return client.counters().udp_foreign == 2; }));
   const auto c = client.counters();
-  CHECK(c.rejected[vrpn::Error::kTruncatedHeader] == 1);
-  CHECK(c.rejected[vrpn::Error::kTruncatedMessage] == 1);
+  CHECK(c.rejected.total() == 0);
   const auto poses = c.poses;
   REQUIRE(run_until(io, [&] { return client.counters().poses >= poses + 5; }));
   CHECK(client.counters().links == 1);

@@ -52,6 +52,18 @@ struct ParseResult {
 // too, before buffering more; parse_request() refuses longer input itself.
 inline constexpr std::size_t kMaxRequestBytes = 1024;
 
+// The urgent socket beside the stream socket `path` (control_socket.hpp):
+// a datagram socket for land and emergency only.
+inline std::string urgent_socket_path(const std::string& path) { return path + ".urgent"; }
+// Longest stream socket path that leaves room for the urgent one (and the
+// temporary name it is bound under) in a sockaddr_un.
+inline constexpr std::size_t kMaxControlSocketPath = 107 - 8;
+
+// Only these may use the urgent socket.
+inline constexpr bool is_urgent(OperatorCommand command) {
+  return command == OperatorCommand::kLand || command == OperatorCommand::kEmergency;
+}
+
 // Mission names: 1..63 characters of [A-Za-z0-9_.-].
 bool is_valid_mission_name(std::string_view name) noexcept;
 

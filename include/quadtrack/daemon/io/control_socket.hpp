@@ -5,9 +5,18 @@
 // unknown requests get an error reply (so does a partial line ended by end of
 // stream); the idle timeout runs from the connection or the last reply and is
 // not extended by reads, so a client trickling a request in a byte at a time
-// is closed like a silent one; beyond max_clients a connection gets
-// {"ok":false,"error":"too many clients"} and is closed. Nothing a client
-// sends can crash the server or stall it or the other clients.
+// is closed like a silent one, and once a request has begun it must end
+// within the (shorter) request timeout. At max_clients a new connection
+// evicts the oldest idle client (connected, nothing sent, never served); if
+// there is none it gets {"ok":false,"error":"too many clients"} and is
+// closed. A client that has been answered keeps its slot. Nothing a client sends can crash the
+// server or stall it or the other clients.
+//
+// Beside it, the urgent socket (urgent_socket_path(): "<path>.urgent", a
+// Unix datagram socket, mode 0660) takes `land` and `emergency` only, one
+// request per datagram, the reply sent back to the sender's address. It has
+// no connections, so no number of stream clients can lock the operator out
+// of the emergency stop (issue 25); quadtrackctl uses it for both.
 //
 // Wiring (daemon-core): on the service thread,
 //   ControlSocket socket(service_io, ControlSocketSettings::from_config(cfg), handler);
@@ -40,6 +49,9 @@ struct ControlSocketSettings {
   // daemon.control.idle_timeout_s, [0.01, 3600]: each request must be complete
   // (and its reply read) within this of connecting or of the previous reply.
   double idle_timeout_s = 10.0;
+  // daemon.control.request_timeout_s, [0.01, 3600]: a request begun (its
+  // first byte read) must be complete within this (and the idle timeout).
+  double request_timeout_s = 1.0;
 
   // Reads and validates daemon.socket and daemon.control.*; throws
   // config::ConfigError naming the key.
@@ -61,7 +73,10 @@ struct ControlSocketCounters {
   std::uint64_t bad_requests = 0;  // malformed / unknown / cut by end of stream: an error reply
   std::uint64_t oversized = 0;     // lines over kMaxRequestBytes (answered, then closed)
   std::uint64_t idle_closed = 0;   // clients closed by the idle (slow-client) timeout
+  std::uint64_t evicted = 0;       // idle never-served clients closed to make room for a new one
   std::uint64_t handler_errors = 0;
+  std::uint64_t urgent_requests = 0;  // land/emergency datagrams handed to the handler
+  std::uint64_t urgent_refused = 0;   // datagrams refused (malformed, another command)
 };
 
 namespace detail {
@@ -82,6 +97,7 @@ class ControlSocket {
   void stop();
 
   const std::string& path() const;
+  std::string urgent_path() const;
   std::size_t clients() const;             // connected now (any thread)
   ControlSocketCounters counters() const;  // any thread
 

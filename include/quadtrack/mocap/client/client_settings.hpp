@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "quadtrack/mocap/client/tracker_address.hpp"
@@ -18,6 +19,11 @@ namespace quadtrack::mocap {
 struct Subscription {
   std::string tracker;
   std::int32_t sensor = 0;
+
+  // A report is this subscription's only if both its sender and its sensor are.
+  bool matches(std::string_view sender, std::int32_t report_sensor) const {
+    return report_sensor == sensor && sender == tracker;
+  }
 };
 
 struct ClientSettings {

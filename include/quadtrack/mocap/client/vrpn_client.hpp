@@ -82,10 +82,14 @@ struct ClientCounters {
   std::uint64_t datagrams = 0;
   std::uint64_t bytes_tcp = 0;
   std::uint64_t rejected_source = 0;  // datagrams or call-back connections not from the server
-  std::uint64_t rejected_pose = 0;    // reports the frame conversion refused (zero quaternion)
-  vrpn::ErrorCounts rejected;         // codec rejections by reason
-  std::uint64_t udp_lost = 0;         // UDP messages missing from sequence gaps
+  // Datagrams from the server's address but another port than the one this
+  // link's first valid datagram came from: refused, never decoded.
+  std::uint64_t udp_foreign = 0;
+  std::uint64_t rejected_pose = 0;  // reports the frame conversion refused (zero quaternion)
+  vrpn::ErrorCounts rejected;       // codec rejections by reason
+  std::uint64_t udp_lost = 0;       // UDP messages missing from sequence gaps
   std::uint64_t udp_out_of_order = 0;
+  std::uint64_t udp_jumps = 0;      // seqnos far ahead: distrusted, dropped (vrpn_decoder.hpp)
   std::uint64_t late_reports = 0;   // reports of late or duplicated UDP datagrams: dropped
   std::uint64_t requests_sent = 0;  // call-back connection requests
   std::uint64_t links = 0;          // links that completed the cookie exchange
@@ -97,7 +101,7 @@ struct ClientCounters {
   std::uint64_t minor_version_mismatch = 0;
 
   std::uint64_t rejected_total() const {
-    return rejected.total() + rejected_source + rejected_pose;
+    return rejected.total() + rejected_source + udp_foreign + rejected_pose;
   }
   std::uint64_t drop(DropReason reason) const { return drops[static_cast<std::size_t>(reason)]; }
 };
