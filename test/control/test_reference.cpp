@@ -88,7 +88,7 @@ TEST_CASE("a waypoint path that climbs: 3-D legs at the path speed (issue 25)") 
   CHECK(s.w_dot.head<3>().norm() == Approx(speed));
   CHECK(s.segment == 0);
   // On the climbing leg: |dw/dt| is the speed, not sqrt(2) times it.
-  s = path.sample(2.0 / speed + 1.0);
+  s = path.sample(1.0 / speed + 1.0);  // 1 s into the second leg
   CHECK(s.segment == 1);
   CHECK(s.w_dot.head<3>().norm() == Approx(speed));
   CHECK(s.w_dot(0) == Approx(speed / std::sqrt(2.0)));

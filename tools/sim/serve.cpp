@@ -289,15 +289,10 @@ int serve_command(const std::vector<std::string>& args) {
   drone->start();
   vrpn->start();
 
-  // One line that scripts and tests parse for the (possibly ephemeral) ports.
-  std::printf("quadtrack-sim serve: drone %s at_port=%u navdata_port=%u vrpn_port=%u\n",
-              drone->address().c_str(), static_cast<unsigned>(drone->at_port()),
-              static_cast<unsigned>(drone->navdata_port()), static_cast<unsigned>(vrpn->port()));
-  std::fflush(stdout);
-
   // The daemon's table (common/process_signals.hpp): a stop signal ends the
   // serve as its --duration would (counters printed, exit 0); the others are
-  // logged and ignored, so a test's stray signal cannot end the world under a flight.
+  // logged and ignored, so a test's stray signal cannot end the world under a
+  // flight. Before the ports line: whoever reads it may signal at once.
   prepare_process_signals();
   asio::signal_set signals(io);
   for (const int number : handled_signal_numbers()) signals.add(number);
@@ -314,6 +309,13 @@ int serve_command(const std::vector<std::string>& args) {
     signals.async_wait(on_signal);
   };
   signals.async_wait(on_signal);
+
+  // One line that scripts and tests parse for the (possibly ephemeral) ports.
+  std::printf("quadtrack-sim serve: drone %s at_port=%u navdata_port=%u vrpn_port=%u\n",
+              drone->address().c_str(), static_cast<unsigned>(drone->at_port()),
+              static_cast<unsigned>(drone->navdata_port()), static_cast<unsigned>(vrpn->port()));
+  std::fflush(stdout);
+
   asio::steady_timer deadline(io);
   if (options.duration_s) {
     deadline.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
