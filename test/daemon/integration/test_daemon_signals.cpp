@@ -91,9 +91,11 @@ TEST_CASE("quadtrackd: signals with no meaning in flight are logged - the flight
   CHECK(err.find("landing -> landed: drone_landed") != std::string::npos);
 }
 
-TEST_CASE("quadtrackd: SIGQUIT and SIGXCPU in flight land before exit 0") {
+TEST_CASE("quadtrackd: SIGQUIT - SIGXCPU - SIGINT in flight land before exit 0") {
+  // SIGTERM: daemon-integration: quadtrackd: SIGTERM in flight lands before it exits 0.
   lands_on(SIGQUIT, "SIGQUIT");
   lands_on(SIGXCPU, "SIGXCPU");
+  lands_on(SIGINT, "SIGINT");
 }
 
 TEST_CASE("quadtrackd: a log pipe whose reader exits does not end the flight") {
