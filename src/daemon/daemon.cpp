@@ -671,6 +671,12 @@ int Daemon::run() {
                                         s.pcap_dropped, d.recorder->path())
                           : std::string());
   log_link_counters(d.session->status(), d.mocap->counters(), d.loop->counters());
+  const ControlSocketCounters c = d.control->counters();
+  spdlog::info(
+      "control socket: accepted={} requests={} bad_requests={} oversized={} refused={} "
+      "evicted={} idle_closed={} urgent_requests={} urgent_refused={}",
+      c.accepted, c.requests, c.bad_requests, c.oversized, c.refused, c.evicted, c.idle_closed,
+      c.urgent_requests, c.urgent_refused);
   return code;
 }
 

@@ -115,4 +115,15 @@ TEST_CASE(
   const auto exit = daemon.wait(10s);
   REQUIRE(exit.has_value());
   CHECK(exit->success());
+  // The exit line counts what the attack cost: every urgent request served.
+  const std::string err = daemon.stderr_text();
+  const auto line = err.rfind("control socket: ");
+  REQUIRE(line != std::string::npos);
+  INFO(err.substr(line));
+  CHECK(number_after(err.substr(line), "urgent_requests=") == 25);
+  CHECK(number_after(err.substr(line), "urgent_refused=") == 0);
+  CHECK(number_after(err.substr(line), "idle_closed=") +
+            number_after(err.substr(line), "evicted=") +
+            number_after(err.substr(line), "refused=") >
+        100);
 }
