@@ -25,7 +25,12 @@ function(quadtrack_add_tests folder)
     PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endfunction()
 
-quadtrack_add_tests(config quadtrack_config)
+# The loader, and (the schema walk, data files) every program's validation of it.
+quadtrack_add_tests(config quadtrack_config quadtrack_daemon quadtrack_sim_flight quadtrack_sim_drone
+                    quadtrack_sim_mocap quadtrack_sim_faults)
+if(TARGET quadtrack-test-config)  # test_config_programs runs the programs
+  add_dependencies(quadtrack-test-config quadtrackd quadtrack-sim quadtrack-replay)
+endif()
 quadtrack_add_tests(model quadtrack_model quadtrack_plant)
 quadtrack_add_tests(control/nmpc quadtrack_control_nmpc quadtrack_plant)
 quadtrack_add_tests(estimation quadtrack_estimation)

@@ -1,17 +1,14 @@
 #include "quadtrack/config/config.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <unordered_map>
 #include <unordered_set>
+
+#include "quadtrack/config/bounded_file.hpp"
 
 namespace quadtrack::config {
 
@@ -39,6 +36,8 @@ std::string detail::one_line(const std::string& text) {
 namespace {
 
 std::vector<std::string> split_key(const std::string& key) {
+  // getline drops a last empty component: "a.b." would read as "a.b".
+  if (!key.empty() && key.back() == '.') throw ConfigError(key, "empty component in key path");
   std::vector<std::string> parts;
   std::string part;
   std::istringstream stream(key);
@@ -89,6 +88,27 @@ void check_name(const std::string& name, const std::string& where, const std::st
   if (name.find('.') != std::string::npos) {
     throw ConfigError(where, "key " + quoted(name) + " contains '.' (nest maps instead)" + in);
   }
+  // yaml-cpp reads `<<: *base` as a key named "<<", not as a merge: the keys
+  // of the base would silently not apply.
+  if (name == "<<") {
+    throw ConfigError(where, "'<<' (a YAML merge key) is not supported: write the keys out, or "
+                             "use a top-level extends" + in);
+  }
+}
+
+// The first YAML document of `text` (null if there is none). A second one
+// (after `---`), which yaml-cpp's Load would silently drop, is described in
+// `second` (else it is left empty) for the caller to refuse. Throws YAML::Exception.
+YAML::Node load_one_document(const std::string& text, std::string& second) {
+  std::vector<YAML::Node> documents = YAML::LoadAll(text);
+  second.clear();
+  if (documents.size() > 1) {
+    const YAML::Mark mark = documents[1].Mark();
+    second = "a second YAML document";
+    if (!mark.is_null()) second += " at line " + std::to_string(mark.line + 1);
+    second += " ('---' starts one): a config is one document";
+  }
+  return documents.empty() ? YAML::Node(YAML::NodeType::Null) : documents.front();
 }
 
 // Checks a parsed document so that every other function here can walk it
@@ -200,39 +220,12 @@ YAML::Node merged(const YAML::Node& base, const YAML::Node& overlay) {
   return out;
 }
 
-// At most kMaxFileBytes of a regular file or a pipe; anything else (a
-// directory, a device such as /dev/zero) is refused before reading.
+// A config or `extends` file: a regular file of at most kMaxFileBytes.
 // `key` names what asked for the file ("config", or "extends" for a base).
 std::string read_bounded(const std::string& path, const std::string& key) {
-  const auto fail = [&](const std::string& why) {
-    return ConfigError(key, "cannot read file '" + path + "': " + why);
-  };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) throw fail(std::strerror(errno));
-  struct stat info {};
-  if (::fstat(fd, &info) != 0 || !(S_ISREG(info.st_mode) || S_ISFIFO(info.st_mode))) {
-    const bool directory = S_ISDIR(info.st_mode);
-    ::close(fd);
-    throw fail(directory ? "is a directory" : "not a regular file");
-  }
-  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // a pipe blocks for its writer
   std::string text;
-  char buffer[16384];
-  while (text.size() <= kMaxFileBytes) {
-    const ssize_t got = ::read(fd, buffer, sizeof buffer);
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) {
-      const int error = errno;
-      ::close(fd);
-      throw fail(std::strerror(error));
-    }
-    if (got == 0) break;
-    text.append(buffer, static_cast<std::size_t>(got));
-  }
-  ::close(fd);
-  if (text.size() > kMaxFileBytes) {
-    throw fail("larger than " + std::to_string(kMaxFileBytes) + " bytes");
-  }
+  std::string error;
+  if (!read_bounded_file(path, kMaxFileBytes, text, error)) throw ConfigError(key, error);
   return text;
 }
 
@@ -252,6 +245,9 @@ Config Config::from_file(const std::string& path) {
 }
 
 Config Config::from_file(const std::string& path, std::vector<Link>& chain, std::size_t& values) {
+  const std::string key = chain.empty() ? "config" : "extends";
+  // Before the name is used as a C string (cut at the NUL) anywhere.
+  if (path.find('\0') != std::string::npos) (void)read_bounded(path, key);
   std::error_code error;
   std::string canonical = std::filesystem::weakly_canonical(path, error).string();
   if (error) canonical = path;
@@ -267,7 +263,7 @@ Config Config::from_file(const std::string& path, std::vector<Link>& chain, std:
         "extends", "'" + path + "': more than " + std::to_string(kMaxExtendsDepth) + " files deep");
   }
   chain.push_back({path, canonical});
-  Config config = parse(read_bounded(path, chain.size() == 1 ? "config" : "extends"), path, values);
+  Config config = parse(read_bounded(path, key), path, values);
   // `extends: other.yaml` (relative to this file): that file first, this one over it.
   const YAML::Node base_name = config.root_["extends"];
   if (base_name.IsDefined()) {
@@ -295,12 +291,14 @@ Config Config::parse(const std::string& yaml_text, const std::string& origin, st
                       origin + ": larger than " + std::to_string(kMaxFileBytes) + " bytes");
   }
   YAML::Node root;
+  std::string second;
   try {
-    root = YAML::Load(yaml_text);
+    root = load_one_document(yaml_text, second);
   } catch (const YAML::Exception& error) {
     throw ConfigError("config", origin + ": YAML error at line " +
                                     std::to_string(error.mark.line + 1) + ": " + error.msg);
   }
+  if (!second.empty()) throw ConfigError("config", origin + ": " + second);
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError("config", origin + ": top level must be a map");
   Config config;
@@ -318,6 +316,10 @@ Config Config::parse(const std::string& yaml_text, const std::string& origin, st
 void Config::set(const std::string& dotted_key, const std::string& value) {
   const auto parts = split_key(dotted_key);
   for (const auto& part : parts) check_name(part, dotted_key);
+  // from_file follows `extends` and removes it; set afterwards, it would be ignored.
+  if (parts.front() == "extends") {
+    throw ConfigError(dotted_key, "only a config file extends another (not --set or QUADTRACK_SET)");
+  }
   if (static_cast<int>(parts.size()) > kMaxDepth) {
     throw ConfigError(dotted_key, "nested deeper than " + std::to_string(kMaxDepth) + " levels");
   }
@@ -326,12 +328,14 @@ void Config::set(const std::string& dotted_key, const std::string& value) {
                       "override value larger than " + std::to_string(kMaxFileBytes) + " bytes");
   }
   YAML::Node loaded;
+  std::string second;
   try {
-    loaded = YAML::Load(value);
+    loaded = load_one_document(value, second);
   } catch (const YAML::Exception& error) {
     throw ConfigError(dotted_key,
                       "cannot parse override value " + quoted(value) + ": " + error.msg);
   }
+  if (!second.empty()) throw ConfigError(dotted_key, "override value holds " + second);
   std::size_t values = 0;
   const YAML::Node parsed = TreeChecker("--set " + dotted_key, values, true)
                                 .check(loaded, dotted_key, static_cast<int>(parts.size()));
@@ -525,9 +529,43 @@ std::vector<std::string> Config::unread_keys(const std::string& prefix) const {
 
 void Config::reject_unknown(std::initializer_list<std::string_view> prefixes) const {
   for (const auto& prefix : prefixes) {
+    // A section given as a scalar or a list (`control: 5`): every getter below
+    // it found nothing and returned its default.
+    std::string path;
+    for (const auto& part : split_key(std::string(prefix))) {
+      path += (path.empty() ? "" : ".") + part;
+      const YAML::Node node = lookup(path);
+      if (!node.IsDefined() || node.IsNull()) break;
+      if (!node.IsMap()) throw ConfigError(path, std::string("expected a map, got ") + kind_of(node));
+    }
     const auto unread = unread_keys(std::string(prefix));
-    if (!unread.empty()) throw ConfigError(unread.front(), "unknown key (misspelt?)");
+    if (unread.empty()) continue;
+    const std::string& key = unread.front();
+    // The same below the prefix: a getter asked for keys inside this one.
+    const auto below = read_keys_.lower_bound(key + ".");
+    if (below != read_keys_.end() && below->starts_with(key + "."))
+      throw ConfigError(key, std::string("expected a map, got ") + kind_of(lookup(key)));
+    throw ConfigError(key, "unknown key (misspelt?)");
   }
+}
+
+void Config::reject_unknown_sections() const {
+  for (const auto& item : root_) {
+    const std::string& name = item.first.Scalar();  // checked plain names
+    if (std::find(std::begin(kSections), std::end(kSections), name) != std::end(kSections))
+      continue;
+    std::string known;
+    for (const auto& section : kSections)
+      known += (known.empty() ? "" : ", ") + std::string(section);
+    throw ConfigError(name, "unknown section (misspelt?): the sections are " + known);
+  }
+}
+
+Config Config::clone() const {
+  Config copy;
+  copy.root_ = YAML::Clone(root_);
+  copy.origin_ = origin_;
+  return copy;
 }
 
 std::string Config::dump() const {
@@ -540,6 +578,7 @@ Config load_layered(const std::string& path, const std::vector<std::string>& ass
   Config config = path.empty() ? Config() : Config::from_file(path);
   config.apply_environment();
   for (const auto& assignment : assignments) config.set_assignment(assignment);
+  config.reject_unknown_sections();
   return config;
 }
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "quadtrack/config/bounded_file.hpp"
 
 namespace quadtrack::control {
 namespace {
@@ -66,8 +68,12 @@ CsvReference CsvReference::parse(std::istream& in) {
 }
 
 CsvReference CsvReference::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read '" + path + "'");
+  // A config names this file: a FIFO, /dev/zero or a huge file is refused, as for configs.
+  std::string text;
+  std::string error;
+  if (!config::read_bounded_file(path, config::kMaxDataFileBytes, text, error))
+    throw std::invalid_argument(error);
+  std::istringstream in(std::move(text));
   return parse(in);
 }
 

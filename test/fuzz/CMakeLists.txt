@@ -11,7 +11,8 @@ set(quadtrack_fuzz_deps_vrpn-datagram quadtrack_mocap)
 set(quadtrack_fuzz_deps_vrpn-stream quadtrack_mocap)
 set(quadtrack_fuzz_deps_pcap quadtrack_inspect nlohmann_json::nlohmann_json)
 set(quadtrack_fuzz_deps_control-request quadtrack_daemon_io nlohmann_json::nlohmann_json)
-set(quadtrack_fuzz_deps_config quadtrack_daemon quadtrack_config)
+set(quadtrack_fuzz_deps_config quadtrack_daemon quadtrack_config quadtrack_sim_flight quadtrack_sim_drone
+    quadtrack_sim_mocap quadtrack_sim_faults)
 
 foreach(target ${QUADTRACK_FUZZ_TARGETS})
   string(REPLACE "-" "_" source "${target}")
@@ -21,6 +22,7 @@ foreach(target ${QUADTRACK_FUZZ_TARGETS})
 
   add_executable(quadtrack-fuzz-replay-${target} replay_main.cpp ${source})
   target_link_libraries(quadtrack-fuzz-replay-${target} PRIVATE ${quadtrack_fuzz_deps_${target}})
+  target_include_directories(quadtrack-fuzz-replay-${target} PRIVATE ${PROJECT_SOURCE_DIR}/test)
   # Every kept input: the corpus must exist and hold files; crashes/<target> where there is one.
   add_test(NAME fuzz-regress.${target}
            COMMAND quadtrack-fuzz-replay-${target} ${corpus} --optional ${crashes})
@@ -29,6 +31,7 @@ foreach(target ${QUADTRACK_FUZZ_TARGETS})
   if(QUADTRACK_FUZZ)
     add_executable(quadtrack-fuzz-${target} ${source})
     target_link_libraries(quadtrack-fuzz-${target} PRIVATE ${quadtrack_fuzz_deps_${target}})
+    target_include_directories(quadtrack-fuzz-${target} PRIVATE ${PROJECT_SOURCE_DIR}/test)
     target_link_options(quadtrack-fuzz-${target} PRIVATE -fsanitize=fuzzer)
   endif()
 endforeach()

@@ -1,12 +1,15 @@
-// Fuzz target: the config loader and the daemon's whole validation, as
-// `quadtrackd --check-config` runs it (Config, DaemonSettings::from_config,
-// reject_unknown for every daemon section), on a YAML text. Leading lines
-// "#set key=value" (YAML comments) are also applied as --set overrides.
-// Checks: the config loads, or fails with a ConfigError whose message is one
-// line that starts with the key it names; no other exception escapes (the
-// daemon would die instead of exiting 78). A config of printable ASCII that
-// loads loads again from its own dump (yaml-cpp writes other bytes as escapes
-// that read back as other characters: a key of 120 bytes \xff becomes 240).
+// Fuzz target: the config loader and every program's whole validation, as
+// `quadtrackd --check-config`, `quadtrack-sim run` and `quadtrack-sim serve`
+// run it before they start (Config, the sections check of load_layered, each
+// program's from_config and reject_unknown for its sections), on a YAML text.
+// Leading lines "#set key=value" (YAML comments) are also applied as --set
+// overrides. Checks: the config loads, or fails with a ConfigError whose
+// message is one line that starts with the key it names; no other exception
+// escapes (the daemon would die instead of exiting 78). A config that loads
+// has only known sections at its top level (a misspelt `geofense:` would drop
+// the whole geofence). A config of printable ASCII that loads loads again from
+// its own dump (yaml-cpp writes other bytes as escapes that read back as other
+// characters: a key of 120 bytes \xff becomes 240).
 #include "quadtrack/config/config.hpp"
 
 #include <cstddef>
@@ -17,7 +20,7 @@
 #include <vector>
 
 #include "fuzz_check.hpp"
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "support/config_programs.hpp"
 
 namespace {
 
@@ -39,11 +42,24 @@ std::vector<std::string> overrides(std::string_view text) {
   return sets;
 }
 
-// --check-config: everything quadtrackd validates before it starts (not the
-// flight-log directory, which it creates on disk).
+// Everything the programs validate before they start (support/config_programs.hpp).
 void check_config(const Config& config) {
-  (void)quadtrack::daemon::DaemonSettings::from_config(config);
-  for (const char* section : quadtrack::daemon::kDaemonSections) config.reject_unknown({section});
+  config.reject_unknown_sections();
+  for (const auto& program : quadtrack::test::config_programs()) program.validate(config);
+}
+
+// A config that loaded: its top-level keys, read back from its dump, are sections.
+void check_sections(const std::string& dump) {
+  const YAML::Node root = YAML::Load(dump);
+  FUZZ_CHECK(root.IsMap() || root.IsNull());
+  if (!root.IsMap()) return;
+  for (const auto& item : root) {
+    const std::string name = item.first.Scalar();
+    bool known = false;
+    for (const auto& section : quadtrack::config::kSections) known = known || section == name;
+    if (!known) std::fprintf(stderr, "unknown section loaded: '%s'\n", name.c_str());
+    FUZZ_CHECK(known);
+  }
 }
 
 bool printable(std::string_view text) {
@@ -81,6 +97,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(!"only ConfigError may escape the config loader");
   } catch (...) {
     FUZZ_CHECK(!"only ConfigError may escape the config loader");
+  }
+  try {
+    check_sections(dump);
+  } catch (const YAML::Exception& error) {
+    std::fprintf(stderr, "the dump of a loaded config does not parse: %s\n", error.what());
+    FUZZ_CHECK(!"a loaded config's dump parses");
   }
   if (!printable(text)) return 0;
   try {

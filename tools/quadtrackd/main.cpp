@@ -1,14 +1,9 @@
 // quadtrackd: the flight-controller daemon. Wiring only: the command line,
 // the layered config (validated at once: exit 78 with one line naming the
 // key), logging, then daemon::Daemon runs until a signal or the end of the flight.
-#include <fcntl.h>
 #include <spdlog/spdlog.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cstdlib>
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -86,25 +81,6 @@ bool parse(int argc, char** argv, Args& args) {
   return true;
 }
 
-// A directory or a file that cannot be read is a config error too (the YAML
-// reader would take a directory for an empty file).
-void check_readable(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw config::ConfigError("config", "cannot read file '" + path + "': " + std::strerror(errno));
-  if (!S_ISREG(st.st_mode))
-    throw config::ConfigError("config", "'" + path + "' is not a regular file");
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw config::ConfigError("config", "cannot read file '" + path + "': " + std::strerror(errno));
-  char byte;
-  const bool ok = ::read(fd, &byte, 1) >= 0;
-  const int error = errno;
-  ::close(fd);
-  if (!ok)
-    throw config::ConfigError("config", "cannot read file '" + path + "': " + std::strerror(error));
-}
-
 // One line on stderr before the logger runs (or instead of it): under
 // systemd with the journald priority prefix, as the logger's lines carry.
 void error_line(bool journal, const std::string& text) {
@@ -114,12 +90,17 @@ void error_line(bool journal, const std::string& text) {
 int run(const Args& args, bool journal) {
   daemon::DaemonSettings settings;
   try {
-    check_readable(args.config);
     const config::Config config = config::load_layered(args.config, args.sets);
     settings = daemon::DaemonSettings::from_config(config);
     for (const char* section : daemon::kDaemonSections) config.reject_unknown({section});
   } catch (const config::ConfigError& error) {
     error_line(journal, std::string("config error: ") + error.what());
+    return config::kConfigExitCode;
+  } catch (const std::exception& error) {
+    // A reader that let another exception escape (a defect): still one line and
+    // 78, not an abort that systemd would restart.
+    error_line(journal, std::string("config error: config: ") +
+                            config::detail::one_line(error.what()));
     return config::kConfigExitCode;
   }
   std::string dir_error;

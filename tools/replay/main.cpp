@@ -252,6 +252,10 @@ int main(int argc, char** argv) {
   } catch (const config::ConfigError& error) {
     std::cerr << "quadtrack-replay: config error: " << error.what() << "\n";
     return config::kConfigExitCode;
+  } catch (const std::exception& error) {  // a defect in a reader: still one line and 78
+    std::cerr << "quadtrack-replay: config error: config: "
+              << config::detail::one_line(error.what()) << "\n";
+    return config::kConfigExitCode;
   }
   if (!args.drone.empty() &&
       !replay::parse_endpoint(args.drone, endpoints.drone_address, endpoints.drone_at_port)) {

@@ -108,6 +108,10 @@ int run_command(const std::vector<std::string>& args) {
   } catch (const config::ConfigError& error) {
     std::cerr << "quadtrack-sim: config error: " << error.what() << "\n";
     return config::kConfigExitCode;
+  } catch (const YAML::Exception& error) {  // a defect in a config reader: still one line and 78
+    std::cerr << "quadtrack-sim: config error: config: " << config::detail::one_line(error.what())
+              << "\n";
+    return config::kConfigExitCode;
   } catch (const std::exception& error) {
     std::cerr << "quadtrack-sim run: " << error.what() << "\n";
     return kSoftwareExitCode;

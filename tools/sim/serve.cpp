@@ -172,6 +172,10 @@ int serve_command(const std::vector<std::string>& args) {
   } catch (const config::ConfigError& error) {
     std::cerr << "quadtrack-sim serve: config error: " << error.what() << "\n";
     return config::kConfigExitCode;
+  } catch (const std::exception& error) {  // a defect in a reader: still one line and 78
+    std::cerr << "quadtrack-sim serve: config error: config: "
+              << config::detail::one_line(error.what()) << "\n";
+    return config::kConfigExitCode;
   }
 
   asio::io_context io;

@@ -32,6 +32,14 @@ inline constexpr std::size_t kMaxValues = 20000;         // nodes, aliases count
 inline constexpr std::size_t kMaxKeyLength = 128;
 inline constexpr int kMaxExtendsDepth = 8;
 
+// The top-level sections a config may have. One file serves several programs
+// (config/sim.yaml is read by quadtrackd and quadtrack-sim), so this is every
+// program's; any other top-level key is refused (a misspelt `geofense:` would
+// otherwise drop the whole section). A test holds it to config/default.yaml.
+inline constexpr std::string_view kSections[] = {
+    "model",      "control",  "mission",  "missions", "plant", "drone",   "mocap",
+    "daemon",     "supervisor", "failsafe", "geofence", "sim",   "logging", "telemetry"};
+
 namespace detail {
 // One printable line: control characters escaped, so a config error is always
 // exactly one line on stderr whatever the file held.
@@ -52,15 +60,17 @@ class ConfigError : public std::runtime_error {
 class Config {
  public:
   Config();
-  // Reads a YAML file; a top-level `extends: base.yaml` loads that file first
-  // (relative to this one) and lays this one over it (at most kMaxExtendsDepth
-  // files deep, no cycles). Every key must be a plain name, unique in its map;
-  // aliases are expanded (within kMaxDepth and kMaxValues).
+  // Reads a YAML file (a regular file of one document, config/bounded_file.hpp);
+  // a top-level `extends: base.yaml` loads that file first (relative to this
+  // one) and lays this one over it (at most kMaxExtendsDepth files deep, no
+  // cycles). Every key must be a plain name, unique in its map, not a merge key
+  // (`<<`); aliases are expanded (within kMaxDepth and kMaxValues).
   static Config from_file(const std::string& path);
   static Config from_string(const std::string& yaml_text, const std::string& origin = "<string>");
 
   // Overrides one key by its dotted path; the value is parsed as YAML
   // (so `3`, `true`, `[1, 2]` and `text` all work). Creates missing maps.
+  // `extends` is refused: only a file extends another.
   void set(const std::string& dotted_key, const std::string& value);
   // Parses "key=value" as given on the command line.
   void set_assignment(const std::string& assignment);
@@ -89,6 +99,10 @@ class Config {
   // Throws ConfigError for the first unread key under any of the prefixes:
   // a typo in a flight-controller config must not be silently ignored.
   void reject_unknown(std::initializer_list<std::string_view> prefixes) const;
+  // Throws ConfigError for the first top-level key that is not in kSections.
+  // load_layered does this: programs that own only some sections still refuse
+  // a section nobody owns.
+  void reject_unknown_sections() const;
 
   // Every key a getter or node() was asked for, with the default its caller gave
   // (the first one; an undefined node for node()). What the code reads: the test
@@ -97,6 +111,9 @@ class Config {
 
   const std::string& origin() const { return origin_; }
   std::string dump() const;
+  // An independent copy of the values, with nothing read yet (a plain copy
+  // shares the YAML tree, so a set() on it would change this one too).
+  Config clone() const;
 
  private:
   // `chain`: the files being read (for cycles); `values`: counted over all of them.
@@ -116,7 +133,8 @@ class Config {
 };
 
 // The full layering a program applies: file, then QUADTRACK_SET, then the
-// command line's `--set key=value` assignments (last wins).
+// command line's `--set key=value` assignments (last wins); then every
+// top-level key must be a section (reject_unknown_sections).
 Config load_layered(const std::string& path, const std::vector<std::string>& assignments);
 
 }  // namespace quadtrack::config

@@ -21,6 +21,8 @@ class CsvReference final : public Reference {
   explicit CsvReference(std::vector<Row> rows);
   // Parses CSV text; throws std::invalid_argument naming the line.
   static CsvReference parse(std::istream& in);
+  // Reads a regular file of at most config::kMaxDataFileBytes (anything else is
+  // refused unread, config/bounded_file.hpp); throws std::invalid_argument.
   static CsvReference load(const std::string& path);
 
   ReferenceSample sample(double t) const override;

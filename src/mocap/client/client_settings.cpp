@@ -43,8 +43,12 @@ void read_extra_trackers(const config::Config& config, const std::string& key,
           throw config::ConfigError(item_key + "." + field, "unknown key (misspelt?)");
         }
       }
-      if (!item["name"].IsScalar()) throw config::ConfigError(item_key + ".name", "missing");
-      subscription.tracker = item["name"].Scalar();
+      // IsDefined first: an absent key is an invalid node, whose IsScalar() throws.
+      const YAML::Node name = item["name"];
+      if (!name.IsDefined() || name.IsNull())
+        throw config::ConfigError(item_key + ".name", "missing");
+      if (!name.IsScalar()) throw config::ConfigError(item_key + ".name", "expected a string");
+      subscription.tracker = name.Scalar();
       subscription.sensor = parse_sensor(item["sensor"], item_key + ".sensor");
     } else {
       throw config::ConfigError(item_key, "expected {name, sensor}");

@@ -23,8 +23,11 @@ VrpnTrackerSpec read_tracker(const YAML::Node& item, const std::string& key) {
         throw config::ConfigError(key + "." + field, "unknown key (misspelt?)");
       }
     }
-    if (!item["name"].IsScalar()) throw config::ConfigError(key + ".name", "missing");
-    spec.name = item["name"].Scalar();
+    // IsDefined first: an absent key is an invalid node, whose IsScalar() throws.
+    const YAML::Node name = item["name"];
+    if (!name.IsDefined() || name.IsNull()) throw config::ConfigError(key + ".name", "missing");
+    if (!name.IsScalar()) throw config::ConfigError(key + ".name", "expected a string");
+    spec.name = name.Scalar();
     if (item["sensors"].IsDefined()) {
       int sensors = 0;
       try {

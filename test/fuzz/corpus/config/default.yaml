@@ -57,6 +57,14 @@ control:
       yaw_process_noise: 0.05     # rad/s/sqrt(Hz), [0, 100]; unmodelled yaw rate; default 0.05
       velocity_process_noise: 0.01   # m/s^2/sqrt(Hz), [0, 100]; unmodelled force on vx_V, vy_V (raise it if eq. 3 fits the drone poorly); default 0.01
       initial_velocity_std_mps: 1.0  # m/s, [0.001, 100]; velocity uncertainty at the first pose; default 1
+    jump_gate:             # a pose out of the vehicle's reach of the last accepted one is refused (a corrupted VRPN datagram that still decodes): counted, not fresh
+      enabled: true        # true | false; default true
+      position_m: 0.1      # m, [0.001, 100]; allowed beyond the speed bound (noise, jitter); default 0.1
+      speed_mps: 5.0       # m/s, [0.1, 100]; the fastest the vehicle moves: the bound grows by this times the time since the last accepted pose (up to horizon_s); default 5
+      yaw_rad: 0.3         # rad, [0.001, 3.2]; allowed yaw change beyond the yaw-rate bound; default 0.3
+      yaw_rate_rad_s: 6.0  # rad/s, [0.1, 100]; the fastest it turns; default 6
+      horizon_s: 0.25      # s, [0.001, 60]; the speed terms count at most this much time since the last accepted pose, so after a blackout the bound is 0.1 + 5 x 0.25 = 1.35 m, and anything farther must prove itself for relocate_s; default 0.25
+      relocate_s: 2.0      # s, [0.01, 60]; refused poses consistent with each other this long are a re-location (the body re-identified elsewhere, the drone carried): the estimate restarts there, with a warning. Keep above failsafe.mocap_stale_ms + mocap_grace_ms, so in flight the failsafe lands first; default 2
   tpc:                     # target position control, eq. (15): x_des = w + K_P e + K_I I(e)
     enabled: true          # true | false; default true (the presets ramp/square turn it off)
     integral: continuous   # continuous (I = integral of e dt, K_I in 1/s) | per_sample (I = sum of e per tick); default continuous
@@ -186,7 +194,7 @@ daemon:
   socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
   control:
     max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
-    idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected
+    idle_timeout_s: 10     # s, [0.01, 3600]; a request not complete this long after connect or the last reply: disconnected
   autostart: false         # true | false; take off once mocap and navdata are healthy, fly `mission`, land
   exit_when_landed: false  # true | false; exit 0 once landed after a flight
   shutdown_timeout_ms: 20000  # ms, [100, 600000]; SIGTERM in flight: wait this long for landed, then exit 75
@@ -203,6 +211,8 @@ supervisor:
   takeoff_timeout_ms: 10000  # ms, [100, 120000]; not flying by then: land (clears the take-off bit)
   land_retry_ms: 5000      # ms, [100, 120000]; the land request repeats this often while airborne
   mission_start_radius_m: 0.15  # m, [0.01, 100]; a mission starts once within this of its start point (held there until then)
+  mission_start_timeout_ms: 30000  # ms, [1000, 600000]; not at the start point this long after setting out for it (a wind the position loop cannot cancel): within mission_start_wide_radius_m the mission starts from there (mission_started_wide), farther off it is abandoned (mission_start_timeout): an operator's flight holds at the start point, an autostart flight lands
+  mission_start_wide_radius_m: 0.5  # m, [0.01, 100], >= mission_start_radius_m; how far off a mission may still start after mission_start_timeout_ms
   resume_mission: false    # true | false; a fault that clears within its grace period resumes the mission it interrupted (its clock ran on); false: hold there (an autostart flight lands)
 
 # --- failsafe: what the supervisor does when an input fails -----------------

@@ -4,7 +4,6 @@
 # `quadtrackd --config config/follow-sim.yaml` follows it (`quadtrackctl
 # takeoff`, then `quadtrackctl mission follow`). The loopback keys are those of
 # sim.yaml.
-extends: follow.yaml
 
 drone:
   host: 127.0.0.1          # the fake drone (quadtrack-sim serve) on this machine

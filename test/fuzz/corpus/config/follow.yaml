@@ -11,7 +11,6 @@
 #   random walk  0.2 m/s  0.050 m / 0.137 m
 #   ground robot 0.2 m/s  0.034 m / 0.120 m
 # (the other paths, speeds and controllers: docs/follow.md).
-extends: square-best.yaml
 mission:
   type: follow
   duration_s: 120

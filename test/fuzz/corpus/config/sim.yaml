@@ -2,7 +2,6 @@
 # (`quadtrack-sim serve --config config/sim.yaml`): the daemon sends where the
 # fake drone listens. Tests override the ports with --set drone.at_port=0 ...
 # (ephemeral) and read the bound ports from serve's first line.
-extends: default.yaml
 
 # --- drone: the fake AR.Drone on loopback -----------------------------------
 drone:

@@ -9,7 +9,6 @@
 #   20 % mismatch (plant.model.velocity_gain=1.1664, velocity_damping=-0.61104)
 #                                                  0.009 m / 0.036 m
 # (the paper's TPC run, square-tpc.yaml: 0.227 m / 0.347 m nominal).
-extends: square-tpc.yaml
 control:
   nmpc:
     horizon_alpha: 100     # the full 1 s horizon (and so the preview) from the first 50 ms

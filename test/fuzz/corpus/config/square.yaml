@@ -1,6 +1,5 @@
 # The paper's experiment without TPC (Figs. 8 left, 9): a square of side 1.5 m
 # at 0.2 m/s and 1.5 m altitude, starting hovering at its first corner.
-extends: default.yaml
 control:
   tpc:
     enabled: false

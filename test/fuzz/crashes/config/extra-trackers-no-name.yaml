@@ -1,0 +1,2 @@
+mocap:
+  extra_trackers: [{}]

@@ -1,0 +1,5 @@
+b: &b {kp: 1}
+control:
+  tpc:
+    x:
+      <<: *b

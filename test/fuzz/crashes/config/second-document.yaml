@@ -1,0 +1,3 @@
+control: {rate_hz: 50}
+---
+geofence: {enabled: false}

@@ -1,0 +1,2 @@
+Mission:
+  type: square

@@ -1,0 +1,1 @@
+<<: {geofence: {enabled: false}}

@@ -1,0 +1,2 @@
+sim: 5
+control: [1]

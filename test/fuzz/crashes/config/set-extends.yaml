@@ -1,0 +1,1 @@
+#set extends=default.yaml

@@ -1,0 +1,1 @@
+#set control.rate_hz.=1

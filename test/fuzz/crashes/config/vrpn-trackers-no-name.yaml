@@ -1,0 +1,3 @@
+sim:
+  vrpn:
+    trackers: [{sensors: 2}]
