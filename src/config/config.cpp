@@ -538,14 +538,16 @@ void Config::reject_unknown(std::initializer_list<std::string_view> prefixes) co
       if (!node.IsDefined() || node.IsNull()) break;
       if (!node.IsMap()) throw ConfigError(path, std::string("expected a map, got ") + kind_of(node));
     }
-    const auto unread = unread_keys(std::string(prefix));
-    if (unread.empty()) continue;
-    const std::string& key = unread.front();
-    // The same below the prefix: a getter asked for keys inside this one.
-    const auto below = read_keys_.lower_bound(key + ".");
-    if (below != read_keys_.end() && below->starts_with(key + "."))
-      throw ConfigError(key, std::string("expected a map, got ") + kind_of(lookup(key)));
-    throw ConfigError(key, "unknown key (misspelt?)");
+    for (const auto& key : unread_keys(std::string(prefix))) {
+      // The same below the prefix: a getter asked for keys inside this one.
+      const auto below = read_keys_.lower_bound(key + ".");
+      if (below != read_keys_.end() && below->starts_with(key + ".")) {
+        const YAML::Node node = lookup(key);
+        if (node.IsNull()) continue;  // `tpc:` left empty: its keys are absent, their defaults
+        throw ConfigError(key, std::string("expected a map, got ") + kind_of(node));
+      }
+      throw ConfigError(key, "unknown key (misspelt?)");
+    }
   }
 }
 

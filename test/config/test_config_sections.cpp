@@ -144,3 +144,25 @@ TEST_CASE("sections: a key path with an empty last component is refused") {
   CHECK(config_error_of([&] { config.set_assignment(".=1"); }) == ".: empty component in key path");
   CHECK_FALSE(config.has("control.rate_hz"));
 }
+
+TEST_CASE("sections: a section given as a scalar or a list is named as such") {
+  // Every getter below it found nothing and returned its default.
+  const auto scalar = Config::from_string("control: 5\nsim: [1]\n");
+  CHECK(config_error_of([&] { scalar.reject_unknown({"control"}); }) ==
+        "control: expected a map, got a scalar");
+  CHECK(config_error_of([&] { scalar.reject_unknown({"sim.flight"}); }) ==
+        "sim: expected a map, got a list");
+  // Below a section: a getter asked for keys inside it.
+  const auto inner = Config::from_string("control:\n  tpc:\n    x: [2, 0.001]\n");
+  CHECK(inner.get_double("control.tpc.x.kp", 2, 0, 100) == 2);
+  CHECK(config_error_of([&] { inner.reject_unknown({"control"}); }) ==
+        "control.tpc.x: expected a map, got a list");
+  // Null is absent (the defaults), not an error, for a section that is read.
+  const auto null = Config::from_string("control: ~\nsim:\n  flight:\n");
+  CHECK(null.get_double("control.rate_hz", 100, 1, 1000) == 100);
+  CHECK(null.get_bool("sim.flight.navdata_velocity", true));
+  CHECK_NOTHROW(null.reject_unknown({"control", "sim.flight"}));
+  // One that nothing reads is an unknown key.
+  CHECK(config_error_of([] { Config::from_string("contrl: ~\n").reject_unknown({"contrl"}); }) ==
+        "contrl: unknown key (misspelt?)");
+}
