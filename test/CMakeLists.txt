@@ -93,6 +93,23 @@ else()
   message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
 endif()
 
+# tools/robustness on its CI subset (6 cells, a few seconds): config/square-robust.yaml
+# against goal 1 of issue 19 (docs/controller.md, "Robustness"). Its safety part (no
+# fault, |u| > 0.98 on under 2 % of ticks, no sustained swing) in every cell; the
+# whole goal in the cells of velocity gain >= 1. At gain x0.5 the preset misses the
+# precision part (RMS 0.138-0.155 m for 0.10): docs/controller.md says by how much.
+if(QUADTRACK_PYTHON3)
+  add_test(NAME robustness.ci-safety
+           COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/robustness --cells ci
+                   --preset square-robust --check-safety square-robust --jobs 1
+                   --sim $<TARGET_FILE:quadtrack-sim>)
+  add_test(NAME robustness.ci-goal1
+           COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/robustness --cells ci
+                   --min-gain 1 --preset square-robust --check-goal square-robust --jobs 1
+                   --sim $<TARGET_FILE:quadtrack-sim>)
+  set_tests_properties(robustness.ci-safety robustness.ci-goal1 PROPERTIES TIMEOUT 120)
+endif()
+
 # The Debian package: built from this tree by cpack, unpacked with dpkg -x, checked
 # (files, control data, the installed quadtrackd on the installed config, the units).
 add_test(NAME package.deb

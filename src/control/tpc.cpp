@@ -40,6 +40,7 @@ TpcSettings TpcSettings::from_config(const config::Config& c, const std::string&
   }
   s.max_shift_m = c.get_double(prefix + ".max_shift_m", d.max_shift_m, 0, 100);
   s.max_shift_rad = c.get_double(prefix + ".max_shift_rad", d.max_shift_rad, 0, 3.2);
+  s.along_track_ki = c.get_double(prefix + ".along_track_ki", d.along_track_ki, 0, 100);
   return s;
 }
 
@@ -47,6 +48,7 @@ TargetPositionControl::TargetPositionControl(const TpcSettings& settings) : sett
 
 void TargetPositionControl::reset() {
   integral_.setZero();
+  along_ = 0.0;
   have_segment_ = false;
 }
 
@@ -59,6 +61,7 @@ TpcResult TargetPositionControl::update(const TpcInput& in, TpcOutput& out) {
     integral_.setZero();
     out.reset = true;
   }
+  if (!in.active) along_ = 0.0;
   segment_ = in.reference.segment;
   have_segment_ = in.active;
   out.clamped_mask = 0;
@@ -81,6 +84,19 @@ TpcResult TargetPositionControl::update(const TpcInput& in, TpcOutput& out) {
       }
     }
   }
+  const double speed = std::hypot(in.reference.w_dot(0), in.reference.w_dot(1));
+  constexpr double kMovingMps = 1e-3;  // slower: no direction to speak of; the integral holds
+  if (settings_.enabled && in.active && settings_.along_track_ki > 0.0 && speed > kMovingMps) {
+    const double weight = settings_.integral == IntegralForm::kContinuous ? in.dt : 1.0;
+    const double tx = in.reference.w_dot(0) / speed, ty = in.reference.w_dot(1) / speed;
+    const double candidate = along_ + weight * (tx * out.error(0) + ty * out.error(1));
+    const double limit = settings_.max_shift_m;
+    if (std::abs(settings_.along_track_ki * candidate) <= limit) along_ = candidate;  // anti-windup
+    const double shift = std::clamp(settings_.along_track_ki * along_, -limit, limit);
+    out.shift(0) += shift * tx;
+    out.shift(1) += shift * ty;
+  }
+  out.along_track_integral = along_;
   out.integral = integral_;
   out.x_des = w + out.shift;
   // Yaw target on the branch of the measured yaw, so the NMPC turns the short way.

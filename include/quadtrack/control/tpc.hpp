@@ -4,6 +4,13 @@
 // of e per control tick, K_I per tick). The shift x_des - w is clamped per
 // channel; the integrator is frozen while its channel is clamped, and reset
 // when the mission segment changes or the vehicle is not flying.
+//
+// Beyond the paper, an along-track integral (along_track_ki): the error's
+// component along the reference's horizontal direction of motion, integrated
+// and applied along the present direction of motion. It is kept across
+// segments: a drone slower (or faster) than the model lags (or leads) by the
+// same amount along every edge of a path, which the per-channel integrals
+// must learn again after each corner.
 #pragma once
 
 #include <array>
@@ -40,11 +47,12 @@ struct TpcSettings {
   // x, y, z, yaw. The paper's K_P,x = 2, K_I,x = 0.001, K_P,y = 3, K_I,y = 0.001;
   // z and yaw pass w through.
   std::array<TpcGains, 4> gains{{{2.0, 0.001}, {3.0, 0.001}, {0.0, 0.0}, {0.0, 0.0}}};
-  double max_shift_m = 1.0;    // per position channel
-  double max_shift_rad = 0.5;  // yaw channel
+  double max_shift_m = 1.0;     // per position channel, and the along-track shift
+  double max_shift_rad = 0.5;   // yaw channel
+  double along_track_ki = 0.0;  // 1/s (continuous) or 1/tick (per_sample); 0: off
 
   // Reads `<prefix>.enabled`, `.integral`, `.x.kp`, `.x.ki` (and y, z, yaw), `.max_shift_m`,
-  // `.max_shift_rad`.
+  // `.max_shift_rad`, `.along_track_ki`.
   static TpcSettings from_config(const config::Config& config,
                                  const std::string& prefix = "control.tpc");
 };
@@ -61,8 +69,9 @@ struct TpcOutput {
   Target error = Target::Zero();  // e = w - x (yaw wrapped)
   Target shift = Target::Zero();  // x_des - w
   Target integral = Target::Zero();
-  std::uint8_t clamped_mask = 0;  // bit c set: channel c at its shift limit
-  bool reset = false;             // the integrator was reset this update
+  double along_track_integral = 0;  // of the along-track error (m s, or m per tick)
+  std::uint8_t clamped_mask = 0;    // bit c set: channel c at its shift limit
+  bool reset = false;               // the integrator was reset this update
 };
 
 class TargetPositionControl {
@@ -75,6 +84,7 @@ class TargetPositionControl {
  private:
   TpcSettings settings_;
   Target integral_ = Target::Zero();
+  double along_ = 0;  // along-track integral, kept across segments
   int segment_ = 0;
   bool have_segment_ = false;
 };
