@@ -74,6 +74,7 @@ control:
     yaw: {kp: 0.0, ki: 0.0}  # default 0, 0: w passes through
     max_shift_m: 1.0       # m, [0, 100]; clamp of |x_des - w| per position channel (integrator frozen while clamped); default 1
     max_shift_rad: 0.5     # rad, [0, 3.2]; the same for yaw; default 0.5
+    along_track_ki: 0.0    # 1/s (continuous) or 1/tick (per_sample), [0, 100]; beyond the paper: an integral of the error along the reference's horizontal direction of motion, kept across segments (a drone slower than the model lags the same on every edge) and applied along the present direction; clamped at max_shift_m; 0 = off (default)
 
 # --- mission: the reference w(t) -------------------------------------------
 mission:
@@ -124,14 +125,25 @@ mission:
 
 # --- plant: the simulated vehicle (quadtrack-sim) --------------------------
 plant:
+  type: paper             # paper | attitude; paper: eq. (3), the controller's own model; attitude: the AR.Drone through its attitude loop (tum_ardrone's identification, docs/controller.md)
   rate_hz: 500            # Hz, [10, 100000]; RK4 integration rate
-  model:                  # the plant's own coefficients; defaults are the paper's (no mismatch)
+  model:                  # the paper plant's own coefficients; defaults are the paper's (no mismatch)
     velocity_damping: -0.5092
     velocity_gain: 1.458
     climb_gain: 1.0
     yaw_rate_gain: 1.6
+  attitude:               # the attitude plant (Engel, Sturm, Cremers 2012); a PCMD is scaled by drone.limits.* (run) or the CONFIG the session sent (serve)
+    c1: 0.58              # 1/s, [0.01, 100]; dv/dt = c1 (c2 F - v): horizontal velocity response
+    c2: 17.8              # m/s, [0.01, 1000]; velocity per unit horizontal thrust component F = sin(tilt)
+    c3: 10.0              # 1/s, [0.1, 1000]; the tilt follows PCMD x euler_angle_max at this rate
+    c5: 10.0              # 1/s, [0.1, 1000]; the yaw rate follows PCMD x control_yaw at this rate
+    c7: 1.4               # 1/s, [0.1, 1000]; the climb rate follows PCMD x control_vz_max at this rate
+    mocap_latency_s: 0.01     # s, [0, 1]; quadtrack-sim run: the mocap pose is this old (serve: sim.faults.mocap.latency_ms)
+    velocity_noise_m_s: 0.02  # m/s, [0, 1]; std. dev. of navdata's vx, vy, vz
+    angle_noise_rad: 0.002    # rad, [0, 0.5]; std. dev. of navdata's tilt and yaw
+  velocity_gain_scale: 1.0  # [0.01, 100]; mismatch: horizontal acceleration per PCMD x this (both plants)
   input_lag_s: 0.0        # s, [0, 10]; first-order lag on the applied inputs (0 = none)
-  actuation_delay_s: 0.0  # s, [0, 2]; pure delay from command to actuation
+  actuation_delay_s: 0.0  # s, [0, 2]; pure delay from command to actuation (0.1 when type is attitude: tum_ardrone's command-to-effect delay)
   position_noise_m: 0.0   # m, [0, 1]; std. dev. of mocap position noise
   yaw_noise_rad: 0.0      # rad, [0, 1]; std. dev. of mocap yaw noise
   noise_seed: 1           # [0, 2^30]; seed of the noise generator
@@ -191,10 +203,11 @@ mocap:
 
 # --- daemon: quadtrackd -----------------------------------------------------
 daemon:
-  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
+  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 99 bytes); beside it PATH.urgent, a datagram socket for land and emergency only; quadtrackctl --socket / $QUADTRACK_SOCKET
   control:
-    max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
+    max_clients: 8         # [1, 1024]; connections served at once; at the limit a newcomer evicts the oldest client that sent nothing and was never served, else it is answered "too many clients" and closed
     idle_timeout_s: 10     # s, [0.01, 3600]; a request not complete this long after connect or the last reply: disconnected
+    request_timeout_s: 1   # s, [0.01, 3600]; a request begun (its first byte read) not complete this long after: disconnected
   autostart: false         # true | false; take off once mocap and navdata are healthy, fly `mission`, land
   exit_when_landed: false  # true | false; exit 0 once landed after a flight
   shutdown_timeout_ms: 20000  # ms, [100, 600000]; SIGTERM in flight: wait this long for landed, then exit 75
@@ -211,6 +224,7 @@ supervisor:
   takeoff_timeout_ms: 10000  # ms, [100, 120000]; not flying by then: land (clears the take-off bit)
   land_retry_ms: 5000      # ms, [100, 120000]; the land request repeats this often while airborne
   mission_start_radius_m: 0.15  # m, [0.01, 100]; a mission starts once within this of its start point (held there until then)
+  mission_start_speed_m_s: 0.1  # m/s, [0.01, 10]; ... and slower than this (navdata's vx, vy, vz): a drone still climbing there would overshoot it
   mission_start_timeout_ms: 30000  # ms, [1000, 600000]; not at the start point this long after setting out for it (a wind the position loop cannot cancel): within mission_start_wide_radius_m the mission starts from there (mission_started_wide), farther off it is abandoned (mission_start_timeout): an operator's flight holds at the start point, an autostart flight lands
   mission_start_wide_radius_m: 0.5  # m, [0.01, 100], >= mission_start_radius_m; how far off a mission may still start after mission_start_timeout_ms
   resume_mission: false    # true | false; a fault that clears within its grace period resumes the mission it interrupted (its clock ran on); false: hold there (an autostart flight lands)
@@ -321,8 +335,9 @@ sim:
     spoof:                 # forged navdata (emergency, battery 0 %, landed) and mocap (displaced) sent to the daemon
       at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
       duration_s: 0        # s, [0, 86400]
-      address: 127.0.0.2   # IPv4 they come from (a local address; the real port numbers)
+      address: 127.0.0.2   # IPv4 they come from (a local address; the real port numbers where free: on 127.0.0.1, the servers' own address, another port)
       offset_m: [1, 0, 0]  # m, each [-1000, 1000]; added to the forged mocap position (world frame)
+      seqno_ahead: 0       # [0, 1000000000]; the forged VRPN reports are numbered this far past the true stream's next seqno
   target:                  # a moving target body for mission.type follow: serve publishes it over VRPN, run flies it in-process
     enabled: false         # true | false; default false
     tracker: target        # VRPN tracker name (added to sim.vrpn.trackers); match mocap.extra_trackers and mission.follow.tracker
