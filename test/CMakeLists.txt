@@ -27,7 +27,7 @@ endfunction()
 
 quadtrack_add_tests(config quadtrack_config)
 quadtrack_add_tests(model quadtrack_model quadtrack_plant)
-quadtrack_add_tests(plant quadtrack_plant quadtrack_config)
+quadtrack_add_tests(plant quadtrack_plant quadtrack_config quadtrack_sim_drone)
 quadtrack_add_tests(control/nmpc quadtrack_control_nmpc quadtrack_plant)
 quadtrack_add_tests(estimation quadtrack_estimation)
 quadtrack_add_tests(control quadtrack_control quadtrack_sim_flight)
