@@ -1,18 +1,14 @@
 // quadtrackd: the flight-controller daemon. Wiring only: the command line,
 // the layered config (validated at once: exit 78 with one line naming the
 // key), logging, then daemon::Daemon runs until a signal or the end of the flight.
-#include <fcntl.h>
 #include <spdlog/spdlog.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cstdlib>
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "quadtrack/common/process_signals.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/daemon.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
@@ -30,7 +26,12 @@ constexpr const char* kUsage =
     "usage: quadtrackd [--config FILE] [--set key=value ...] [--check-config]\n"
     "                  [--log-level trace|debug|info|warn|error] [--record FILE.pcap] [--version]\n"
     "  FILE defaults to $QUADTRACK_CONFIG, then /etc/quadtrack/quadtrack.yaml;\n"
-    "  QUADTRACK_SET=\"key=value;key=value\" applies before --set.\n";
+    "  QUADTRACK_SET=\"key=value;key=value\" applies before --set.\n"
+    "signals:\n"
+    "  SIGTERM SIGINT SIGHUP SIGQUIT SIGXCPU  land if airborne, then exit (SIGHUP stays\n"
+    "                                         ignored when started under nohup)\n"
+    "  SIGUSR1 SIGUSR2 SIGALRM SIGTSTP ...    ignored and logged: the flight goes on\n"
+    "  SIGPIPE                                ignored: a closed log pipe does not stop it\n";
 
 struct Args {
   std::string config;
@@ -86,25 +87,6 @@ bool parse(int argc, char** argv, Args& args) {
   return true;
 }
 
-// A directory or a file that cannot be read is a config error too (the YAML
-// reader would take a directory for an empty file).
-void check_readable(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw config::ConfigError("config", "cannot read file '" + path + "': " + std::strerror(errno));
-  if (!S_ISREG(st.st_mode))
-    throw config::ConfigError("config", "'" + path + "' is not a regular file");
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw config::ConfigError("config", "cannot read file '" + path + "': " + std::strerror(errno));
-  char byte;
-  const bool ok = ::read(fd, &byte, 1) >= 0;
-  const int error = errno;
-  ::close(fd);
-  if (!ok)
-    throw config::ConfigError("config", "cannot read file '" + path + "': " + std::strerror(error));
-}
-
 // One line on stderr before the logger runs (or instead of it): under
 // systemd with the journald priority prefix, as the logger's lines carry.
 void error_line(bool journal, const std::string& text) {
@@ -114,12 +96,17 @@ void error_line(bool journal, const std::string& text) {
 int run(const Args& args, bool journal) {
   daemon::DaemonSettings settings;
   try {
-    check_readable(args.config);
     const config::Config config = config::load_layered(args.config, args.sets);
     settings = daemon::DaemonSettings::from_config(config);
     for (const char* section : daemon::kDaemonSections) config.reject_unknown({section});
   } catch (const config::ConfigError& error) {
     error_line(journal, std::string("config error: ") + error.what());
+    return config::kConfigExitCode;
+  } catch (const std::exception& error) {
+    // A reader that let another exception escape (a defect): still one line and
+    // 78, not an abort that systemd would restart.
+    error_line(journal, std::string("config error: config: ") +
+                            config::detail::one_line(error.what()));
     return config::kConfigExitCode;
   }
   std::string dir_error;
@@ -158,6 +145,9 @@ int main(int argc, char** argv) {
     std::cout << "quadtrackd " << QUADTRACK_VERSION << "\n";
     return 0;
   }
+  // Before the logger's thread starts: no thread may take a signal with its
+  // default action (a SIGHUP or SIGPIPE would end the daemon in flight).
+  block_process_signals();
   // Asynchronous (the flight thread never waits on stderr); under systemd
   // (JOURNAL_STREAM) each line carries its journald priority "<N>".
   daemon::LoggingOptions logging;
