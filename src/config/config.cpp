@@ -506,6 +506,14 @@ YAML::Node Config::node(const std::string& key) const {
   return lookup(key);
 }
 
+std::vector<std::string> Config::keys(const std::string& key) const {
+  const YAML::Node map = key.empty() ? root_ : lookup(key);
+  std::vector<std::string> names;
+  if (!map.IsDefined() || !map.IsMap()) return names;
+  for (const auto& item : map) names.push_back(item.first.Scalar());  // checked plain names
+  return names;
+}
+
 std::vector<std::string> Config::unread_keys(const std::string& prefix) const {
   std::vector<std::string> leaves;
   const YAML::Node start = prefix.empty() ? root_ : lookup(prefix);

@@ -57,6 +57,13 @@ DaemonSettings DaemonSettings::from_config(const config::Config& c) {
     for (const auto& n : names) seen = seen || n == name;
     if (!seen) names.push_back(name);
   }
+  // A named mission whose values are all empty maps has no leaf (`square: {laps: {}}`
+  // was silently dropped): its name from the map, so that it is read and checked.
+  for (const auto& name : c.keys("missions")) {
+    bool seen = false;
+    for (const auto& n : names) seen = seen || n == name;
+    if (!seen) names.push_back(name);
+  }
   for (const auto& name : names) {
     const std::string prefix = "missions." + name;
     if (name.empty() || name.size() >= 64 || name.find_first_of(" \"\\") != std::string::npos)

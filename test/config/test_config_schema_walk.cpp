@@ -1,5 +1,6 @@
 // Issue 25, item 6: no config entry may crash a program. Walks the schema
-// (every key of config/default.yaml, maps and leaves) and gives each key every
+// (every key of config/default.yaml, maps and leaves, and those of `mission`
+// again as a named mission: missions.walk.*) and gives each key every
 // kind of node (null, strings, numbers, lists, maps, lists of maps, lists of
 // lists) as a --set override over a shipped config, then validates as each
 // program that owns the key does before it starts (quadtrackd --check-config,
@@ -78,6 +79,12 @@ TEST_CASE("schema walk: every key given every kind of node loads or fails with o
   const YAML::Node documented = YAML::LoadFile(QUADTRACK_SOURCE_DIR "/config/default.yaml");
   std::vector<std::pair<std::string, YAML::Node>> keys;
   collect(documented, "", keys);
+  // A named mission has the keys of `mission` (default.yaml lists none: `missions: {}`).
+  const std::size_t documented_keys = keys.size();
+  for (std::size_t i = 0; i < documented_keys; ++i) {
+    if (keys[i].first.rfind("mission", 0) == 0 && keys[i].first.rfind("missions", 0) != 0)
+      keys.emplace_back("missions.walk" + keys[i].first.substr(7), keys[i].second);
+  }
   REQUIRE(keys.size() > 300);
   const auto& list = test::config_programs();
   int runs = 0;
@@ -125,8 +132,8 @@ TEST_CASE("schema walk: every key given every kind of node loads or fails with o
     }
   }
   CHECK(escaped.empty());
-  // Some 330 keys x 17 values x 2 bases, most in one program's sections, some in two.
-  CHECK(runs > 15000);
+  // Some 400 keys x 17 values x 2 bases, most in one program's sections, some in two.
+  CHECK(runs > 18000);
   CHECK(refused > runs / 2);
   WARN(runs << " validations, " << refused << " refused with one line");
 }

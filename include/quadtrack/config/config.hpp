@@ -94,6 +94,9 @@ class Config {
   // Marks the whole subtree as read.
   YAML::Node node(const std::string& key) const;
 
+  // The names in the map at `key` ("" for the top level), in order; none if it
+  // is absent or not a map. Marks nothing read (for sections of user-chosen names).
+  std::vector<std::string> keys(const std::string& key) const;
   // Keys present under `prefix` (dotted, "" for all) that no getter has read.
   std::vector<std::string> unread_keys(const std::string& prefix = "") const;
   // Throws ConfigError for the first unread key under any of the prefixes:
