@@ -166,11 +166,15 @@ void SessionCore::adopt(const Navdata& navdata, TimePoint /*now*/) {
   start.bootstrap = navdata.bootstrap();
   start.navdata_demo = state_bits::has(navdata.state, state_bits::kNavdataDemo);
   start.airborne = airborne_now();
-  // In the air it cannot have rebooted since we configured it: only what changed.
-  start.configured_before = configured_once_ && start.airborne;
+  // Airborne and out of bootstrap, it kept what we configured (a pause or a
+  // drop without reboot): only what changed. Back in bootstrap it may have
+  // restarted (a software restart in the air): its multi-config session, and
+  // with it our limits, may be gone, so the ids and limits go again.
+  start.configured_before = configured_once_ && start.airborne && !start.bootstrap;
   handshake_.restart(start);
   status_.link = LinkState::kConfiguring;
   status_.configured = false;
+  status_.config_failed_key = nullptr;
 }
 
 void SessionCore::update_rate(TimePoint now) {
@@ -426,26 +430,30 @@ void SessionCore::update(TimePoint now, const SessionCommand& command, TimePoint
   AtBatch& stream = out.at[0];
   AtBatch& config = out.at[1];
   build_stream(now, command, command_time, stream);
-  if (!handshake_.done()) {
-    handshake_.update(now, status_.navdata.state, sequence_, stream, config);
-    if (const char* key = handshake_.take_new_failure())
-      raise(SessionError::kConfigNotAcknowledged, now, key);
-    status_.counters.config_retries = handshake_.retries();
-    if (handshake_.done()) {
-      status_.configured = handshake_.failed_key() == nullptr;
-      status_.link = status_.configured ? LinkState::kReady : LinkState::kConfigFailed;
-      if (status_.configured) {
-        configured_once_ = true;
-        // Recovered: the link errors that led here no longer stand.
-        const SessionError e = status_.error;
-        if (e == SessionError::kNoNavdata || e == SessionError::kLinkLost ||
-            e == SessionError::kDroneRestarted || e == SessionError::kConfigNotAcknowledged)
-          clear_error();
-      }
-    }
-  }
+  // Every configuring tick ends in the promotion check, also when the plan is
+  // empty: a drone that kept its configuration across a drop (airborne,
+  // configured by us before) has nothing left to send (issue 24).
+  if (status_.link == LinkState::kConfiguring) update_configuring(now, stream, config);
   out.at_count = config.empty() ? 1 : 2;
   count_sent(out);
+}
+
+void SessionCore::update_configuring(TimePoint now, AtBatch& stream, AtBatch& config) {
+  handshake_.update(now, status_.navdata.state, sequence_, stream, config);  // no-op when done
+  if (const char* key = handshake_.take_new_failure())
+    raise(SessionError::kConfigNotAcknowledged, now, key);
+  status_.counters.config_retries = handshake_.retries();
+  if (!handshake_.done()) return;
+  status_.configured = handshake_.failed_key() == nullptr;
+  status_.config_failed_key = handshake_.failed_key();
+  status_.link = status_.configured ? LinkState::kReady : LinkState::kConfigFailed;
+  if (!status_.configured) return;
+  configured_once_ = true;
+  // Recovered: the link errors that led here no longer stand.
+  const SessionError e = status_.error;
+  if (e == SessionError::kNoNavdata || e == SessionError::kLinkLost ||
+      e == SessionError::kDroneRestarted || e == SessionError::kConfigNotAcknowledged)
+    clear_error();
 }
 
 void SessionCore::count_sent(const SessionOutput& out) {

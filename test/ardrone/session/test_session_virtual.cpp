@@ -827,7 +827,14 @@ TEST_CASE("branch reconnect in the air: no flight-mode key and only what is need
   const std::size_t first = link.sent.size();
   link.link_up = true;
   REQUIRE(link.run_until([&] { return link.ready(); }, 6000ms));
-  CHECK(config_keys(link, first) == std::vector<std::string>{"general:navdata_demo"});
+  // Back in bootstrap it may have restarted and lost our multi-config
+  // session (and the limits in it): navdata_demo, then the ids and limits
+  // again; never a flight-mode key in the air.
+  CHECK(config_keys(link, first) ==
+        std::vector<std::string>{"general:navdata_demo", "custom:session_id", "custom:profile_id",
+                                 "custom:application_id", "control:euler_angle_max",
+                                 "control:control_vz_max", "control:control_yaw",
+                                 "control:altitude_max"});
   CHECK(link.status().configured);
   CHECK_FALSE(link.drone->bootstrap());
 

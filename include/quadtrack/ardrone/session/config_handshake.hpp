@@ -11,7 +11,9 @@
 // session ignores it: then it gets one attempt there and its retries after
 // the ids. In the air the flight-mode keys (control:outdoor,
 // control:flight_without_shell select the limit set) are never sent, and a
-// session that configured this drone before sends no ids and no limits again.
+// session that configured this drone before, found airborne and out of
+// bootstrap, sends no ids and no limits again (none at all when the navdata
+// mode is right: the link is ready at once).
 #pragma once
 
 #include <array>

@@ -93,6 +93,8 @@ class SessionCore {
   void update_rate(TimePoint now);
   void track_jitter(TimePoint now);
   void update_connecting(TimePoint now, SessionOutput& out);
+  // The CONFIG handshake's tick, then ready (or config_failed) once it is done.
+  void update_configuring(TimePoint now, AtBatch& stream, AtBatch& config);
   void send_trigger(TimePoint now, SessionOutput& out);
   void build_stream(TimePoint now, const SessionCommand& command, TimePoint command_time,
                     AtBatch& stream);

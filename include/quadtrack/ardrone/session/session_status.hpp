@@ -81,6 +81,8 @@ struct SessionStatus {
   LinkState link = LinkState::kIdle;
   bool degraded = false;       // navdata silent > link_degraded_ms: hovering and re-triggering
   bool configured = false;     // every CONFIG of this connection acknowledged
+  // kConfigFailed: the first key the drone did not acknowledge (a literal), else nullptr.
+  const char* config_failed_key = nullptr;
   bool ref_takeoff = false;    // REF bit 9 as currently sent
   bool ref_emergency = false;  // REF bit 8 as currently sent
   bool pcmd_hover = true;      // the last PCMD was a hover (flag 0)
