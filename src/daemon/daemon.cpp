@@ -34,6 +34,7 @@
 #include "quadtrack/daemon/io/telemetry.hpp"
 #include "quadtrack/daemon/io/timing_stats.hpp"
 #include "quadtrack/daemon/mocap_watch.hpp"
+#include "quadtrack/daemon/reason_text.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 
 namespace quadtrack::daemon {
@@ -58,12 +59,16 @@ struct RequestSlot {
   int mission = -1;
 };
 
-// The supervisor's verdict on request `id`, on its way back.
+// The supervisor's verdict on request `id`, on its way back (the reason in
+// the operator's words, reason_text.hpp).
 struct RequestVerdict {
   std::uint64_t id = 0;
-  bool refused = false;
-  TransitionReason reason = TransitionReason::kNone;
+  Verdict verdict = Verdict::kAccepted;
+  char reason[96] = {};
 };
+
+// How often "autostart waiting: ..." may repeat while the reason stays the same.
+constexpr Duration kAutostartWaitLogPeriod = std::chrono::seconds(10);
 
 // How long the service thread waits for a verdict: a tick is 10 ms (100 ms
 // idle on the ground), so only a stalled flight thread takes this long.
@@ -217,6 +222,8 @@ struct Daemon::Impl {
   TimePoint last_publish{};
   char reason[96] = {};
   char follow_reason[64] = {};  // the follow mission's last event
+  TransitionReason autostart_wait_logged = TransitionReason::kNone;
+  TimePoint last_autostart_wait_log{};
   char realtime[96] = {};
 
   // Across threads.
@@ -330,17 +337,30 @@ struct Daemon::Impl {
     int mission = -1;
     if (request.command == OperatorCommand::kMission) {
       mission = loop->find_mission(request.mission);  // names are fixed after start-up
-      if (mission < 0) return reply_error("unknown mission");
+      if (mission < 0) return reply_error(unknown_mission(request.mission));
     }
     const std::uint64_t id = push_request(supervisor_request(request.command), mission);
     // One request at a time (this thread waits), so none overwrites another unheard.
     const TimePoint until = Clock::now() + kVerdictWait;
     RequestVerdict v;
     while (Clock::now() < until) {
-      if (verdicts.load(v) && v.id == id) return reply_verdict(v.refused, to_string(v.reason));
+      if (verdicts.load(v) && v.id == id)
+        return reply_verdict(v.verdict, std::string_view(v.reason, ::strnlen(v.reason, sizeof v.reason)));
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     return reply_error("no verdict from the flight loop within 1 s (is it stalled?)");
+  }
+
+  // "unknown mission 'x' (missions: square, figure8)": the names that exist.
+  std::string unknown_mission(const char* name) const {
+    std::string text = "unknown mission '";
+    text.append(name, ::strnlen(name, sizeof(OperatorRequest::mission)));
+    text += "' (missions: ";
+    for (std::size_t i = 0; i < loop->mission_count(); ++i) {
+      if (i > 0) text += ", ";
+      text += loop->mission_name(i);
+    }
+    return text + ")";
   }
 
   // The one place a command leaves: the AT datagram is sent at once and its
@@ -392,7 +412,7 @@ struct Daemon::Impl {
     if (out.follow) report_follow();
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
     const TimePoint sent = send_command(out.command);
-    ++commands_sent;
+    if (sent != TimePoint{}) ++commands_sent;  // a datagram left (none while not flying it)
 
     const double compute = to_us(Clock::now() - start);
     // A latency only where a command left (send_now sends nothing unless the
@@ -415,12 +435,26 @@ struct Daemon::Impl {
       ++airborne_ticks;
       log_row(out.now, latency, compute);
     }
+    if (out.supervisor.autostart_waiting != TransitionReason::kNone) report_autostart_wait();
     if (in.request != SupervisorRequest::kNone) {
-      verdicts.store(RequestVerdict{request_seen, out.supervisor.request_refused,
-                                    out.supervisor.refused_because});
-      if (out.supervisor.request_refused) {
-        spdlog::warn("request {} refused: {}", to_string(in.request),
-                     to_string(out.supervisor.refused_because));
+      const SupervisorOutput& so = out.supervisor;
+      RequestVerdict v;
+      v.id = request_seen;
+      TransitionReason why = TransitionReason::kNone;
+      if (so.request_refused) {
+        v.verdict = Verdict::kRefused;
+        why = so.refused_because;
+      } else if (so.request_pending || so.request_in_effect) {
+        v.verdict = so.request_pending ? Verdict::kPending : Verdict::kInEffect;
+        why = so.request_note;
+      }
+      if (v.verdict != Verdict::kAccepted)
+        describe_reason(why, session_status, v.reason, sizeof v.reason);
+      verdicts.store(v);
+      if (so.request_refused) {
+        spdlog::warn("request {} refused: {}", to_string(in.request), v.reason);
+      } else if (v.verdict != Verdict::kAccepted) {
+        spdlog::info("request {} {}: {}", to_string(in.request), to_string(v.verdict), v.reason);
       } else if (out.result != SupervisorResult::kTransition) {
         // Accepted without a transition to show it (a mission during the
         // take-off, a land while landing): the journal says so too.
@@ -468,8 +502,8 @@ struct Daemon::Impl {
     const SupervisorOutput& so = out.supervisor;
     std::snprintf(reason, sizeof reason, "%s -> %s: %s", to_string(so.from), to_string(so.state),
                   to_string(so.reason));
-    spdlog::info("supervisor: {} (mission {}, d = {:.3f} m, battery {:.0f} %)", reason, out.mission,
-                 out.control.d_m, out.battery_pct);
+    spdlog::info("supervisor: {} (mission {}, d = {}, battery {})", reason, out.mission,
+                 known(distance(), "{:.3f} m"), known(out.battery_pct, "{:.0f} %"));
     if (mission_ticks > 0 && !so.on_mission) {
       spdlog::info("mission summary: mission {} ticks={} rms_d_m={:.5f} max_d_m={:.5f}",
                    out.mission, mission_ticks,
@@ -499,6 +533,38 @@ struct Daemon::Impl {
     }
   }
 
+  // Autostart would take off but may not: why, with the figures, when the
+  // reason changes and then at most every kAutostartWaitLogPeriod.
+  void report_autostart_wait() {
+    const TransitionReason why = out.supervisor.autostart_waiting;
+    if (why == autostart_wait_logged && out.now - last_autostart_wait_log < kAutostartWaitLogPeriod)
+      return;
+    autostart_wait_logged = why;
+    last_autostart_wait_log = out.now;
+    const SupervisorSettings& s = loop->supervisor().settings();
+    char detail[128];
+    describe_reason(why, session_status, detail, sizeof detail);
+    switch (why) {
+      case TransitionReason::kBatteryLow:
+        spdlog::warn("autostart waiting: battery {:.0f} % < supervisor.battery_takeoff_pct {:.0f} %",
+                     out.battery_pct, s.battery_takeoff_pct);
+        break;
+      case TransitionReason::kMocapStale:
+        spdlog::warn("autostart waiting: {} (pose age {} > failsafe.mocap_stale_ms {:.0f})", detail,
+                     std::isnan(out.pose_age_s) ? std::string("unknown: no pose yet")
+                                                : fmt::format("{:.0f} ms", out.pose_age_s * 1e3),
+                     s.mocap_stale_s * 1e3);
+        break;
+      case TransitionReason::kGeofence:
+        spdlog::warn("autostart waiting: {} (position {:.2f}, {:.2f}, {:.2f} m)", detail,
+                     in.pose.position[0], in.pose.position[1], in.pose.position[2]);
+        break;
+      default:
+        spdlog::warn("autostart waiting: {}", detail);
+        break;
+    }
+  }
+
   // A follow mission's events of this tick, each logged with its reason.
   void report_follow() {
     const control::FollowStatus& f = out.follow_status;
@@ -509,19 +575,39 @@ struct Daemon::Impl {
     }
   }
 
+  // The distance to the target, unknown (NaN) before the first pose: the
+  // controller's figure is then from its initial estimate, not the drone.
+  double distance() const {
+    return std::isnan(out.pose_age_s) ? std::numeric_limits<double>::quiet_NaN()
+                                      : out.control.d_m;
+  }
+
+  // `value` formatted, or "unknown" (NaN) for log lines.
+  static std::string known(double value, const char* format) {
+    return std::isnan(value) ? std::string("unknown") : fmt::format(fmt::runtime(format), value);
+  }
+
   void publish_status() {
     DaemonStatus s;
-    set_text(s.state, to_string(out.supervisor.state));
+    set_text(s.state, shown_state(out.supervisor.state, session_status));
     set_text(s.mission, out.mission);
     set_text(s.reason, reason);
     set_text(s.realtime, realtime);
-    set_text(s.mocap_link, out.pose_age_s >= 0 && out.pose_age_s * 1e3 > settings.mocap.stale_ms
-                               ? "stale"
-                               : mocap::to_string(mocap->state()));
+    const mocap::LinkState mocap_state = mocap->state();
+    const bool fresh = out.pose_age_s * 1e3 <= settings.mocap.stale_ms;  // false for NaN
+    if (mocap_state == mocap::LinkState::kLinked && !fresh) {
+      // The server answers but the tracker is silent (or its poses stopped).
+      const std::string& tracker = settings.mocap.subscriptions.front().tracker;
+      set_text(s.mocap_link, (std::isnan(out.pose_age_s) ? "linked, no reports for "
+                                                         : "linked, stale reports for ") +
+                                 tracker);
+    } else {
+      set_text(s.mocap_link, mocap::to_string(mocap_state));
+    }
     set_text(s.drone_link, session_status.degraded ? std::string_view("degraded")
                                                    : ardrone::to_string(session_status.link));
     s.uptime_s = seconds_since(start_time, Clock::now());
-    s.d_m = out.control.d_m;
+    s.d_m = distance();
     if (out.follow) {
       set_text(s.target_state, control::to_string(out.follow_status.state));
       set_text(s.target_reason, follow_reason);
@@ -546,8 +632,16 @@ struct Daemon::Impl {
     s.poses = poses;
     s.poses_refused = loop->counters().poses_refused;
     s.commands_sent = commands_sent;
-    s.at_datagrams = session_status.counters.at_datagrams_sent;
-    s.send_errors = session_status.counters.send_errors;
+    const ardrone::SessionCounters& n = session_status.counters;
+    s.at_datagrams = n.at_datagrams_sent;
+    s.at_commands = n.at_commands_sent;
+    s.send_errors = n.send_errors;
+    s.navdata_accepted = n.navdata.accepted;
+    s.navdata_rejected = n.navdata.rejected_total();
+    s.navdata_foreign = n.navdata_foreign;
+    s.navdata_stale = n.navdata_stale;
+    s.navdata_missing = n.navdata_missing;
+    s.drone_reconnects = n.reconnects;
     s.mocap_datagrams = mocap->counters().datagrams;
     if (recorder) {
       s.pcap_records = recorder->records();

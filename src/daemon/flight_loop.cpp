@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "quadtrack/daemon/adapters.hpp"
@@ -27,7 +28,8 @@ bool idle_deadline(const FlightLoopOutput& out, const ardrone::SessionStatus& se
   const DroneState drone = drone_state(session.has_navdata, session.navdata);
   const bool drone_down = drone == DroneState::kUnknown || drone == DroneState::kLanded ||
                           drone == DroneState::kEmergency;
-  return !out.airborne && drone_down && (out.pose_age_s < 0 || out.pose_age_s > kIdleAfterNoPoseS);
+  // No pose yet (NaN) counts as no pose for long.
+  return !out.airborne && drone_down && !(out.pose_age_s <= kIdleAfterNoPoseS);
 }
 
 std::size_t describe(const control::FollowEvent& e, char* buffer, std::size_t size) noexcept {
@@ -96,11 +98,14 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
     for (auto& m : missions_) m.controller->reset();
     last_navdata_time_ = TimePoint{};  // the navdata at hand is new to them
   }
-  out.navdata_age_s = s.has_navdata ? seconds_since(s.navdata_time, now) : -1.0;
+  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  out.navdata_age_s = s.has_navdata ? seconds_since(s.navdata_time, now) : kUnknown;
   const bool new_navdata =
       s.has_navdata && s.navdata.has_demo && s.navdata_time != last_navdata_time_;
   if (new_navdata) last_navdata_time_ = s.navdata_time;
-  out.battery_pct = s.has_navdata && s.navdata.has_demo ? s.navdata.demo.battery_pct : 0.0;
+  // Only a packet of this connection tells the battery: after a loss it is unknown.
+  const bool battery_known = s.has_navdata && s.navdata.has_demo;
+  out.battery_pct = battery_known ? s.navdata.demo.battery_pct : kUnknown;
 
   // Controller, with the supervisor's demand of the previous tick.
   const double t = seconds_since(origin_, now);
@@ -131,7 +136,7 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   if (out.control.pose_result == estimation::MeasurementResult::kJump) ++counters_.poses_refused;
   if (out.control.pose_result == estimation::MeasurementResult::kRelocated)
     ++counters_.pose_relocations;
-  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, now) : -1.0;
+  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, now) : kUnknown;
   if (missions_.size() > 1) {
     // The other missions' estimators (and targets) stay current, so switching is seamless.
     control::ControllerInput idle = ci;
@@ -152,6 +157,7 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   SupervisorInput si;
   si.now = now;
   si.link_ready = s.link == ardrone::LinkState::kReady;
+  si.config_failed = s.link == ardrone::LinkState::kConfigFailed;
   si.drone = drone_state(s.has_navdata, s.navdata);
   si.has_navdata = s.has_navdata;
   si.navdata_age_s = out.navdata_age_s;
@@ -159,7 +165,8 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   si.pose_age_s = out.pose_age_s;
   si.position = last_pose_.position;
   si.yaw_rad = last_pose_.yaw;
-  si.battery_pct = s.has_navdata && s.navdata.has_demo ? s.navdata.demo.battery_pct : 100.0;
+  // Unknown is not low: the navdata failsafe covers a drone we cannot hear.
+  si.battery_pct = battery_known ? out.battery_pct : 100.0;
   si.controller = flies(demand_) ? controller_verdict(out.control) : ControllerVerdict::kOk;
   si.mission_finished = demand_ == ControlDemand::kMission && out.control.reference.finished;
   si.mission_aborted = demand_ == ControlDemand::kMission && out.control.reference.abort;

@@ -136,6 +136,14 @@ const char* to_string(TransitionReason reason) {
       return "drone_not_flying";
     case TransitionReason::kTargetLost:
       return "target_lost";
+    case TransitionReason::kLinkRecovering:
+      return "link_recovering";
+    case TransitionReason::kConfigNotAcknowledged:
+      return "config_not_acknowledged";
+    case TransitionReason::kNotFlying:
+      return "not_flying";
+    case TransitionReason::kNotInEmergency:
+      return "not_in_emergency";
   }
   return "?";
 }
@@ -154,6 +162,7 @@ Supervisor::Health Supervisor::assess(const SupervisorInput& in) const {
   h.battery = !(in.battery_pct < settings_.battery_land_pct);
   // Without a fresh pose the position is unknown: mocap_stale covers that case.
   h.inside = !settings_.geofence.enabled || !h.mocap || settings_.geofence.contains(in.position);
+  h.link = in.link_ready;
   // The airborne fault that decides, most urgent first.
   if (!h.battery) {
     h.fault = TransitionReason::kBatteryLow;
@@ -163,6 +172,8 @@ Supervisor::Health Supervisor::assess(const SupervisorInput& in) const {
     h.fault = TransitionReason::kMocapStale;
   } else if (!h.navdata) {
     h.fault = TransitionReason::kNavdataLost;
+  } else if (!h.link) {
+    h.fault = TransitionReason::kLinkRecovering;  // navdata on time, motion not yet
   } else if (in.controller == ControllerVerdict::kSolverFault) {
     h.fault = TransitionReason::kSolverFault;
   } else if (in.controller == ControllerVerdict::kNotConverged) {
@@ -180,6 +191,7 @@ double Supervisor::grace_s(TransitionReason fault) const {
     case TransitionReason::kMocapStale:
       return settings_.mocap_grace_s;
     case TransitionReason::kNavdataLost:
+    case TransitionReason::kLinkRecovering:  // the same outage, seen later: one grace
       return settings_.navdata_grace_s;
     case TransitionReason::kSolverFault:
     case TransitionReason::kSolverNotConverged:
@@ -208,6 +220,7 @@ void Supervisor::enter(SupervisorState next, TransitionReason reason, const Supe
     mission_running_ = false;
     mission_pending_ = false;
   }
+  if (state_ == SupervisorState::kInit) init_land_ = false;
   state_ = next;
   state_since_ = in.now;
   approach_timed_ = false;  // a pending mission's approach is timed from its next tick
@@ -220,6 +233,13 @@ void Supervisor::hold_here(const SupervisorInput& in) {
 void Supervisor::refuse(TransitionReason why, SupervisorOutput& out) {
   out.request_refused = true;
   out.refused_because = why;
+}
+
+TransitionReason Supervisor::link_blocks(const SupervisorInput& in) const {
+  if (!in.has_navdata) return TransitionReason::kNavdataLost;
+  if (in.config_failed) return TransitionReason::kConfigNotAcknowledged;
+  if (!in.link_ready) return TransitionReason::kLinkRecovering;
+  return TransitionReason::kNone;
 }
 
 void Supervisor::begin_landing(TransitionReason reason, const SupervisorInput& in,
@@ -242,11 +262,17 @@ SupervisorResult Supervisor::update(const SupervisorInput& in, SupervisorOutput&
     reset_pending_ = false;
     enter(SupervisorState::kEmergency, TransitionReason::kDroneEmergency, in, out);
   } else {
+    if (in.request == SupervisorRequest::kReset && state_ != SupervisorState::kEmergency)
+      refuse(TransitionReason::kNotInEmergency, out);
     switch (state_) {
       case SupervisorState::kInit:
         if (in.link_ready && in.has_navdata) {
           if (in.drone == DroneState::kLanded) {
             enter(SupervisorState::kLanded, TransitionReason::kLinkUp, in, out);
+          } else if (init_land_ &&
+                     (in.drone == DroneState::kFlying || in.drone == DroneState::kTakingOff)) {
+            flew_ = true;  // found airborne with a land standing: land it
+            begin_landing(TransitionReason::kOperatorLand, in, out);
           } else if (in.drone == DroneState::kFlying || in.drone == DroneState::kTakingOff) {
             // Found airborne (the daemon restarted in flight): hold, or hover on a fault.
             flew_ = true;
@@ -257,9 +283,20 @@ SupervisorResult Supervisor::update(const SupervisorInput& in, SupervisorOutput&
             begin_landing(TransitionReason::kLinkUp, in, out);
           }
         }
-        // No link or no navdata yet: nothing can fly, say so.
-        if (state_ == SupervisorState::kInit && flight_request(in.request))
-          refuse(TransitionReason::kNavdataLost, out);
+        // No link or no navdata yet: nothing can fly, say why.
+        if (state_ == SupervisorState::kInit && flight_request(in.request)) {
+          const TransitionReason why = link_blocks(in);
+          refuse(why != TransitionReason::kNone ? why : TransitionReason::kNavdataLost, out);
+        }
+        // A land before the drone is known (it may be flying): the session
+        // keeps it until navdata is read, then lands it.
+        if (state_ == SupervisorState::kInit && in.request == SupervisorRequest::kLand) {
+          out.flight_request = ardrone::FlightRequest::kLand;
+          out.request_pending = true;
+          init_land_ = true;
+          const TransitionReason why = link_blocks(in);
+          out.request_note = why != TransitionReason::kNone ? why : TransitionReason::kNavdataLost;
+        }
         break;
       case SupervisorState::kLanded:
         update_landed(in, h, out);
@@ -369,19 +406,26 @@ void Supervisor::update_landed(const SupervisorInput& in, const Health& h, Super
     adopt_airborne(in, h, out);
     return;
   }
-  const bool operator_wants =
-      in.request == SupervisorRequest::kTakeoff || in.request == SupervisorRequest::kMission;
-  const bool autostart_wants = in.autostart && !autostart_used_;
-  if (!operator_wants && !autostart_wants) {
-    if (in.request == SupervisorRequest::kHold) refuse(TransitionReason::kDroneLanded, out);
-    return;
+  // The daemon never takes off unless told to take off (docs/flying.md): a
+  // mission or a hold on the ground is refused, not turned into a take-off.
+  if (in.request == SupervisorRequest::kMission || in.request == SupervisorRequest::kHold)
+    refuse(TransitionReason::kNotFlying, out);
+  if (in.request == SupervisorRequest::kLand) {
+    out.request_in_effect = true;
+    out.request_note = TransitionReason::kDroneLanded;
   }
-  // Why a take-off may not happen now (autostart waits for it silently).
+  const bool operator_wants = in.request == SupervisorRequest::kTakeoff;
+  const bool autostart_wants = in.autostart && !autostart_used_;
+  if (!operator_wants && !autostart_wants) return;
+  // Why a take-off may not happen now (autostart waits: the daemon logs why).
   TransitionReason blocked = TransitionReason::kNone;
+  const TransitionReason link = link_blocks(in);
   if (in.shutdown) {
     blocked = TransitionReason::kShutdown;
   } else if (!h.navdata || in.drone != DroneState::kLanded) {
     blocked = TransitionReason::kNavdataLost;
+  } else if (link != TransitionReason::kNone) {
+    blocked = link;
   } else if (!h.mocap) {
     blocked = TransitionReason::kMocapStale;
   } else if (in.battery_pct < settings_.battery_takeoff_pct) {
@@ -390,7 +434,11 @@ void Supervisor::update_landed(const SupervisorInput& in, const Health& h, Super
     blocked = TransitionReason::kGeofence;
   }
   if (blocked != TransitionReason::kNone) {
-    if (operator_wants) refuse(blocked, out);
+    if (operator_wants) {
+      refuse(blocked, out);
+    } else {
+      out.autostart_waiting = blocked;
+    }
     return;
   }
   out.flight_request = ardrone::FlightRequest::kTakeoff;
@@ -400,8 +448,8 @@ void Supervisor::update_landed(const SupervisorInput& in, const Health& h, Super
   const TransitionReason reason =
       operator_wants ? TransitionReason::kOperatorTakeoff : TransitionReason::kAutostart;
   enter(SupervisorState::kTakingOff, reason, in, out);
-  // After enter(): a mission request (or autostart) flies the mission once airborne.
-  mission_pending_ = in.request == SupervisorRequest::kMission || !operator_wants;
+  // After enter(): autostart flies the mission once airborne.
+  mission_pending_ = !operator_wants;
 }
 
 void Supervisor::update_flying(const SupervisorInput& in, const Health& h, SupervisorOutput& out) {

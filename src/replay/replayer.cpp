@@ -380,7 +380,7 @@ struct Replayer::Impl {
     tick.out = &out;
     tick.latency_us = kNaN;
     pending = true;
-    awaiting_send = session_started && session.sends_now();
+    awaiting_send = session_started && session.sends_now(out.now);
   }
 
   void finish() {

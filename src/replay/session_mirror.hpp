@@ -28,8 +28,9 @@ class SessionMirror {
     ids_[kind] = ++counter_;
     pending_ |= 1u << kind;
   }
-  // Session::send_now sends at once only while the drone flies under command.
-  bool sends_now() const { return core_.flying_under_command() && !core_.status().degraded; }
+  // Session::send_now sends at once only while the drone flies under command,
+  // below the send-rate ceiling.
+  bool sends_now(TimePoint t) const { return core_.may_send_now(t); }
 
   // Session::tick at `t`: the requests, then SessionCore::update.
   void tick(TimePoint t, ardrone::SessionOutput& out) {

@@ -224,7 +224,7 @@ class VirtualDaemon {
     session_.request(out_.flight_request);
     session_.set_command(out_.command, send);
     end_work(now);
-    if (session_.sends_now()) {
+    if (session_.sends_now(send)) {
       session_tick(send);
       next_session_ = send + settings_.session.period();
       ++result_.sends;

@@ -51,6 +51,7 @@ struct World {
   TimePoint next_session_tick = now;
   bool mocap_on = true;
   bool navdata_on = true;
+  bool drone_hears = true;  // false: AT datagrams and triggers are lost on the way
   std::uint64_t sequence = 0;
   std::function<void(const FlightLoopOutput&)> observe;
   // Changes a tick's input before the loop sees it (faults: a tick time off
@@ -80,6 +81,7 @@ struct World {
 
   void deliver(const ardrone::SessionOutput& o) {
     if (sent) sent(o);
+    if (!drone_hears) return;
     if (o.send_trigger) drone.on_navdata_trigger(now);
     for (const auto& batch : o.datagrams()) drone.on_at_datagram(batch.bytes(), now);
   }

@@ -221,8 +221,10 @@ TEST_CASE("flight loop: jitter and deadline misses from the tick times") {
   CHECK(out.interval_s == Approx(0.1));
   CHECK_FALSE(out.deadline_miss);
   CHECK(w.loop->counters().deadline_misses == 1);
-  CHECK(out.pose_age_s == -1.0);
-  CHECK(out.navdata_age_s == -1.0);
+  // Unknown, not a number that reads like an age (issue 24).
+  CHECK(std::isnan(out.pose_age_s));
+  CHECK(std::isnan(out.navdata_age_s));
+  CHECK(std::isnan(out.battery_pct));
 }
 
 TEST_CASE("flight loop: timing figures from when ticks started - control from their time") {

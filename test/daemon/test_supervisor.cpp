@@ -141,8 +141,20 @@ struct Expect {
   bool refused = false;
 };
 
-// The expected outcome of one tick, written from the rules in supervisor.hpp.
+Expect expected_before_reset(const Case& c);
+
+// The expected outcome of one tick, written from the rules in supervisor.hpp:
+// a reset outside emergency is refused too (not_in_emergency), unless the
+// drone's own emergency takes the supervisor there on this tick.
 Expect expected(const Case& c) {
+  Expect e = expected_before_reset(c);
+  if (c.request == SupervisorRequest::kReset && c.start != Start::kEmergency &&
+      c.drone != DroneState::kEmergency)
+    e.refused = true;
+  return e;
+}
+
+Expect expected_before_reset(const Case& c) {
   using S = SupervisorState;
   using D = ControlDemand;
   using R = SupervisorRequest;
@@ -158,10 +170,12 @@ Expect expected(const Case& c) {
         if (fault) return {S::kFailsafe, FlightRequest::kNone, D::kHover};
         return {S::kFlying, FlightRequest::kNone, D::kHold};
       }
-      const bool wants = c.request == R::kTakeoff || c.request == R::kMission;
+      // Only a take-off takes off: a mission or a hold on the ground is refused.
+      const bool wants = c.request == R::kTakeoff;
       if (wants && c.mocap && c.navdata && c.battery && c.inside && c.drone == DroneState::kLanded)
         return {S::kTakingOff, FlightRequest::kTakeoff, D::kHover};
-      return {S::kLanded, FlightRequest::kNone, D::kIdle, wants || c.request == R::kHold};
+      return {S::kLanded, FlightRequest::kNone, D::kIdle,
+              wants || c.request == R::kHold || c.request == R::kMission};
     }
     case Start::kTakingOff:
       if (c.request == R::kLand || !c.battery)  // landing: a request to fly is refused
@@ -569,8 +583,9 @@ TEST_CASE("supervisor: autostart waits for health - flies the mission once - lan
 }
 
 namespace {
-// Airborne by autostart (or by an operator's mission request), setting out
-// for a mission start point at (0, 0, 1.5), the drone held off it at `position`.
+// Airborne by autostart (or by an operator's take-off, then a mission request
+// during it), setting out for a mission start point at (0, 0, 1.5), the drone
+// held off it at `position`.
 Bench approaching(bool autostart, std::array<double, 3> position, SupervisorInput& in) {
   Bench b;
   in = healthy(DroneState::kLanded);
@@ -579,10 +594,15 @@ Bench approaching(bool autostart, std::array<double, 3> position, SupervisorInpu
   if (autostart) {
     in.autostart = true;
   } else {
-    in.request = SupervisorRequest::kMission;
+    in.request = SupervisorRequest::kTakeoff;
   }
   b.step(in);
   REQUIRE(b.out.state == SupervisorState::kTakingOff);
+  if (!autostart) {
+    in.request = SupervisorRequest::kMission;
+    b.step(in);
+    REQUIRE_FALSE(b.out.request_refused);
+  }
   in.request = SupervisorRequest::kNone;
   in.drone = DroneState::kFlying;
   in.position = position;
@@ -712,9 +732,11 @@ TEST_CASE("supervisor: a hold asked for during the take-off cancels the mission"
   Bench b;
   auto in = healthy(DroneState::kLanded);
   b.step(in);
-  in.request = SupervisorRequest::kMission;  // take off and fly the mission
+  in.request = SupervisorRequest::kTakeoff;
   b.step(in);
   REQUIRE(b.out.state == SupervisorState::kTakingOff);
+  in.request = SupervisorRequest::kMission;  // fly the mission once airborne
+  b.step(in);
   REQUIRE(b.out.on_mission);
   in.request = SupervisorRequest::kHold;
   b.step(in);
@@ -732,7 +754,8 @@ TEST_CASE(
     "supervisor: flight requests get a verdict in init and while a take-off turns into a landing") {
   Bench b;
   auto in = healthy(DroneState::kLanded);
-  in.link_ready = false;  // init: no link yet
+  in.link_ready = false;  // init: no link yet, no navdata
+  in.has_navdata = false;
   for (const auto r :
        {SupervisorRequest::kTakeoff, SupervisorRequest::kHold, SupervisorRequest::kMission}) {
     in.request = r;
@@ -743,6 +766,7 @@ TEST_CASE(
   }
   in.request = SupervisorRequest::kNone;
   in.link_ready = true;
+  in.has_navdata = true;
   b.step(in);
   in.request = SupervisorRequest::kTakeoff;
   b.step(in);
@@ -900,4 +924,139 @@ TEST_CASE("supervisor: emergency from any state - reset clears it and returns to
   b.step(healthy(DroneState::kLanded));
   CHECK(b.out.state == SupervisorState::kLanded);
   CHECK(b.out.reason == TransitionReason::kOperatorReset);
+}
+
+// ---- Replies that mean what they say (issues 24 and 25) ----------------------
+
+TEST_CASE("supervisor: a mission on the ground is refused - never a take-off") {
+  Bench b;
+  b.step(healthy(DroneState::kLanded));
+  for (const auto r : {SupervisorRequest::kMission, SupervisorRequest::kHold}) {
+    auto in = healthy(DroneState::kLanded);
+    in.request = r;
+    b.step(in);
+    CHECK(b.out.state == SupervisorState::kLanded);
+    CHECK(b.out.flight_request == FlightRequest::kNone);
+    CHECK(b.out.request_refused);
+    CHECK(b.out.refused_because == TransitionReason::kNotFlying);
+  }
+}
+
+TEST_CASE("supervisor: reset outside emergency is refused as not_in_emergency") {
+  for (const Start start : {Start::kLanded, Start::kFlyingHold, Start::kLanding}) {
+    INFO(name(start));
+    Bench b;
+    reach(b, start);
+    const DroneState drone = start == Start::kLanded    ? DroneState::kLanded
+                             : start == Start::kLanding ? DroneState::kLanding
+                                                        : DroneState::kFlying;
+    auto in = healthy(drone);
+    in.request = SupervisorRequest::kReset;
+    b.step(in);
+    CHECK(b.out.request_refused);
+    CHECK(b.out.refused_because == TransitionReason::kNotInEmergency);
+    CHECK(b.out.flight_request == FlightRequest::kNone);
+  }
+}
+
+TEST_CASE("supervisor: land on the ground is in effect - not accepted - and sends nothing") {
+  Bench b;
+  b.step(healthy(DroneState::kLanded));
+  auto in = healthy(DroneState::kLanded);
+  in.request = SupervisorRequest::kLand;
+  b.step(in);
+  CHECK_FALSE(b.out.request_refused);
+  CHECK(b.out.request_in_effect);
+  CHECK(b.out.request_note == TransitionReason::kDroneLanded);
+  CHECK(b.out.flight_request == FlightRequest::kNone);
+}
+
+TEST_CASE("supervisor: land before the link is up is pending - and lands a drone found airborne") {
+  Bench b;
+  auto in = healthy(DroneState::kFlying);
+  in.link_ready = false;
+  in.has_navdata = false;
+  in.request = SupervisorRequest::kLand;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kInit);
+  CHECK(b.out.request_pending);
+  CHECK(b.out.request_note == TransitionReason::kNavdataLost);
+  CHECK(b.out.flight_request == FlightRequest::kLand);  // the session keeps it
+  b.step(healthy(DroneState::kFlying));
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.reason == TransitionReason::kOperatorLand);
+}
+
+TEST_CASE("supervisor: take-off refused with the link's real cause") {
+  Bench b;
+  b.step(healthy(DroneState::kLanded));
+  REQUIRE(b.out.state == SupervisorState::kLanded);
+  auto in = healthy(DroneState::kLanded);
+  in.request = SupervisorRequest::kTakeoff;
+  in.link_ready = false;
+  in.config_failed = true;  // navdata arrives: it is not navdata_lost
+  b.step(in);
+  CHECK(b.out.request_refused);
+  CHECK(b.out.refused_because == TransitionReason::kConfigNotAcknowledged);
+  CHECK(b.out.flight_request == FlightRequest::kNone);
+  in.config_failed = false;  // reconnecting
+  b.step(in);
+  CHECK(b.out.refused_because == TransitionReason::kLinkRecovering);
+  CHECK(b.out.flight_request == FlightRequest::kNone);
+  // In init the same causes are named.
+  Bench c;
+  in.request = SupervisorRequest::kTakeoff;
+  in.config_failed = true;
+  c.step(in);
+  CHECK(c.out.state == SupervisorState::kInit);
+  CHECK(c.out.refused_because == TransitionReason::kConfigNotAcknowledged);
+}
+
+TEST_CASE("supervisor: airborne on a link that cannot carry motion - failsafe link_recovering") {
+  Bench b;
+  reach(b, Start::kFlyingHold);
+  auto in = healthy(DroneState::kFlying);
+  in.link_ready = false;  // navdata on time, the session reconfiguring
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFailsafe);
+  CHECK(b.out.fault == TransitionReason::kLinkRecovering);
+  CHECK(b.out.demand == ControlDemand::kHover);
+  in.request = SupervisorRequest::kHold;
+  b.step(in);
+  CHECK(b.out.request_refused);
+  CHECK(b.out.refused_because == TransitionReason::kLinkRecovering);
+  in.request = SupervisorRequest::kNone;
+  b.step(healthy(DroneState::kFlying));  // control is back
+  CHECK(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.reason == TransitionReason::kRecovered);
+  // Not back within navdata_grace_s: it lands.
+  b.step(in);
+  REQUIRE(b.out.state == SupervisorState::kFailsafe);
+  TransitionReason landed_because = TransitionReason::kNone;
+  for (int i = 0; i < 300 && b.out.state != SupervisorState::kLanding; ++i) {
+    b.step(in);
+    landed_because = b.out.reason;
+  }
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(landed_because == TransitionReason::kLinkRecovering);
+}
+
+TEST_CASE("supervisor: autostart that may not take off says why") {
+  Bench b;
+  auto in = healthy(DroneState::kLanded);
+  in.autostart = true;
+  in.battery_pct = 10;
+  b.step(in);
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanded);
+  CHECK(b.out.autostart_waiting == TransitionReason::kBatteryLow);
+  CHECK_FALSE(b.out.request_refused);  // nobody asked: nothing to refuse
+  in.battery_pct = 80;
+  in.pose_age_s = 1.0;
+  b.step(in);
+  CHECK(b.out.autostart_waiting == TransitionReason::kMocapStale);
+  in.pose_age_s = 0.005;
+  b.step(in);
+  CHECK(b.out.autostart_waiting == TransitionReason::kNone);
+  CHECK(b.out.state == SupervisorState::kTakingOff);
 }

@@ -229,6 +229,16 @@ double number(const nlohmann::json& j, const char* key) {
   return it != j.end() && it->is_number() ? it->get<double>() : std::nan("");
 }
 
+// "12.3 ms" from `format`, or "unknown" where the daemon sent null (no pose
+// yet, no navdata): never a placeholder number.
+std::string figure(const nlohmann::json& j, const char* key, const char* format) {
+  const double v = number(j, key);
+  if (std::isnan(v)) return "unknown";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
 void print_human(const nlohmann::json& s) {
   const std::string mission = text(s, "mission");
   const std::string reason = text(s, "reason");
@@ -237,10 +247,10 @@ void print_human(const nlohmann::json& s) {
   if (!reason.empty()) std::printf("reason:          %s\n", reason.c_str());
   std::printf("links:           mocap %s, drone %s\n", text(s, "mocap_link").c_str(),
               text(s, "drone_link").c_str());
-  std::printf("distance:        %.3f m\n", number(s, "d_m"));
-  std::printf("battery:         %.0f %%\n", number(s, "battery_pct"));
-  std::printf("pose age:        %.1f ms    navdata age: %.1f ms\n", number(s, "pose_age_ms"),
-              number(s, "navdata_age_ms"));
+  std::printf("distance:        %s\n", figure(s, "d_m", "%.3f m").c_str());
+  std::printf("battery:         %s\n", figure(s, "battery_pct", "%.0f %%").c_str());
+  std::printf("pose age:        %s    navdata age: %s\n", figure(s, "pose_age_ms", "%.1f ms").c_str(),
+              figure(s, "navdata_age_ms", "%.1f ms").c_str());
   const std::string target = text(s, "target_state");
   if (!target.empty())
     std::printf("target:          %s  age %.0f ms  speed %.2f m/s  (%s)\n", target.c_str(),
@@ -256,9 +266,16 @@ void print_human(const nlohmann::json& s) {
     return it != s.end() && it->is_number() ? it->get<unsigned long long>() : 0ULL;
   };
   std::printf(
-      "deadline misses: %llu    ticks: %llu    poses: %llu (%llu refused)    commands: %llu\n",
+      "deadline misses: %llu    ticks: %llu    poses: %llu (%llu refused, %llu skipped)    "
+      "commands: %llu\n",
       count("deadline_misses"), count("ticks"), count("poses"), count("poses_refused"),
-      count("commands_sent"));
+      count("poses_skipped"), count("commands_sent"));
+  std::printf(
+      "drone link:      navdata %llu accepted, %llu rejected, %llu foreign, %llu stale, %llu "
+      "missing; %llu reconnects; AT %llu datagrams (%llu commands), %llu send errors\n",
+      count("navdata_accepted"), count("navdata_rejected"), count("navdata_foreign"),
+      count("navdata_stale"), count("navdata_missing"), count("drone_reconnects"),
+      count("at_datagrams"), count("at_commands"), count("send_errors"));
   const std::string realtime = text(s, "realtime");
   std::printf("realtime:        %s\n", realtime.empty() ? "none" : realtime.c_str());
   const std::string log = text(s, "flight_log");
@@ -316,8 +333,17 @@ int main(int argc, char** argv) {
       print_human(*status);
     }
   } else {
+    // Accepted, or said for what it is: pending (carried out once the link
+    // is back) or in effect already (nothing done).
     const std::string verdict = text(j, "verdict");
-    std::printf("%s: %s\n", command, verdict.empty() ? "ok" : verdict.c_str());
+    const std::string reason = text(j, "reason");
+    if (verdict == "pending") {
+      std::printf("%s: accepted: pending link (%s)\n", command, reason.c_str());
+    } else if (verdict == "in_effect") {
+      std::printf("%s: nothing to do: %s\n", command, reason.c_str());
+    } else {
+      std::printf("%s: %s\n", command, verdict.empty() ? "ok" : verdict.c_str());
+    }
   }
   return 0;
 }

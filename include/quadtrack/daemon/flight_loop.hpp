@@ -95,8 +95,10 @@ struct FlightLoopOutput {
   SupervisorOutput supervisor;
   control::ControllerOutput control;  // the flight-log row's controller columns
   const char* mission = "";           // the active mission's name
-  double pose_age_s = 0;              // -1 before the first pose
-  double navdata_age_s = 0;           // -1 before the first navdata
+  // Unknown is NaN: no pose yet; no navdata on this connection (after a
+  // loss too); no demo block. Never a placeholder that reads as a value.
+  double pose_age_s = 0;
+  double navdata_age_s = 0;
   double battery_pct = 0;
   double interval_s = 0;  // since the previous tick (0 on the first)
   double jitter_s = 0;    // |interval - nominal period| (0 on the first)

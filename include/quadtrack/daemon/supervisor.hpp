@@ -107,12 +107,23 @@ enum class TransitionReason : std::uint8_t {
   kRecovered,       // the fault cleared within its grace period: holding
   kDroneNotFlying,  // the drone does not report flying (a mission needs it)
   kTargetLost,      // a follow mission's target stayed stale past its grace period: landing
+  // The drone link cannot carry motion (reconnecting, configuring, or navdata
+  // late enough that the session sends only hover): hover, land after
+  // navdata_grace_s. Also why a take-off waits on the ground.
+  kLinkRecovering,
+  kConfigNotAcknowledged,  // the drone did not acknowledge a CONFIG: no take-off (the key: status)
+  kNotFlying,              // a mission (or hold) needs the drone in the air: take off first
+  kNotInEmergency,         // reset outside emergency: nothing to reset
 };
 const char* to_string(TransitionReason reason);
 
 struct SupervisorInput {
   TimePoint now{};
-  bool link_ready = false;  // session connected and configured
+  // The session carries motion commands: connected and configured. Airborne
+  // without it the drone only hovers. (Navdata late but not yet stale, the
+  // session hovers too: the daemon's status shows that as link_recovering.)
+  bool link_ready = false;
+  bool config_failed = false;  // the session's CONFIG handshake failed (a key not acknowledged)
   DroneState drone = DroneState::kUnknown;
   bool has_navdata = false;
   double navdata_age_s = 0;
@@ -146,6 +157,12 @@ struct SupervisorOutput {
   // this is the verdict the operator gets back.
   bool request_refused = false;
   TransitionReason refused_because = TransitionReason::kNone;
+  // Not refused, and not carried out now either:
+  bool request_pending = false;    // sent on, carried out once the link is back (land in init)
+  bool request_in_effect = false;  // nothing to do: it is so already (land on the ground)
+  TransitionReason request_note = TransitionReason::kNone;  // why pending / in effect
+  // Autostart would take off but may not yet (kNone otherwise): the daemon says why.
+  TransitionReason autostart_waiting = TransitionReason::kNone;
   // The active fault (kNone when healthy) and how long it has lasted.
   TransitionReason fault = TransitionReason::kNone;
   double fault_s = 0;
@@ -170,7 +187,7 @@ class Supervisor {
 
  private:
   struct Health {
-    bool mocap = false, navdata = false, battery = false, inside = false;
+    bool mocap = false, navdata = false, battery = false, inside = false, link = false;
     TransitionReason fault = TransitionReason::kNone;  // highest priority airborne fault
   };
   Health assess(const SupervisorInput& in) const;
@@ -179,6 +196,7 @@ class Supervisor {
              SupervisorOutput& out);
   void hold_here(const SupervisorInput& in);
   void refuse(TransitionReason why, SupervisorOutput& out);
+  TransitionReason link_blocks(const SupervisorInput& in) const;
   void adopt_airborne(const SupervisorInput& in, const Health& h, SupervisorOutput& out);
   void update_landed(const SupervisorInput& in, const Health& h, SupervisorOutput& out);
   void update_flying(const SupervisorInput& in, const Health& h, SupervisorOutput& out);
@@ -203,6 +221,7 @@ class Supervisor {
   bool autostart_flight_ = false;  // this flight was the autostart's: land when it ends
   bool flew_ = false;              // took off since the last landing
   bool reset_pending_ = false;     // emergency: a reset came, waiting for the bit to clear
+  bool init_land_ = false;         // a land came in init: found airborne, it lands
 };
 
 }  // namespace quadtrack::daemon

@@ -97,7 +97,14 @@ void Session::take_requests(TimePoint now) {
 
 TimePoint Session::send_now(const SessionCommand& command) {
   set_command(command);
-  if (!running_ || !core_.flying_under_command() || core_.status().degraded) return TimePoint{};
+  if (!running_) return TimePoint{};
+  const TimePoint now = Clock::now();
+  if (!core_.may_send_now(now)) {
+    // Held back by the send-rate ceiling (a backlog of poses): the next tick
+    // sends this command; otherwise nothing moves the drone now.
+    if (core_.flying_under_command() && !core_.status().degraded) core_.on_send_deferred();
+    return TimePoint{};
+  }
   last_at_send_ = TimePoint{};
   next_tick_ = Clock::now();  // tick() schedules the next keep-alive a period from now
   tick();

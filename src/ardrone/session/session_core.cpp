@@ -98,6 +98,11 @@ bool SessionCore::flying_under_command() const {
          (major == CtrlState::kHovering || major == CtrlState::kFlying);
 }
 
+bool SessionCore::may_send_now(TimePoint now) const {
+  if (!flying_under_command() || status_.degraded) return false;
+  return !has_sent_at_ || now - last_at_sent_ >= milliseconds(settings_.min_at_interval_ms);
+}
+
 bool SessionCore::landed_now() const {
   const Navdata& n = status_.navdata;
   if (has_bit(n, state_bits::kFlying)) return false;
@@ -118,8 +123,12 @@ bool SessionCore::accept_sequence(const Navdata& navdata, TimePoint now) {
     if (!connected || ++stale_run_ < kRenumberedAfterStalePackets) return false;
     renumbered = true;
   } else if (navdata.sequence > last_sequence_ + 1) {
-    status_.counters.navdata_missing += navdata.sequence - last_sequence_ - 1;
+    // A packet the decoder rejected left a gap too: it is counted as rejected
+    // already, so only the numbers no packet came for are missing.
+    const std::uint64_t gap = navdata.sequence - last_sequence_ - 1;
+    status_.counters.navdata_missing += gap > rejected_since_valid_ ? gap - rejected_since_valid_ : 0;
   }
+  rejected_since_valid_ = 0;
   if (renumbered) restart_link(now, SessionError::kDroneRestarted);
   last_sequence_ = navdata.sequence;
   stale_run_ = 0;
@@ -134,7 +143,10 @@ void SessionCore::on_navdata(std::span<const std::uint8_t> packet, TimePoint now
   Navdata navdata;
   const NavdataError error = decode_navdata(packet, navdata);
   status_.counters.navdata.count(error);
-  if (error != NavdataError::kOk) return;
+  if (error != NavdataError::kOk) {
+    ++rejected_since_valid_;
+    return;
+  }
   if (!accept_sequence(navdata, now)) return;
 
   // Back in bootstrap after leaving it: the drone rebooted (or dropped us).
@@ -435,7 +447,7 @@ void SessionCore::update(TimePoint now, const SessionCommand& command, TimePoint
   // configured by us before) has nothing left to send (issue 24).
   if (status_.link == LinkState::kConfiguring) update_configuring(now, stream, config);
   out.at_count = config.empty() ? 1 : 2;
-  count_sent(out);
+  count_sent(out, now);
 }
 
 void SessionCore::update_configuring(TimePoint now, AtBatch& stream, AtBatch& config) {
@@ -456,14 +468,18 @@ void SessionCore::update_configuring(TimePoint now, AtBatch& stream, AtBatch& co
     clear_error();
 }
 
-void SessionCore::count_sent(const SessionOutput& out) {
+void SessionCore::count_sent(const SessionOutput& out, TimePoint now) {
+  if (out.at_count > 0) {
+    last_at_sent_ = now;
+    has_sent_at_ = true;
+  }
   status_.counters.at_datagrams_sent += out.at_count;
   for (const AtBatch& datagram : out.datagrams())
     status_.counters.at_commands_sent += datagram.command_count();
   status_.at_sequence = sequence_.last();
 }
 
-void SessionCore::stop(TimePoint /*now*/, SessionOutput& out) {
+void SessionCore::stop(TimePoint now, SessionOutput& out) {
   out.send_trigger = false;
   out.at_count = 0;
   out.at[0].clear();
@@ -477,7 +493,7 @@ void SessionCore::stop(TimePoint /*now*/, SessionOutput& out) {
     sequence_.append([&](std::uint32_t seq) { return last.pcmd(seq, Pcmd::hover()); });
     status_.pcmd_hover = true;
     out.at_count = 1;
-    count_sent(out);
+    count_sent(out, now);
   }
   status_.link = LinkState::kIdle;
 }

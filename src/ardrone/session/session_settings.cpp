@@ -54,6 +54,8 @@ SessionSettings SessionSettings::from_config(const config::Config& config,
   s.navdata_port = config.get_int(key("navdata_port"), d.navdata_port, 1, 65535);
   s.local_address = read_address(config, key("local_address"), d.local_address);
   s.period_ms = config.get_int(key("period_ms"), d.period_ms, 5, 200);
+  s.min_at_interval_ms =
+      config.get_int(key("min_at_interval_ms"), d.min_at_interval_ms, 0, s.period_ms);
   s.trigger_interval_ms =
       config.get_int(key("trigger_interval_ms"), d.trigger_interval_ms, 10, 5000);
   s.connect_timeout_ms =

@@ -122,13 +122,27 @@ std::string reply_ok(const DaemonStatus& status) {
   return "{\"ok\":true,\"status\":" + to_json(status) + "}\n";
 }
 
-std::string reply_verdict(bool refused, std::string_view reason) {
-  if (!refused) return "{\"ok\":true,\"verdict\":\"accepted\"}\n";
+const char* to_string(Verdict verdict) noexcept {
+  switch (verdict) {
+    case Verdict::kAccepted:
+      return "accepted";
+    case Verdict::kPending:
+      return "pending";
+    case Verdict::kInEffect:
+      return "in_effect";
+    case Verdict::kRefused:
+      return "refused";
+  }
+  return "unknown";
+}
+
+std::string reply_verdict(Verdict verdict, std::string_view reason) {
+  if (verdict == Verdict::kAccepted) return "{\"ok\":true,\"verdict\":\"accepted\"}\n";
   nlohmann::json j;
-  j["ok"] = false;
-  j["verdict"] = "refused";
+  j["ok"] = verdict != Verdict::kRefused;
+  j["verdict"] = to_string(verdict);
   j["reason"] = std::string(reason);
-  j["error"] = std::string(reason);
+  if (verdict == Verdict::kRefused) j["error"] = std::string(reason);
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 

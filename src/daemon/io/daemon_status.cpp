@@ -24,6 +24,15 @@ void copy_bounded(char (&out)[N], const char (&field)[N]) {
   out[n] = '\0';
 }
 
+template <std::size_t N>
+void figure(char (&out)[N], double value, const char* format) {
+  if (std::isfinite(value)) {
+    std::snprintf(out, N, format, value);
+  } else {
+    std::snprintf(out, N, "unknown");
+  }
+}
+
 }  // namespace
 
 std::string to_json(const DaemonStatus& s) {
@@ -59,8 +68,16 @@ std::string to_json(const DaemonStatus& s) {
   j["poses"] = s.poses;
   j["poses_refused"] = s.poses_refused;
   j["commands_sent"] = s.commands_sent;
+  j["poses_skipped"] = s.poses_skipped;
   j["at_datagrams"] = s.at_datagrams;
+  j["at_commands"] = s.at_commands;
   j["send_errors"] = s.send_errors;
+  j["navdata_accepted"] = s.navdata_accepted;
+  j["navdata_rejected"] = s.navdata_rejected;
+  j["navdata_foreign"] = s.navdata_foreign;
+  j["navdata_stale"] = s.navdata_stale;
+  j["navdata_missing"] = s.navdata_missing;
+  j["drone_reconnects"] = s.drone_reconnects;
   j["mocap_datagrams"] = s.mocap_datagrams;
   j["flight_log_rows"] = s.flight_log_rows;
   j["flight_log_dropped"] = s.flight_log_dropped;
@@ -76,12 +93,16 @@ std::size_t format_summary(const DaemonStatus& s, char* buffer, std::size_t size
   char mission[sizeof s.mission];
   copy_bounded(state, s.state);
   copy_bounded(mission, s.mission);
+  // Unknown figures (NaN) read "unknown", never a number.
+  char d[24], battery[24], pose_age[24];
+  figure(d, s.d_m, "%.2fm");
+  figure(battery, s.battery_pct, "%.0f%%");
+  figure(pose_age, s.pose_age_ms, "%.0fms");
   const int n = std::snprintf(
       buffer, size,
-      "%s%s%s d=%.2fm battery=%.0f%% pose_age=%.0fms latency p99=%.0fus jitter p99=%.0fus "
-      "misses=%llu",
-      state[0] != '\0' ? state : "unknown", mission[0] != '\0' ? " " : "", mission, s.d_m,
-      s.battery_pct, s.pose_age_ms, s.latency_us_p99, s.jitter_us_p99,
+      "%s%s%s d=%s battery=%s pose_age=%s latency p99=%.0fus jitter p99=%.0fus misses=%llu",
+      state[0] != '\0' ? state : "unknown", mission[0] != '\0' ? " " : "", mission, d, battery,
+      pose_age, s.latency_us_p99, s.jitter_us_p99,
       static_cast<unsigned long long>(s.deadline_misses));
   if (n < 0) {
     buffer[0] = '\0';

@@ -39,7 +39,13 @@ const char* json_text(const char (&field)[N], char (&out)[2 * N + 1]) {
   return out;
 }
 
-double finite(double v) { return std::isfinite(v) ? v : 0.0; }
+void json_number(double v, int precision, char (&out)[32]) {
+  if (std::isfinite(v)) {
+    std::snprintf(out, sizeof out, "%.*g", precision, v);
+  } else {
+    std::snprintf(out, sizeof out, "null");
+  }
+}
 
 }  // namespace
 
@@ -47,20 +53,25 @@ std::size_t format_telemetry(const DaemonStatus& s, double timestamp_s, char* bu
                              std::size_t size) noexcept {
   char state[2 * sizeof s.state + 1];
   char mission[2 * sizeof s.mission + 1];
+  // Unknown figures (NaN: no pose yet, no navdata) are null, never 0.
+  const double figures[] = {s.d_m,           s.battery_pct,    s.pose_age_ms,    s.navdata_age_ms,
+                            s.latency_us_p50, s.latency_us_p99, s.latency_us_max, s.jitter_us_p50,
+                            s.jitter_us_p99,  s.jitter_us_max,  s.compute_us_p50, s.compute_us_p99,
+                            s.compute_us_max};
+  constexpr int kPrecision[] = {6, 4, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6};
+  char f[13][32];
+  for (std::size_t i = 0; i < 13; ++i) json_number(figures[i], kPrecision[i], f[i]);
   const int n = std::snprintf(
       buffer, size,
       "{\"timestamp\":%.6f,\"quadtrackd\":{\"state\":\"%s\",\"mission\":\"%s\","
-      "\"d_m\":%.6g,\"battery_pct\":%.4g,\"pose_age_ms\":%.6g,\"navdata_age_ms\":%.6g,"
-      "\"latency_us_p50\":%.6g,\"latency_us_p99\":%.6g,\"latency_us_max\":%.6g,"
-      "\"jitter_us_p50\":%.6g,\"jitter_us_p99\":%.6g,\"jitter_us_max\":%.6g,"
-      "\"compute_us_p50\":%.6g,\"compute_us_p99\":%.6g,\"compute_us_max\":%.6g,"
+      "\"d_m\":%s,\"battery_pct\":%s,\"pose_age_ms\":%s,\"navdata_age_ms\":%s,"
+      "\"latency_us_p50\":%s,\"latency_us_p99\":%s,\"latency_us_max\":%s,"
+      "\"jitter_us_p50\":%s,\"jitter_us_p99\":%s,\"jitter_us_max\":%s,"
+      "\"compute_us_p50\":%s,\"compute_us_p99\":%s,\"compute_us_max\":%s,"
       "\"deadline_misses\":%llu,\"ticks\":%llu,\"poses\":%llu,\"commands_sent\":%llu,"
       "\"flight_log_dropped\":%llu}}",
-      timestamp_s, json_text(s.state, state), json_text(s.mission, mission), finite(s.d_m),
-      finite(s.battery_pct), finite(s.pose_age_ms), finite(s.navdata_age_ms),
-      finite(s.latency_us_p50), finite(s.latency_us_p99), finite(s.latency_us_max),
-      finite(s.jitter_us_p50), finite(s.jitter_us_p99), finite(s.jitter_us_max),
-      finite(s.compute_us_p50), finite(s.compute_us_p99), finite(s.compute_us_max),
+      timestamp_s, json_text(s.state, state), json_text(s.mission, mission), f[0], f[1], f[2],
+      f[3], f[4], f[5], f[6], f[7], f[8], f[9], f[10], f[11], f[12],
       static_cast<unsigned long long>(s.deadline_misses), static_cast<unsigned long long>(s.ticks),
       static_cast<unsigned long long>(s.poses), static_cast<unsigned long long>(s.commands_sent),
       static_cast<unsigned long long>(s.flight_log_dropped));

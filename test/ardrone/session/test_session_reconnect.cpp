@@ -12,17 +12,14 @@
 namespace {
 
 using namespace std::chrono_literals;
-using quadtrack::test::VirtualLink;
 using namespace quadtrack::ardrone;
 using quadtrack::sim::FakeDroneSettings;
 using quadtrack::sim::VehicleMode;
+using quadtrack::test::drone_after_drop;
+using quadtrack::test::VirtualLink;
 namespace model = quadtrack::model;
 
-SessionSettings session_settings() {
-  SessionSettings s;
-  s.host = "127.0.0.1";  // not used in memory; never the real drone's address
-  return s;
-}
+SessionSettings session_settings() { return quadtrack::test::loopback_session_settings(); }
 
 model::Control forward(double value) {
   model::Control u = model::Control::Zero();
@@ -100,9 +97,7 @@ TEST_CASE("reconnect: every pause length - kept configuration or bootstrap - one
   const bool both = GENERATE(false, true);
   const bool bootstrap_after_drop = GENERATE(false, true);
   CAPTURE(length.count(), both, bootstrap_after_drop);
-  FakeDroneSettings drone;
-  drone.bootstrap_after_drop = bootstrap_after_drop;
-  VirtualLink link(session_settings(), drone);
+  VirtualLink link(session_settings(), drone_after_drop(bootstrap_after_drop));
   pause_in_flight(link, {length, both});
   // The drone drops a client it has not heard from for drop_after_ms: after
   // link_lost_ms the session only triggers, so both ways it drops us after
@@ -153,9 +148,7 @@ TEST_CASE("reconnect: a landed drone keeps its configuration over a pause - take
   const bool both = GENERATE(false, true);
   const bool bootstrap_after_drop = GENERATE(false, true);
   CAPTURE(length.count(), both, bootstrap_after_drop);
-  FakeDroneSettings drone;
-  drone.bootstrap_after_drop = bootstrap_after_drop;
-  VirtualLink link(session_settings(), drone);
+  VirtualLink link(session_settings(), drone_after_drop(bootstrap_after_drop));
   REQUIRE(link.run_until([&] { return link.ready(); }, 5000ms));
   link.navdata_up = false;
   link.link_up = !both;
@@ -168,4 +161,56 @@ TEST_CASE("reconnect: a landed drone keeps its configuration over a pause - take
   REQUIRE(
       link.run_until([&] { return link.status().request_state == RequestState::kDone; }, 10000ms));
   CHECK(link.truth().mode == VehicleMode::kHovering);
+}
+
+TEST_CASE("counters: a corrupt navdata packet is counted once - as rejected and not also as missing") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  REQUIRE(link.run_until([&] { return link.ready(); }, 5000ms));
+  link.run_for(500ms);
+  const auto& c = link.status().counters;
+  const auto rejected = c.navdata.rejected_total();
+  const auto missing = c.navdata_missing;
+  int corrupted = 0;
+  link.tamper_navdata = [&](std::vector<std::uint8_t>& packet) {
+    if (corrupted < 3 && packet.size() > 20) {
+      packet[packet.size() - 1] ^= 0xff;  // the checksum's last byte
+      ++corrupted;
+    }
+  };
+  link.run_for(1000ms);
+  link.tamper_navdata = nullptr;
+  link.run_for(500ms);
+  REQUIRE(corrupted == 3);
+  CHECK(c.navdata.rejected_total() - rejected == 3);
+  CHECK(c.navdata_missing - missing == 0);
+  CHECK(link.ready());
+}
+
+TEST_CASE("backlog: poses queued in a 1 s stall give a few AT datagrams - not one per pose") {
+  VirtualLink link(session_settings(), FakeDroneSettings{});
+  take_off(link);
+  link.set_command(forward(0.2));
+  link.run_for(500ms);
+  // The flight thread stalls for 1 s: 100 poses queue up in the socket
+  // (and navdata). Then it handles them all within 10 ms, a tick each.
+  link.session_stalled = true;
+  link.run_for(1000ms);
+  link.session_stalled = false;
+  const auto deferred = link.status().counters.at_sends_deferred;
+  std::size_t datagrams = 0;
+  for (int pose = 0; pose < 100; ++pose) {
+    datagrams += link.send_now(forward(0.2));
+    link.now += 100us;
+  }
+  INFO("AT datagrams for 100 queued poses: " << datagrams);
+  CHECK(datagrams >= 1);  // the newest command goes out
+  CHECK(datagrams <= 3);  // drone.min_at_interval_ms = 5: 10 ms of handling
+  CHECK(link.status().counters.at_sends_deferred - deferred >= 97);
+  // At the control rate (a pose every 10 ms) every tick sends.
+  std::size_t steady = 0;
+  for (int pose = 0; pose < 20; ++pose) {
+    link.now += 10ms;
+    steady += link.send_now(forward(0.2)) > 0 ? 1 : 0;
+  }
+  CHECK(steady == 20);
 }

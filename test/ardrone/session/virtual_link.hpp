@@ -19,6 +19,22 @@ namespace quadtrack::test {
 
 using namespace std::chrono_literals;
 
+// Session settings for the in-memory link: the address is never used, and
+// never the real drone's.
+inline ardrone::SessionSettings loopback_session_settings() {
+  ardrone::SessionSettings s;
+  s.host = "127.0.0.1";
+  return s;
+}
+
+// The fake drone as it comes back after dropping a client: in bootstrap
+// (redo navdata_demo) or with its configuration and navdata mode kept.
+inline sim::FakeDroneSettings drone_after_drop(bool bootstrap) {
+  sim::FakeDroneSettings s;
+  s.bootstrap_after_drop = bootstrap;
+  return s;
+}
+
 struct SentDatagram {
   quadtrack::TimePoint time;
   std::string text;
@@ -60,6 +76,7 @@ class VirtualLink {
       const auto packet = drone->update(now);
       if (!packet.empty() && link_up && navdata_up) {
         queued_.emplace_back(packet.begin(), packet.end());
+        if (tamper_navdata) tamper_navdata(queued_.back());
         ++navdata_delivered;
       }
     }
@@ -79,6 +96,28 @@ class VirtualLink {
           drone->on_at_datagram(datagram.bytes(), now);
       }
     }
+  }
+
+  // What the daemon's control tick does (Session::send_now): the command,
+  // then a tick of its own at once if the session may send now. Returns the
+  // AT datagrams that went out (0 or 1..2). Time is not advanced.
+  std::size_t send_now(const model::Control& u) {
+    set_command(u);
+    if (session_stalled) return 0;
+    while (!queued_.empty()) {
+      session->on_navdata(queued_.front(), now);
+      queued_.pop_front();
+    }
+    if (!session->may_send_now(now)) {
+      if (session->flying_under_command() && !status().degraded) session->on_send_deferred();
+      return 0;
+    }
+    session->update(now, command, command_time, out_);
+    for (const ardrone::AtBatch& datagram : out_.datagrams()) {
+      sent.push_back({now, std::string(datagram.view())});
+      if (link_up) drone->on_at_datagram(datagram.bytes(), now);
+    }
+    return out_.at_count;
   }
 
   void run_for(std::chrono::milliseconds duration) {
@@ -107,6 +146,7 @@ class VirtualLink {
   bool link_up = true;
   bool navdata_up = true;
   std::function<bool(std::string_view)> at_filter;  // false: the datagram is lost
+  std::function<void(std::vector<std::uint8_t>&)> tamper_navdata;  // a packet on its way
   std::vector<SentDatagram> sent;
   std::uint64_t navdata_delivered = 0;
 

@@ -82,8 +82,29 @@ TEST_CASE(
   INFO(refused.out << refused.err);
   CHECK(refused.status.exited);
   CHECK(refused.status.code == 1);
-  CHECK(refused.err.find("hold refused: drone_landed") != std::string::npos);
-  CHECK(saw(daemon, "request hold refused: drone_landed", 5s));
+  CHECK(refused.err.find("hold refused: not_flying: take off first") != std::string::npos);
+  CHECK(saw(daemon, "request hold refused: not_flying: take off first", 5s));
+  // On the ground a mission never takes off (issue 25 item 9) ...
+  const auto ground_mission = ctl({"mission", "square"});
+  INFO(ground_mission.out << ground_mission.err);
+  CHECK(ground_mission.status.code == 1);
+  CHECK(ground_mission.err.find("mission refused: not_flying: take off first") !=
+        std::string::npos);
+  // ... reset outside emergency is refused, land on the ground is not "accepted" (item 10) ...
+  const auto reset = ctl({"reset"});
+  CHECK(reset.status.code == 1);
+  CHECK(reset.err.find("reset refused: not_in_emergency") != std::string::npos);
+  const auto ground_land = ctl({"land"});
+  INFO(ground_land.out << ground_land.err);
+  CHECK(ground_land.status.success());
+  CHECK(ground_land.out.find("land: nothing to do: drone_landed") != std::string::npos);
+  CHECK(ground_land.out.find("accepted") == std::string::npos);
+  // ... and an unknown mission names the missions that exist.
+  const auto nosuch = ctl({"mission", "nosuch"});
+  CHECK(nosuch.status.code == 1);
+  CHECK(nosuch.err.find("unknown mission 'nosuch' (missions: square)") != std::string::npos);
+  const auto still = ctl({"status", "--json"});
+  CHECK(still.out.find("\"state\":\"landed\"") != std::string::npos);
 
   const auto takeoff = ctl({"takeoff"});
   CHECK(takeoff.status.success());

@@ -123,18 +123,31 @@ TEST_CASE("control_protocol: random bytes never throw and never pass as a comman
 }
 
 TEST_CASE("control_protocol: a verdict reply - accepted or refused with the reason") {
-  const std::string accepted = reply_verdict(false, "none");
+  const std::string accepted = reply_verdict(Verdict::kAccepted, "none");
   CHECK(accepted.find('\n') == accepted.size() - 1);
   const auto a = nlohmann::json::parse(accepted);
   CHECK(a["ok"] == true);
   CHECK(a["verdict"] == "accepted");
-  const std::string refused = reply_verdict(true, "operator_emergency");
+  CHECK_FALSE(a.contains("reason"));
+  const std::string refused = reply_verdict(Verdict::kRefused, "operator_emergency");
   CHECK(refused.find('\n') == refused.size() - 1);
   const auto r = nlohmann::json::parse(refused);
   CHECK(r["ok"] == false);
   CHECK(r["verdict"] == "refused");
   CHECK(r["reason"] == "operator_emergency");
   CHECK(r["error"] == "operator_emergency");
+}
+
+TEST_CASE("control_protocol: pending and in-effect verdicts are ok - not accepted - with a reason") {
+  const auto p = nlohmann::json::parse(reply_verdict(Verdict::kPending, "navdata_lost"));
+  CHECK(p["ok"] == true);
+  CHECK(p["verdict"] == "pending");
+  CHECK(p["reason"] == "navdata_lost");
+  CHECK_FALSE(p.contains("error"));
+  const auto e = nlohmann::json::parse(reply_verdict(Verdict::kInEffect, "drone_landed"));
+  CHECK(e["ok"] == true);
+  CHECK(e["verdict"] == "in_effect");
+  CHECK(e["reason"] == "drone_landed");
 }
 
 TEST_CASE("control_protocol: replies are one JSON line") {

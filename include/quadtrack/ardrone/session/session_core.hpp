@@ -73,6 +73,11 @@ class SessionCore {
   void on_send_error() { ++status_.counters.send_errors; }
   // The drone flies and takes motion commands (take-off confirmed, no request running).
   bool flying_under_command() const;
+  // A control tick may send at `now`: flying under command, navdata not late,
+  // and min_at_interval_ms since the last AT datagram (the send-rate ceiling).
+  bool may_send_now(TimePoint now) const;
+  // A control tick that may not send because of the ceiling (counted).
+  void on_send_deferred() { ++status_.counters.at_sends_deferred; }
 
   const SessionStatus& status() const { return status_; }
   const SessionSettings& settings() const { return settings_; }
@@ -85,7 +90,7 @@ class SessionCore {
   void restart_link(TimePoint now, SessionError reason);
   void raise(SessionError error, TimePoint now, const char* key = nullptr);
   void clear_error();
-  void count_sent(const SessionOutput& out);
+  void count_sent(const SessionOutput& out, TimePoint now);
   void begin_request(TimePoint now);
   void finish_op(RequestState result, SessionError error, TimePoint now);
   void track_op(TimePoint now);
@@ -117,10 +122,13 @@ class SessionCore {
   std::uint32_t last_sequence_ = 0;
   bool seen_non_bootstrap_ = false;  // this connection has left bootstrap
   int stale_run_ = 0;
+  std::uint64_t rejected_since_valid_ = 0;  // decoder rejects since the last accepted packet
   TimePoint rate_window_start_{};
   std::uint64_t rate_window_packets_ = 0;
   TimePoint last_tick_{};
   bool has_last_tick_ = false;
+  TimePoint last_at_sent_{};
+  bool has_sent_at_ = false;
 
   // Flight.
   bool takeoff_ = false;

@@ -33,6 +33,10 @@ struct SessionSettings {
   std::string local_address = "0.0.0.0";  // local sockets bind here, on ephemeral ports
 
   int period_ms = 30;                   // REF + PCMD send period
+  // The AT send-rate ceiling: a tick that would send sooner than this after
+  // the last AT datagram leaves its command to the next one (a backlog of
+  // poses must not burst into the drone's small command buffer). 0: none.
+  int min_at_interval_ms = 5;
   int trigger_interval_ms = 200;        // navdata trigger repeat while no navdata arrives
   int connect_timeout_ms = 5000;        // no navdata this long: report an error (and keep trying)
   int link_degraded_ms = 300;           // no valid navdata this long: hover and re-trigger

@@ -60,13 +60,16 @@ struct SessionCounters {
   NavdataCounters navdata;            // decoded / rejected by reason
   std::uint64_t navdata_foreign = 0;  // datagrams on the navdata socket not from the drone
   std::uint64_t navdata_stale = 0;    // sequence not above the last one (dropped)
-  std::uint64_t navdata_missing = 0;  // sequence numbers skipped (sum of the gaps)
+  // Sequence numbers no packet came for (the gaps, less the packets the
+  // decoder rejected in them: each packet is counted once).
+  std::uint64_t navdata_missing = 0;
   double navdata_rate_hz = 0.0;       // valid packets per second, over the last second
   std::uint64_t triggers_sent = 0;
   std::uint64_t at_datagrams_sent = 0;
   std::uint64_t at_commands_sent = 0;
   std::uint64_t comwdg_sent = 0;
   std::uint64_t send_errors = 0;  // datagrams the socket refused (dropped, never queued)
+  std::uint64_t at_sends_deferred = 0;  // control ticks held back by min_at_interval_ms
   std::uint64_t config_retries = 0;
   std::uint64_t reconnects = 0;
   std::uint64_t errors = 0;                                        // every SessionError raised

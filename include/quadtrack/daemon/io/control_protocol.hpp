@@ -5,8 +5,10 @@
 //            {"cmd":"mission","name":"square"} {"cmd":"emergency"} {"cmd":"reset"}
 //            ("status" also takes an optional "json":true; unknown fields are refused).
 // Replies:   {"ok":true} | {"ok":true,"status":{...}} | {"ok":false,"error":"..."}
-//            flight requests: the supervisor's verdict, {"ok":true,"verdict":"accepted"}
-//            or {"ok":false,"verdict":"refused","reason":"operator_emergency",
+//            flight requests: the supervisor's verdict, {"ok":true,"verdict":"accepted"},
+//            {"ok":true,"verdict":"pending","reason":"navdata_lost"} (carried out once
+//            the link is back), {"ok":true,"verdict":"in_effect","reason":"drone_landed"}
+//            (nothing to do), or {"ok":false,"verdict":"refused","reason":"operator_emergency",
 //            "error":"operator_emergency"} (quadtrackctl exits 1 on a refusal).
 //
 // parse_request() runs on the service thread for bytes that came from a socket:
@@ -65,7 +67,14 @@ std::string format_request(const OperatorRequest& request);
 std::string reply_ok();
 std::string reply_ok(const DaemonStatus& status);  // {"ok":true,"status":{to_json(status)}}
 std::string reply_error(std::string_view reason);  // reason is escaped (any bytes are safe)
-// A flight request's verdict: accepted, or refused with the supervisor's reason.
-std::string reply_verdict(bool refused, std::string_view reason);
+// A flight request's verdict (docs/flying.md "Replies").
+enum class Verdict : std::uint8_t {
+  kAccepted,  // carried out now
+  kPending,   // sent on, carried out once the link is back (reason: why not now)
+  kInEffect,  // nothing to do: it is so already (reason: what shows it)
+  kRefused,   // not carried out (reason: the real cause)
+};
+const char* to_string(Verdict verdict) noexcept;
+std::string reply_verdict(Verdict verdict, std::string_view reason);
 
 }  // namespace quadtrack::daemon

@@ -18,9 +18,11 @@ struct DaemonStatus {
   char reason[96] = {};    // why the supervisor is in this state (last transition)
   char realtime[96] = {};  // what real-time settings were granted, e.g. "SCHED_FIFO 50, mlockall"
   char flight_log[256] = {};  // path of the current (or last) flight-log CSV, "" if none
-  char mocap_link[16] = {};   // e.g. "streaming", "connecting", "stale"
+  char mocap_link[64] = {};   // e.g. "linked", "requesting", "linked, no reports for drone1"
   char drone_link[16] = {};   // e.g. "ready", "connecting", "lost"
 
+  // Unknown is NaN (null in JSON, "unknown" in text): no pose yet, no navdata
+  // on this connection.
   double uptime_s = 0.0;
   double d_m = 0.0;             // distance to the target now (m)
   double battery_pct = 0.0;     // navdata battery (%)
@@ -44,9 +46,20 @@ struct DaemonStatus {
   std::uint64_t airborne_ticks = 0;      // ticks while airborne: each offers a flight-log row
   std::uint64_t poses = 0;               // mocap poses received
   std::uint64_t poses_refused = 0;       // of them, refused as out of reach (jump gate)
-  std::uint64_t commands_sent = 0;       // AT command datagrams sent by the loop
+  std::uint64_t commands_sent = 0;       // AT datagrams the loop's ticks sent (none on the ground)
+  std::uint64_t poses_skipped = 0;       // poses not ticked on: a newer one was waiting (backlog)
   std::uint64_t at_datagrams = 0;        // AT datagrams the session sent (loop and keep-alive)
+  std::uint64_t at_commands = 0;         // AT commands in them
   std::uint64_t send_errors = 0;         // datagrams the session's sockets refused
+  // The drone link (ardrone::SessionCounters): navdata packets decoded,
+  // rejected (each counted once, by its first fault), from another sender,
+  // stale (not above the last number), sequence numbers skipped; reconnects.
+  std::uint64_t navdata_accepted = 0;
+  std::uint64_t navdata_rejected = 0;
+  std::uint64_t navdata_foreign = 0;
+  std::uint64_t navdata_stale = 0;
+  std::uint64_t navdata_missing = 0;
+  std::uint64_t drone_reconnects = 0;
   std::uint64_t mocap_datagrams = 0;     // VRPN UDP datagrams read from the server
   std::uint64_t flight_log_rows = 0;     // rows written to the flight log
   std::uint64_t flight_log_dropped = 0;  // rows dropped (writer behind, or size cap)
