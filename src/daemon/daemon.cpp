@@ -642,6 +642,7 @@ struct Daemon::Impl {
     s.navdata_stale = n.navdata_stale;
     s.navdata_missing = n.navdata_missing;
     s.drone_reconnects = n.reconnects;
+    s.at_sends_deferred = n.at_sends_deferred;
     s.mocap_datagrams = mocap->counters().datagrams;
     if (recorder) {
       s.pcap_records = recorder->records();

@@ -266,10 +266,10 @@ void print_human(const nlohmann::json& s) {
     return it != s.end() && it->is_number() ? it->get<unsigned long long>() : 0ULL;
   };
   std::printf(
-      "deadline misses: %llu    ticks: %llu    poses: %llu (%llu refused, %llu skipped)    "
-      "commands: %llu\n",
+      "deadline misses: %llu    ticks: %llu    poses: %llu (%llu refused)    commands: %llu "
+      "(%llu deferred by the send-rate ceiling)\n",
       count("deadline_misses"), count("ticks"), count("poses"), count("poses_refused"),
-      count("poses_skipped"), count("commands_sent"));
+      count("commands_sent"), count("at_sends_deferred"));
   std::printf(
       "drone link:      navdata %llu accepted, %llu rejected, %llu foreign, %llu stale, %llu "
       "missing; %llu reconnects; AT %llu datagrams (%llu commands), %llu send errors\n",

@@ -76,6 +76,8 @@ std::string counters_line(const sim::FakeDroneSnapshot& s, const sim::VrpnServer
       .add("triggers", c.triggers)
       .add("clients_dropped", c.clients_dropped)
       .add("takeoff_commands", c.takeoff_commands)
+      .add("pcmd_motion", c.pcmd_motion)
+      .add("pcmd_hover", c.pcmd_hover)
       .add("land_commands", c.land_commands)
       .add("emergency_toggles", c.emergency_toggles)
       .add("ftrim_in_flight", c.ftrim_in_flight)

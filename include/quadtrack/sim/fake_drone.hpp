@@ -39,6 +39,10 @@ struct FakeDroneCounters {
   std::uint64_t takeoff_commands = 0;
   std::uint64_t land_commands = 0;
   std::uint64_t reboots = 0;
+  // PCMDs accepted, by flag: motion (progressive) or hover (flag 0). After a
+  // link drop, motion must flow again (issue 24: 327 of 327 were hovers).
+  std::uint64_t pcmd_motion = 0;
+  std::uint64_t pcmd_hover = 0;
   std::uint64_t ignored_while_down = 0;  // AT datagrams and triggers while rebooting
 };
 

@@ -68,7 +68,7 @@ std::string to_json(const DaemonStatus& s) {
   j["poses"] = s.poses;
   j["poses_refused"] = s.poses_refused;
   j["commands_sent"] = s.commands_sent;
-  j["poses_skipped"] = s.poses_skipped;
+  j["at_sends_deferred"] = s.at_sends_deferred;
   j["at_datagrams"] = s.at_datagrams;
   j["at_commands"] = s.at_commands;
   j["send_errors"] = s.send_errors;

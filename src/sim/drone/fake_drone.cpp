@@ -111,6 +111,7 @@ void FakeDrone::handle(const ardrone::AtCommand& command, TimePoint now) {
     case AtCommandType::kPcmdMag: {  // absolute mode (PCMD_MAG bit 2) is flown like PCMD
       const ardrone::Pcmd pcmd = command.pcmd();
       pcmd_progressive_ = (pcmd.flags & ardrone::pcmd_flags::kProgressive) != 0;
+      ++(pcmd_progressive_ ? counters_.pcmd_motion : counters_.pcmd_hover);
       pcmd_u_ = ardrone::control_from_pcmd(pcmd);
       pcmd_time_ = now;
       return;

@@ -47,7 +47,7 @@ struct DaemonStatus {
   std::uint64_t poses = 0;               // mocap poses received
   std::uint64_t poses_refused = 0;       // of them, refused as out of reach (jump gate)
   std::uint64_t commands_sent = 0;       // AT datagrams the loop's ticks sent (none on the ground)
-  std::uint64_t poses_skipped = 0;       // poses not ticked on: a newer one was waiting (backlog)
+  std::uint64_t at_sends_deferred = 0;   // loop ticks held back by drone.min_at_interval_ms
   std::uint64_t at_datagrams = 0;        // AT datagrams the session sent (loop and keep-alive)
   std::uint64_t at_commands = 0;         // AT commands in them
   std::uint64_t send_errors = 0;         // datagrams the session's sockets refused
