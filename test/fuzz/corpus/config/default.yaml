@@ -155,6 +155,7 @@ drone:
   navdata_port: 5554       # [1, 65535]; the drone's navdata port
   local_address: 0.0.0.0   # local sockets bind here, on ephemeral ports
   period_ms: 30            # ms, [5, 200]; REF + PCMD send period (the drone wants ~30 ms)
+  min_at_interval_ms: 5    # ms, [0, period_ms]; AT send-rate ceiling: a control tick sooner than this after the last AT datagram leaves its command to the next send (no burst after a stall); 0: no ceiling
   trigger_interval_ms: 200   # ms, [10, 5000]; navdata trigger repeat while none arrives
   connect_timeout_ms: 5000   # ms, [100, 600000]; then report "no navdata" (and keep trying)
   link_degraded_ms: 300      # ms, [50, 10000]; navdata silent this long: hover, re-trigger
