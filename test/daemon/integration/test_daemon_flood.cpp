@@ -4,6 +4,7 @@
 // unaffected: it stays flying, the flight loop ticks on at its rate, and an
 // operator connected before the flood and quadtrackctl after it are served.
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -83,8 +84,10 @@ TEST_CASE("quadtrackd: a flood of control connections in flight - the flight is 
   for (int i = 0; i < 3000; ++i) {
     const int fd = connect_nonblocking(sock);
     if (fd >= 0) {
-      if (i % 3 == 0) (void)!::write(fd, "{\"cmd\":\"takeoff\"", 16);
-      if (i % 7 == 0) (void)!::write(fd, oversized.data(), oversized.size());
+      // MSG_NOSIGNAL: the daemon may already have closed its side (a full slot table,
+      // an oversized line); that must be EPIPE here, never SIGPIPE ending the test.
+      if (i % 3 == 0) (void)!::send(fd, "{\"cmd\":\"takeoff\"", 16, MSG_NOSIGNAL);
+      if (i % 7 == 0) (void)!::send(fd, oversized.data(), oversized.size(), MSG_NOSIGNAL);
       ::close(fd);
     }
     if (i % 750 == 749) during.push_back(status_of(operator_client));
