@@ -1094,6 +1094,7 @@ TEST_CASE("supervisor: autostart that may not take off says why") {
   b.step(in);
   CHECK(b.out.autostart_waiting == TransitionReason::kNone);
   CHECK(b.out.state == SupervisorState::kTakingOff);
+}
 
 // --- the mocap-frame checks' hooks and the predicted geofence (issue 20) ---------
 
