@@ -227,6 +227,12 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
     out.frame_message = frame_check_.ground_message();
 
   out.command = session_command(out.control, so);
+  // The controller's first tick under command after a hover is a cold start at
+  // horizon 0 (u = 0 exactly): that goes as hover, not as a progressive PCMD of
+  // nothing (docs/protocols/ardrone.md §7 step 9); the next tick carries a solve.
+  if (ci.flying && !controller_flew_ && !out.command.hover && (out.command.u.array() == 0.0).all())
+    out.command.hover = true;
+  controller_flew_ = ci.flying;
   // The frame probe's own small moves (body frame, open loop) while it runs.
   if (so.state == SupervisorState::kTakingOff && out.frame.probe_command) {
     out.command.hover = false;

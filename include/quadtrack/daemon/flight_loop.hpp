@@ -184,6 +184,7 @@ class FlightLoop {
   FrameCheck frame_check_;
   SupervisorState state_ = SupervisorState::kInit;  // the supervisor's, from the previous tick
   bool takeoff_began_ = false;                      // the previous tick asked for a take-off
+  bool controller_flew_ = false;                    // the previous tick ran the controller flying
   control::Target hold_target_ = control::Target::Zero();
 };
 
