@@ -21,6 +21,7 @@ foreach(program IN LISTS quadtrack_programs)
   endif()
 endforeach()
 install(PROGRAMS tools/quadtrack-tune DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS tools/quadtrack-identify DESTINATION ${CMAKE_INSTALL_BINDIR})
 # tools/plot_flight.py, under a command's name.
 install(PROGRAMS tools/plot_flight.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME quadtrack-plot)
 

@@ -11,7 +11,8 @@ set(CPACK_PACKAGE_DESCRIPTION
     "capture over VRPN, a nonlinear model predictive controller (CGMRES) with target\n"
     "position control, AT commands over Wi-Fi. With quadtrackctl (the operator's\n"
     "command line), quadtrack-sim (a simulator speaking both protocols),\n"
-    "quadtrack-inspect (pcap decoder), quadtrack-tune and quadtrack-plot.")
+    "quadtrack-inspect (pcap decoder), quadtrack-tune, quadtrack-identify and\n"
+    "quadtrack-plot.")
 string(REPLACE ";" "" CPACK_PACKAGE_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION}")
 set(CPACK_PACKAGE_CONTACT "quadtrack maintainers <quadtrack@localhost>")
 # Installed with DESTDIR into the staging root and the prefix /usr, so that the

@@ -40,6 +40,11 @@ control:
     feedforward_target_motion: false  # true | false; beyond the paper: the position target moves along the horizon at the reference's velocity, target(tau) = x_des + tau dw/dt (else it stands still over the horizon, as the paper); default false
     preview: false         # true | false; beyond the paper: mission preview: where the mission is known in advance (ramp, square, waypoints, csv), the target at tau along the horizon is the mission's reference at t + tau, with the feed-forwards above at that point (overrides feedforward_target_motion there; hold keeps the single target); default false
   rate_hz: 100             # Hz, [1, 1000]; control loop rate (one Controller::update per tick)
+  mismatch:                # in flight: does the drone respond as model.* says? (measured horizontal gain over the model's, from the mocap poses and the commands sent)
+    enabled: true          # true | false; default true
+    ratio_limit: 1.5       # [1.05, 100]; warn when the measured gain is above this times the model's, or below 1/this; default 1.5
+    hold_s: 3.0            # s, [0.5, 600]; ... for this long (only while the commands excite the drone enough to judge); default 3
+    repeat_s: 60.0         # s, [1, 86400]; at most one warning per this long; default 60
   estimator:               # the state [x, y, z, psi, vx_V, vy_V] from mocap poses and navdata
     type: kalman           # kalman (EKF on eq. 3, the commands sent as input) | differencing (filtered differences of mocap positions); default kalman
     velocity_source: auto  # mocap | navdata | auto (navdata while fresh, else mocap); default auto
@@ -77,7 +82,7 @@ control:
 
 # --- mission: the reference w(t) -------------------------------------------
 mission:
-  type: hover              # hover | ramp | square | waypoints | csv | follow; default hover
+  type: hover              # hover | ramp | square | waypoints | csv | follow | identify; default hover
   duration_s: 30           # s, [0.01, 86400]; length of a simulated flight; default 30
   hover:
     position: [0, 0, 1.5]  # m, each [-1000, 1000]; default [0, 0, 1.5]
@@ -121,6 +126,17 @@ mission:
       yaw_accel_noise: 2.0     # rad/s^2/sqrt(Hz), [1e-6, 1000]
       reset_jump_m: 0.5        # m, [0.01, 100]; a pose this far off the prediction restarts the filter (a jump, not a motion)
       reset_gap_s: 0.5         # s, [0.01, 60]; so does a pose after a gap this long
+  identify:                # type identify: the excitation flight tools/quadtrack-identify fits eq. (3) to; per axis x, y, z, yaw in turn: start, +A, start, -A, start (hold_s each), then a chirp; 5 hold_s + chirp_s per axis
+    start: [0, 0, 1.5]     # m, each [-1000, 1000]; where each axis starts and the flight ends
+    yaw_rad: 0             # rad, [-pi, pi]; yaw held (and stepped about on the yaw axis)
+    step_m: 0.4            # m, [0.05, 2]; x and y step (and largest chirp) amplitude
+    step_z_m: 0.25         # m, [0.05, 1]; z step amplitude
+    step_yaw_rad: 0.5      # rad, [0.05, 1.5]; yaw step amplitude
+    hold_s: 1.0            # s, [0.5, 10]; each step and each return to start is held this long
+    chirp_s: 3.0           # s, [1, 30]; chirp length per axis
+    chirp_hz: [0.2, 1.0]   # Hz, each [0.05, 5], end above start; the chirp sweeps up from start to end
+    chirp_accel_mps2: 0.5  # m/s^2, [0.05, 2]; x, y chirp amplitude: the reference's peak acceleration stays below this (z, yaw: rate 0.3 m/s, 0.8 rad/s)
+    fence_margin_m: 0.3    # m, [0, 10]; start +- the step amplitudes must lie this far inside geofence.* (else a config error)
 
 # --- plant: the simulated vehicle (quadtrack-sim) --------------------------
 plant:

@@ -88,8 +88,18 @@ if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
                      --work ${CMAKE_CURRENT_BINARY_DIR}/tune/${case})
     set_tests_properties(tune-${case} PROPERTIES TIMEOUT 900)
   endforeach()
+  # tools/quadtrack-identify: a drone simulated by the test itself, bad input, and the
+  # identify mission flown by quadtrack-sim on paper plants with known mismatch.
+  foreach(case synthetic bad-input sim-paper)
+    add_test(NAME identify-${case}
+             COMMAND ${QUADTRACK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/identify/test_identify.py ${case}
+                     --tool ${PROJECT_SOURCE_DIR}/tools/quadtrack-identify
+                     --sim $<TARGET_FILE:quadtrack-sim> --config-dir ${PROJECT_SOURCE_DIR}/config
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/identify/${case})
+    set_tests_properties(identify-${case} PROPERTIES TIMEOUT 600)
+  endforeach()
 else()
-  message(STATUS "quadtrack-tune tests skipped: no python3 with numpy")
+  message(STATUS "quadtrack-tune and quadtrack-identify tests skipped: no python3 with numpy")
 endif()
 
 # The Debian package: built from this tree by cpack, unpacked with dpkg -x, checked

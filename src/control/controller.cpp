@@ -63,6 +63,12 @@ ControllerSettings ControllerSettings::from_config(const config::Config& c,
   s.convergence.clear_limit =
       c.get_double(conv + "clear_limit", dc.clear_limit, 0, s.convergence.residual_limit);
   s.convergence.clear_s = c.get_double(conv + "clear_s", dc.clear_s, 0, 60);
+  const std::string mm = prefix + ".mismatch.";
+  const MismatchSettings dm;
+  s.mismatch.enabled = c.get_bool(mm + "enabled", dm.enabled);
+  s.mismatch.ratio_limit = c.get_double(mm + "ratio_limit", dm.ratio_limit, 1.05, 100);
+  s.mismatch.hold_s = c.get_double(mm + "hold_s", dm.hold_s, 0.5, 600);
+  s.mismatch.repeat_s = c.get_double(mm + "repeat_s", dm.repeat_s, 1, 86400);
   s.estimator.model = s.nmpc.model;  // one prediction model for the estimator and the NMPC
   // The command ring must reach back over the compensated latency plus a tick.
   const double ring_s = static_cast<double>(estimation::CommandHistory::kCapacity - 2) / s.rate_hz;
@@ -82,10 +88,13 @@ Controller::Controller(const ControllerSettings& settings, std::unique_ptr<Refer
       estimator_(settings.estimator),
       tpc_(settings.tpc),
       solver_(settings.nmpc),
-      preview_(settings.nmpc.steps) {}
+      preview_(settings.nmpc.steps),
+      mismatch_(settings.mismatch, settings.nmpc.model) {}
 
 void Controller::reset() {
   estimator_.reset();
+  has_measured_pose_ = false;
+  mismatch_.reset();
   reset_control();
 }
 
@@ -132,6 +141,12 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   out.pose_result = estimate.pose_result;
   out.pose_age_s = estimate.pose_age_s;
   out.x = estimate.x;
+  if (in.has_pose && estimation::accepted(estimate.pose_result)) {
+    has_measured_pose_ = true;
+    measured_pose_ = in.pose;
+  }
+  out.has_measured_pose = has_measured_pose_;
+  out.measured_pose = measured_pose_;
 
   const bool estimate_ok = out.estimate_status == estimation::EstimateStatus::kOk;
   {
@@ -168,6 +183,7 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
     // the air does not clear a convergence fault (only its hysteresis does).
     if (!in.flying) not_converged_ = above_ = below_ = false;
     last_u_.setZero();
+    monitor_mismatch(in, out);
     return out.result;
   }
 
@@ -236,7 +252,18 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
     out.result = ControlResult::kSolverFault;
   }
   last_u_ = out.u;
+  monitor_mismatch(in, out);
   return out.result;
+}
+
+void Controller::monitor_mismatch(const ControllerInput& in, ControllerOutput& out) {
+  MismatchInput m;
+  m.t_s = out.t;
+  m.active = out.result == ControlResult::kOk;
+  m.has_pose = in.has_pose && estimation::accepted(out.pose_result);
+  m.pose = in.pose;
+  m.u = out.u;
+  mismatch_.update(m, out.mismatch);
 }
 
 void Controller::monitor_convergence(double t, double residual) {

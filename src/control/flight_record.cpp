@@ -11,7 +11,8 @@ const char* flight_csv_header() {
          "x,y,z,psi,vx,vy,"
          "u_f,u_s,u_z,u_psi,"
          "d,solve_us,residual,iterations,nmpc_status,estimate_status,pose_age_s,"
-         "tpc_shift_x,tpc_shift_y,tpc_clamped";
+         "tpc_shift_x,tpc_shift_y,tpc_clamped,"
+         "pose_t,pose_x,pose_y,pose_z,pose_psi,mismatch_ratio";
 }
 
 std::size_t format_flight_csv_row(const ControllerOutput& r, char* buffer, std::size_t size) {
@@ -31,7 +32,20 @@ std::size_t format_flight_csv_row(const ControllerOutput& r, char* buffer, std::
       r.residual, r.iterations, to_string(r.nmpc_status), estimation::to_string(r.estimate_status),
       r.pose_age_s, r.tpc.shift(0), r.tpc.shift(1), static_cast<unsigned>(r.tpc.clamped_mask));
   if (n < 0 || static_cast<std::size_t>(n) >= size) return 0;
-  return static_cast<std::size_t>(n);
+  // The measured pose: empty fields (unknown) before the first accepted one.
+  const auto& p = r.measured_pose;
+  const int m = r.has_measured_pose
+                    ? std::snprintf(buffer + n, size - static_cast<std::size_t>(n),
+                                    ",%.4f,%.6f,%.6f,%.6f,%.6f", p.t_s, p.x, p.y, p.z, p.psi)
+                    : std::snprintf(buffer + n, size - static_cast<std::size_t>(n), ",,,,,");
+  if (m < 0 || static_cast<std::size_t>(n + m) >= size) return 0;
+  // The measured / model gain (control/mismatch_monitor.hpp): empty while it cannot judge.
+  const std::size_t at = static_cast<std::size_t>(n + m);
+  const int k = r.mismatch.valid
+                    ? std::snprintf(buffer + at, size - at, ",%.3f", r.mismatch.gain_ratio)
+                    : std::snprintf(buffer + at, size - at, ",");
+  if (k < 0 || at + static_cast<std::size_t>(k) >= size) return 0;
+  return at + static_cast<std::size_t>(k);
 }
 
 }  // namespace quadtrack::control

@@ -67,6 +67,8 @@ const char* to_string(MissionType type) {
       return "csv";
     case MissionType::kFollow:
       return "follow";
+    case MissionType::kIdentify:
+      return "identify";
   }
   return "?";
 }
@@ -75,9 +77,10 @@ MissionSettings MissionSettings::from_config(const config::Config& c, const std:
   const MissionSettings d;
   MissionSettings s;
   const std::string type = c.get_enum(prefix + ".type", to_string(d.type),
-                                      {"hover", "ramp", "square", "waypoints", "csv", "follow"});
+                                      {"hover", "ramp", "square", "waypoints", "csv", "follow", "identify"});
   for (auto t : {MissionType::kHover, MissionType::kRamp, MissionType::kSquare,
-                 MissionType::kWaypoints, MissionType::kCsv, MissionType::kFollow}) {
+                 MissionType::kWaypoints, MissionType::kCsv, MissionType::kFollow,
+                 MissionType::kIdentify}) {
     if (type == to_string(t)) s.type = t;
   }
   s.duration_s = c.get_double(prefix + ".duration_s", d.duration_s, 0.01, 86400);
@@ -115,6 +118,8 @@ MissionSettings MissionSettings::from_config(const config::Config& c, const std:
   if (s.type == MissionType::kCsv && s.csv_file.empty())
     throw config::ConfigError(prefix + ".csv.file", "required when " + prefix + ".type is csv");
   s.follow = FollowSettings::from_config(c, prefix + ".follow", s.type == MissionType::kFollow);
+  s.identify =
+      IdentifySettings::from_config(c, prefix + ".identify", s.type == MissionType::kIdentify);
   return s;
 }
 
@@ -143,6 +148,8 @@ std::unique_ptr<Reference> make_reference(const MissionSettings& s, const std::s
       }
     case MissionType::kFollow:
       return std::make_unique<FollowReference>(s.follow);
+    case MissionType::kIdentify:
+      return std::make_unique<IdentifyReference>(s.identify);
   }
   throw config::ConfigError(prefix + ".type", "unknown mission type");
 }

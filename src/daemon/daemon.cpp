@@ -390,6 +390,7 @@ struct Daemon::Impl {
     in.has_extra.fill(false);
     report_pose_gate();
     if (out.follow) report_follow();
+    if (out.control.mismatch.warn) report_mismatch();
     if (out.flight_request != ardrone::FlightRequest::kNone) session->request(out.flight_request);
     const TimePoint sent = send_command(out.command);
     ++commands_sent;
@@ -497,6 +498,18 @@ struct Daemon::Impl {
       poses_refused_logged = c.poses_refused;
       last_refusal_log = in.now;
     }
+  }
+
+  // The drone responds off its model (control/mismatch_monitor.hpp): the
+  // monitor says when (once, then at most every control.mismatch.repeat_s).
+  void report_mismatch() {
+    const control::MismatchStatus& m = out.control.mismatch;
+    const char* path = flight_log.current_path();
+    spdlog::warn(
+        "model mismatch: the drone responds {:.2f}x as hard as model.velocity_gain says, for "
+        "{:.1f} s; a stiff preset may oscillate: run `quadtrack-identify {}` on this flight "
+        "(best an identify mission, config/identify.yaml) and fly with its snippet",
+        m.gain_ratio, m.off_s, path != nullptr && path[0] != '\0' ? path : "FLIGHT.csv");
   }
 
   // A follow mission's events of this tick, each logged with its reason.

@@ -70,7 +70,7 @@ fi
 root=$work/root
 dpkg -x "$deb" "$root"
 for f in usr/bin/quadtrackd usr/bin/quadtrackctl usr/bin/quadtrack-sim usr/bin/quadtrack-inspect usr/bin/quadtrack-replay \
-         usr/bin/quadtrack-tune usr/bin/quadtrack-plot; do
+         usr/bin/quadtrack-tune usr/bin/quadtrack-identify usr/bin/quadtrack-plot; do
   [ -x "$root/$f" ] || fail "/$f missing or not executable"
 done
 unitdir=$(pkg-config --variable=systemdsystemunitdir systemd 2>/dev/null || echo /lib/systemd/system)
@@ -85,7 +85,7 @@ for unit in quadtrackd.service quadtrackd@.service; do
     fail "$unit does not start /usr/bin/quadtrackd"
 done
 # Scripts run by the Python that has numpy and matplotlib (Debian's).
-for f in quadtrack-tune quadtrack-plot; do
+for f in quadtrack-tune quadtrack-identify quadtrack-plot; do
   head -1 "$root/usr/bin/$f" | grep -qx "#!/usr/bin/python3" || fail "$f does not start with #!/usr/bin/python3"
 done
 
@@ -105,6 +105,7 @@ printf 'extends: quadtrack.yaml\ndrone: {host: 192.168.1.11}\nmocap: {tracker: d
   --duration 2 >"$work/sim.json" || fail "the installed quadtrack-sim run fails"
 grep -q '"rms_d_m"' "$work/sim.json" || fail "quadtrack-sim run printed no summary"
 /usr/bin/python3 "$root/usr/bin/quadtrack-tune" --help >/dev/null || fail "quadtrack-tune --help fails"
+/usr/bin/python3 "$root/usr/bin/quadtrack-identify" --help >/dev/null || fail "quadtrack-identify --help fails"
 
 # The installed units, as systemd reads them.
 if ! command -v systemd-analyze >/dev/null 2>&1; then

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "quadtrack/control/mismatch_monitor.hpp"
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
 #include "quadtrack/control/preview.hpp"
 #include "quadtrack/control/reference.hpp"
@@ -57,6 +58,7 @@ struct ControllerSettings {
   TpcSettings tpc;
   NmpcSettings nmpc;
   ConvergenceSettings convergence;
+  MismatchSettings mismatch;  // `control.mismatch.*`: the in-flight model check
 
   // Reads `<prefix>.rate_hz`, `<prefix>.nmpc.*` (with the `feedforward_*` and `convergence.*`
   // keys),
@@ -126,6 +128,12 @@ struct ControllerOutput {
   double solve_us = 0;
   double residual = 0;
   int iterations = 0;
+  // The newest mocap pose the estimator accepted, as measured (not filtered,
+  // not predicted): what tools/quadtrack-identify fits the response to.
+  bool has_measured_pose = false;  // false until the first accepted pose
+  estimation::PoseMeasurement measured_pose;
+  // Does the drone respond as the model says (control/mismatch_monitor.hpp)?
+  MismatchStatus mismatch;
 };
 
 class Controller {
@@ -156,6 +164,8 @@ class Controller {
  private:
   // Updates the convergence fault from this tick's residual at time t.
   void monitor_convergence(double t, double residual);
+  // Feeds this tick's measured pose and command to the mismatch monitor.
+  void monitor_mismatch(const ControllerInput& in, ControllerOutput& out);
 
   ControllerSettings settings_;
   std::unique_ptr<Reference> mission_;
@@ -163,6 +173,7 @@ class Controller {
   TargetPositionControl tpc_;
   NmpcSolver solver_;
   MissionPreview preview_;  // its buffer is sized here (steps + 1 points)
+  MismatchMonitor mismatch_;
   double mission_t0_ = 0;
   double solver_t0_ = 0;
   bool solver_fault_latched_ = false;  // hover until a continuation step succeeds again
@@ -174,6 +185,8 @@ class Controller {
   bool has_last_t_ = false;
   double last_t_ = 0;
   model::Control last_u_ = model::Control::Zero();  // the last command output (sent)
+  bool has_measured_pose_ = false;
+  estimation::PoseMeasurement measured_pose_;  // the newest accepted pose (for the log)
   std::uint64_t tick_ = 0;
   bool previewed_ = false;
 };

@@ -9,7 +9,9 @@
 namespace quadtrack::control {
 
 // The header row (no newline): t, mission_t, mode, result, segment, w_*, x_des_*,
-// the 6 states, the 4 controls, d, solve_us, residual, iterations, status columns.
+// the 6 states, the 4 controls, d, solve_us, residual, iterations, status columns,
+// the TPC shift and, last, the measured pose (pose_t, pose_x .. pose_psi) and
+// mismatch_ratio (measured / model gain; empty fields are unknown).
 const char* flight_csv_header();
 
 // Formats one row (no newline) into `buffer`; returns its length, or 0 if it

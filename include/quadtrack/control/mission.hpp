@@ -1,6 +1,7 @@
 // The `mission` config section and the reference it describes: hover, ramp
 // (eq. 9), square (the paper's experiment), waypoints, a CSV trajectory, or
-// follow (a live target: control/follow/follow_reference.hpp).
+// follow (a live target: control/follow/follow_reference.hpp) or identify
+// (an excitation flight for tools/quadtrack-identify: identify_reference.hpp).
 #pragma once
 
 #include <memory>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "quadtrack/control/follow/follow_reference.hpp"
+#include "quadtrack/control/identify_reference.hpp"
 #include "quadtrack/control/reference.hpp"
 
 namespace quadtrack::config {
@@ -16,7 +18,7 @@ class Config;
 
 namespace quadtrack::control {
 
-enum class MissionType { kHover, kRamp, kSquare, kWaypoints, kCsv, kFollow };
+enum class MissionType { kHover, kRamp, kSquare, kWaypoints, kCsv, kFollow, kIdentify };
 const char* to_string(MissionType type);
 
 struct MissionSettings {
@@ -43,6 +45,8 @@ struct MissionSettings {
   std::string csv_file;  // resolved against the config file's folder
 
   FollowSettings follow;  // `<prefix>.follow.*` and the geofence
+
+  IdentifySettings identify;  // `<prefix>.identify.*` and the geofence
 
   // Reads every key of `<prefix>` (all mission types, so that a typo in any of
   // them is caught); throws config::ConfigError naming the key.

@@ -114,15 +114,8 @@ FollowSettings FollowSettings::from_config(const config::Config& c, const std::s
   s.filter.initial_velocity_std_mps = d.filter.initial_velocity_std_mps;
   s.fence_margin_m = c.get_double(prefix + ".fence_margin_m", d.fence_margin_m, 0, 10);
 
-  // The geofence is one truth, read with the supervisor's keys and limits.
-  s.fence.enabled = c.get_bool("geofence.enabled", d.fence.enabled);
-  const auto lo = c.get_doubles("geofence.min_m", {d.fence.min(0), d.fence.min(1), d.fence.min(2)},
-                                -1000, 1000);
-  const auto hi = c.get_doubles("geofence.max_m", {d.fence.max(0), d.fence.max(1), d.fence.max(2)},
-                                -1000, 1000);
+  s.fence = FenceBox::from_config(c);
   for (int i = 0; i < 3; ++i) {
-    s.fence.min(i) = lo[static_cast<std::size_t>(i)];
-    s.fence.max(i) = hi[static_cast<std::size_t>(i)];
     if (validate_fence && s.fence.enabled &&
         !(s.fence.max(i) - s.fence.min(i) > 2.0 * s.fence_margin_m))
       throw config::ConfigError(prefix + ".fence_margin_m",

@@ -5,12 +5,20 @@
 
 #include <Eigen/Core>
 
+namespace quadtrack::config {
+class Config;
+}
+
 namespace quadtrack::control {
 
 struct FenceBox {
   bool enabled = true;
   Eigen::Vector3d min{-3.0, -3.0, -0.5};  // m
   Eigen::Vector3d max{3.0, 3.0, 3.0};     // m
+
+  // The geofence, read with the supervisor's keys and limits (`geofence.*`):
+  // one truth for every mission that keeps inside it.
+  static FenceBox from_config(const config::Config& config);
 
   // The box shrunk by margin_m on every side (callers check that it is not empty).
   FenceBox shrunk(double margin_m) const {
