@@ -9,8 +9,9 @@ namespace {
 constexpr double kMaxGapS = 0.2;    // a longer gap between ticks breaks the chain of blocks
 constexpr double kMinCount = 8.0;   // comparisons (two per block pair) before a ratio counts
 // The ratio counts once its standard error is below this fraction of it (of 1
-// below 1): a residual of unmodelled delay scatters a large ratio more.
-constexpr double kMaxRelativeStderr = 0.1;
+// below 1): unmodelled delay scatters the residual (2.2x the gain behind 0.2 s
+// of delay and lag: 1.9 +- 0.19 through the daemon's link).
+constexpr double kMaxRelativeStderr = 0.2;
 
 }  // namespace
 
@@ -93,7 +94,7 @@ void MismatchMonitor::update(const MismatchInput& in, MismatchStatus& st) {
   }
 
   // Judged only while flying, once enough excitation has been seen (sxx, the
-  // model's velocity changes squared) for a ratio known to 10 % (the
+  // model's velocity changes squared) for a ratio known to 20 % (the
   // residual's scatter over sxx). In flight without excitation (a hover on
   // the spot) both decay alike: the verdict stands until new evidence.
   st.valid = false;

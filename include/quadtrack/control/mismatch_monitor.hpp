@@ -16,7 +16,7 @@
 // the left side (minus the damping term) on the model's gain U, with
 // exponential forgetting over window_s; it counts only once the model's
 // predicted velocity changes are large enough to judge (min_excitation_mps)
-// and the ratio is known to 10 % (its standard error).
+// and the ratio is known to 20 % (its standard error).
 // Pure: virtual time, no I/O, no allocation.
 #pragma once
 

@@ -20,11 +20,16 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// The fake drone's plant: twice the model's velocity gain (another
-// control:euler_angle_max), a 50 ms actuation delay.
-constexpr double kPlantGain = 2.916;
-const std::vector<std::string> kPlant = {"plant.model.velocity_gain=2.916",
-                                         "plant.actuation_delay_s=0.05"};
+// The fake drone flies the `attitude` plant (the AR.Drone through its attitude
+// loop, tum_ardrone's constants) with its default 100 ms delay and 1.5x the
+// thrust per PCMD (plant.velocity_gain_scale). For small tilts that is eq. (3)
+// with gain 1.5 c1 c2 sin(euler_angle_max) = 1.5 * 0.58 * 17.8 * sin(0.2094)
+// = 3.22 (2.2x the model's), damping -c1, and the tilt's lag 1 / c3 = 0.1 s
+// behind the delay.
+constexpr double kPlantGain = 1.5 * 0.58 * 17.8 * 0.2079;
+// (The 100 ms is set: sim.yaml, through default.yaml, has actuation_delay_s 0.)
+const std::vector<std::string> kPlant = {"plant.type=attitude", "plant.velocity_gain_scale=1.5",
+                                         "plant.actuation_delay_s=0.1"};
 
 std::string flight_log(const std::string& dir) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
@@ -59,7 +64,7 @@ TEST_CASE("quadtrackd flies the identify mission - quadtrack-identify reads its 
   CHECK(status->success());
   CHECK(err.find("mission_started") != std::string::npos);
   CHECK(err.find("flying -> landing: mission_complete") != std::string::npos);
-  // 2x the model's gain: the daemon says so, with what to do.
+  // 2.2x the model's gain: the daemon says so, with what to do.
   const auto warning = err.find("model mismatch: the drone responds ");
   CHECK(warning != std::string::npos);
   if (warning != std::string::npos) {
@@ -84,10 +89,11 @@ TEST_CASE("quadtrackd flies the identify mission - quadtrack-identify reads its 
   const double lag = number_after(fit.out.substr(fit.out.rfind("\"lag_s\":")), "\"lag_s\":");
   INFO(fit.out);
   // Through the link, the drone's gain within 5 %, and its dead time plus lag
-  // within 15 ms of the plant's 50 ms: the link adds a little (PCMD applied at
-  // the fake drone's next 200 Hz update) and takes a little (each update steps
-  // the plant 5 ms ahead before the VRPN server reads its pose); 42 ms measured.
+  // within 20 ms of the plant's 0.1 s delay and 0.1 s tilt lag: the link adds
+  // a little (PCMD applied at the fake drone's next 200 Hz update) and takes
+  // a little (each update steps the plant 5 ms ahead before the VRPN server
+  // reads its pose).
   CHECK(gain == Approx(kPlantGain).epsilon(0.05));
-  CHECK(delay + lag == Approx(0.05).margin(0.015));
+  CHECK(delay + lag == Approx(0.2).margin(0.02));
   CHECK(fit.out.find("\"source\":\"pose\"") != std::string::npos);
 }
