@@ -57,6 +57,14 @@ control:
       yaw_process_noise: 0.05     # rad/s/sqrt(Hz), [0, 100]; unmodelled yaw rate; default 0.05
       velocity_process_noise: 0.01   # m/s^2/sqrt(Hz), [0, 100]; unmodelled force on vx_V, vy_V (raise it if eq. 3 fits the drone poorly); default 0.01
       initial_velocity_std_mps: 1.0  # m/s, [0.001, 100]; velocity uncertainty at the first pose; default 1
+    jump_gate:             # a pose out of the vehicle's reach of the last accepted one is refused (a corrupted VRPN datagram that still decodes): counted, not fresh
+      enabled: true        # true | false; default true
+      position_m: 0.1      # m, [0.001, 100]; allowed beyond the speed bound (noise, jitter); default 0.1
+      speed_mps: 5.0       # m/s, [0.1, 100]; the fastest the vehicle moves: the bound grows by this times the time since the last accepted pose (up to horizon_s); default 5
+      yaw_rad: 0.3         # rad, [0.001, 3.2]; allowed yaw change beyond the yaw-rate bound; default 0.3
+      yaw_rate_rad_s: 6.0  # rad/s, [0.1, 100]; the fastest it turns; default 6
+      horizon_s: 0.25      # s, [0.001, 60]; the speed terms count at most this much time since the last accepted pose, so after a blackout the bound is 0.1 + 5 x 0.25 = 1.35 m, and anything farther must prove itself for relocate_s; default 0.25
+      relocate_s: 2.0      # s, [0.01, 60]; refused poses consistent with each other this long are a re-location (the body re-identified elsewhere, the drone carried): the estimate restarts there, with a warning. Keep above failsafe.mocap_stale_ms + mocap_grace_ms, so in flight the failsafe lands first; default 2
   tpc:                     # target position control, eq. (15): x_des = w + K_P e + K_I I(e)
     enabled: true          # true | false; default true (the presets ramp/square turn it off)
     integral: continuous   # continuous (I = integral of e dt, K_I in 1/s) | per_sample (I = sum of e per tick); default continuous
@@ -66,6 +74,7 @@ control:
     yaw: {kp: 0.0, ki: 0.0}  # default 0, 0: w passes through
     max_shift_m: 1.0       # m, [0, 100]; clamp of |x_des - w| per position channel (integrator frozen while clamped); default 1
     max_shift_rad: 0.5     # rad, [0, 3.2]; the same for yaw; default 0.5
+    along_track_ki: 0.0    # 1/s (continuous) or 1/tick (per_sample), [0, 100]; beyond the paper: an integral of the error along the reference's horizontal direction of motion, kept across segments (a drone slower than the model lags the same on every edge) and applied along the present direction; clamped at max_shift_m; 0 = off (default)
 
 # --- mission: the reference w(t) -------------------------------------------
 mission:
@@ -116,14 +125,25 @@ mission:
 
 # --- plant: the simulated vehicle (quadtrack-sim) --------------------------
 plant:
+  type: paper             # paper | attitude; paper: eq. (3), the controller's own model; attitude: the AR.Drone through its attitude loop (tum_ardrone's identification, docs/controller.md)
   rate_hz: 500            # Hz, [10, 100000]; RK4 integration rate
-  model:                  # the plant's own coefficients; defaults are the paper's (no mismatch)
+  model:                  # the paper plant's own coefficients; defaults are the paper's (no mismatch)
     velocity_damping: -0.5092
     velocity_gain: 1.458
     climb_gain: 1.0
     yaw_rate_gain: 1.6
+  attitude:               # the attitude plant (Engel, Sturm, Cremers 2012); a PCMD is scaled by drone.limits.* (run) or the CONFIG the session sent (serve)
+    c1: 0.58              # 1/s, [0.01, 100]; dv/dt = c1 (c2 F - v): horizontal velocity response
+    c2: 17.8              # m/s, [0.01, 1000]; velocity per unit horizontal thrust component F = sin(tilt)
+    c3: 10.0              # 1/s, [0.1, 1000]; the tilt follows PCMD x euler_angle_max at this rate
+    c5: 10.0              # 1/s, [0.1, 1000]; the yaw rate follows PCMD x control_yaw at this rate
+    c7: 1.4               # 1/s, [0.1, 1000]; the climb rate follows PCMD x control_vz_max at this rate
+    mocap_latency_s: 0.01     # s, [0, 1]; quadtrack-sim run: the mocap pose is this old (serve: sim.faults.mocap.latency_ms)
+    velocity_noise_m_s: 0.02  # m/s, [0, 1]; std. dev. of navdata's vx, vy, vz
+    angle_noise_rad: 0.002    # rad, [0, 0.5]; std. dev. of navdata's tilt and yaw
+  velocity_gain_scale: 1.0  # [0.01, 100]; mismatch: horizontal acceleration per PCMD x this (both plants)
   input_lag_s: 0.0        # s, [0, 10]; first-order lag on the applied inputs (0 = none)
-  actuation_delay_s: 0.0  # s, [0, 2]; pure delay from command to actuation
+  actuation_delay_s: 0.0  # s, [0, 2]; pure delay from command to actuation (0.1 when type is attitude: tum_ardrone's command-to-effect delay)
   position_noise_m: 0.0   # m, [0, 1]; std. dev. of mocap position noise
   yaw_noise_rad: 0.0      # rad, [0, 1]; std. dev. of mocap yaw noise
   noise_seed: 1           # [0, 2^30]; seed of the noise generator
@@ -183,10 +203,11 @@ mocap:
 
 # --- daemon: quadtrackd -----------------------------------------------------
 daemon:
-  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 107 bytes); quadtrackctl --socket / $QUADTRACK_SOCKET
+  socket: /run/quadtrack/ctl.sock  # path of the control Unix socket (mode 0660; <= 99 bytes); beside it PATH.urgent, a datagram socket for land and emergency only; quadtrackctl --socket / $QUADTRACK_SOCKET
   control:
-    max_clients: 8         # [1, 1024]; connections served at once; more are answered "too many clients" and closed
-    idle_timeout_s: 10     # s, [0.01, 3600]; a client silent this long is disconnected
+    max_clients: 8         # [1, 1024]; connections served at once; at the limit a newcomer evicts the oldest client that sent nothing and was never served, else it is answered "too many clients" and closed
+    idle_timeout_s: 10     # s, [0.01, 3600]; a request not complete this long after connect or the last reply: disconnected
+    request_timeout_s: 1   # s, [0.01, 3600]; a request begun (its first byte read) not complete this long after: disconnected
   autostart: false         # true | false; take off once mocap and navdata are healthy, fly `mission`, land
   exit_when_landed: false  # true | false; exit 0 once landed after a flight
   shutdown_timeout_ms: 20000  # ms, [100, 600000]; SIGTERM in flight: wait this long for landed, then exit 75
@@ -203,6 +224,9 @@ supervisor:
   takeoff_timeout_ms: 10000  # ms, [100, 120000]; not flying by then: land (clears the take-off bit)
   land_retry_ms: 5000      # ms, [100, 120000]; the land request repeats this often while airborne
   mission_start_radius_m: 0.15  # m, [0.01, 100]; a mission starts once within this of its start point (held there until then)
+  mission_start_speed_m_s: 0.1  # m/s, [0.01, 10]; ... and slower than this (navdata's vx, vy, vz): a drone still climbing there would overshoot it
+  mission_start_timeout_ms: 30000  # ms, [1000, 600000]; not at the start point this long after setting out for it (a wind the position loop cannot cancel): within mission_start_wide_radius_m the mission starts from there (mission_started_wide), farther off it is abandoned (mission_start_timeout): an operator's flight holds at the start point, an autostart flight lands
+  mission_start_wide_radius_m: 0.5  # m, [0.01, 100], >= mission_start_radius_m; how far off a mission may still start after mission_start_timeout_ms
   resume_mission: false    # true | false; a fault that clears within its grace period resumes the mission it interrupted (its clock ran on); false: hold there (an autostart flight lands)
 
 # --- failsafe: what the supervisor does when an input fails -----------------
@@ -311,8 +335,9 @@ sim:
     spoof:                 # forged navdata (emergency, battery 0 %, landed) and mocap (displaced) sent to the daemon
       at_s: -1             # s, [-1, 86400]; after the first take-off (-1 = never)
       duration_s: 0        # s, [0, 86400]
-      address: 127.0.0.2   # IPv4 they come from (a local address; the real port numbers)
+      address: 127.0.0.2   # IPv4 they come from (a local address; the real port numbers where free: on 127.0.0.1, the servers' own address, another port)
       offset_m: [1, 0, 0]  # m, each [-1000, 1000]; added to the forged mocap position (world frame)
+      seqno_ahead: 0       # [0, 1000000000]; the forged VRPN reports are numbered this far past the true stream's next seqno
   target:                  # a moving target body for mission.type follow: serve publishes it over VRPN, run flies it in-process
     enabled: false         # true | false; default false
     tracker: target        # VRPN tracker name (added to sim.vrpn.trackers); match mocap.extra_trackers and mission.follow.tracker
