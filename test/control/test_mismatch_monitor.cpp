@@ -2,6 +2,7 @@
 // horizontal gain against the model's, one warning per episode.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "quadtrack/config/config.hpp"
@@ -26,6 +27,7 @@ struct Drone {
 };
 
 struct Run {
+  int valid_ticks = 0;
   int warnings = 0;
   double first_warning_t = -1;
   double last_ratio = 0;
@@ -40,8 +42,11 @@ model::Control command(double t, double scale) {
 }
 
 Run fly(MismatchMonitor& monitor, Drone d, double seconds, double scale = 1.0,
-        double inactive_from = 1e9, double inactive_to = -1) {
+        double inactive_from = 1e9, double inactive_to = -1, double noise_m = 0.0) {
   Run out;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, noise_m > 0 ? noise_m : 1.0);
+  int valid_ticks = 0;
   const double dt = 0.01, h = 0.001;
   for (int k = 0; k * dt <= seconds; ++k) {
     const double t = k * dt;
@@ -50,6 +55,10 @@ Run fly(MismatchMonitor& monitor, Drone d, double seconds, double scale = 1.0,
     in.active = !(t >= inactive_from && t < inactive_to);
     in.has_pose = true;
     in.pose = {t, d.x, d.y, 1.5, d.psi};
+    if (noise_m > 0) {
+      in.pose.x += noise(rng);
+      in.pose.y += noise(rng);
+    }
     in.u = in.active ? command(t, scale) : model::Control::Zero();
     MismatchStatus st;
     monitor.update(in, st);
@@ -58,7 +67,9 @@ Run fly(MismatchMonitor& monitor, Drone d, double seconds, double scale = 1.0,
       if (out.first_warning_t < 0) out.first_warning_t = t;
     }
     out.last_valid = st.valid;
+    valid_ticks += st.valid ? 1 : 0;
     out.last_ratio = st.gain_ratio;
+    out.valid_ticks = valid_ticks;
     for (int j = 0; j < 10; ++j) {
       const double ts = t + j * h - d.delay_s;
       const model::Control u = in.active && ts >= 0 ? command(ts, scale) : model::Control::Zero();
@@ -154,4 +165,13 @@ TEST_CASE("mismatch - the controller reports it in flight (square-best on a 2x p
       CHECK(ratio < 2.5);
     }
   }
+}
+
+TEST_CASE("mismatch - noise with little excitation gives no verdict and no warning") {
+  // 1 cm of mocap noise on gentle commands: the velocity changes are excited
+  // above the floor, but the ratio's scatter is far above 20 %: never judged.
+  MismatchMonitor monitor({}, model::ModelParameters{});
+  const Run r = fly(monitor, {1.458, -0.5092, 0.0}, 40, 0.3, 1e9, -1, 0.01);
+  CHECK(r.valid_ticks == 0);
+  CHECK(r.warnings == 0);
 }
