@@ -175,8 +175,12 @@ ControlResult Controller::update(const ControllerInput& in, ControllerOutput& ou
   }
   out.has_measured_pose = has_measured_;
   out.measured_pose = measured_;
-  if (has_measured_) {
-    const Target w = in.hold ? in.hold_target : mission_->sample(measured_.t_s - mission_t0_).w;
+  // The measured pose's mission time can be non-finite (a pose stamped at an
+  // absurd time, a mission start far from it): then d is the prediction's, as
+  // without a pose, and no reference is sampled at a time that is not one.
+  const double measured_mission_t = measured_.t_s - mission_t0_;
+  if (has_measured_ && (in.hold || std::isfinite(measured_mission_t))) {
+    const Target w = in.hold ? in.hold_target : mission_->sample(measured_mission_t).w;
     out.d_m = Eigen::Vector3d(w(0) - measured_.x, w(1) - measured_.y, w(2) - measured_.z).norm();
   } else {
     out.d_m = (out.reference.w.head<3>() - position.head<3>()).norm();

@@ -52,7 +52,9 @@ double PathReference::duration_s() const {
 
 ReferenceSample PathReference::sample(double t) const {
   ReferenceSample s;
-  if (legs_.empty() || t <= 0) {
+  // !(t > 0): a NaN time is the start too (a NaN reaching the segment's int
+  // conversion below is undefined behaviour: UBSan in the property test).
+  if (legs_.empty() || !(t > 0)) {
     s.w = first_;
     s.finished = legs_.empty();
     return s;
@@ -64,7 +66,10 @@ ReferenceSample PathReference::sample(double t) const {
     s.finished = true;
     return s;
   }
-  const double lap = std::floor(t / lap_duration_s_);
+  // A time so large that t / lap overflows (the property test's 1e308 s) has no
+  // lap: it is taken in the first one, so the int conversion below stays defined.
+  double lap = std::floor(t / lap_duration_s_);
+  if (!std::isfinite(lap)) lap = 0.0;
   const double tl = t - lap * lap_duration_s_;
   // Few legs: a linear scan is cheaper than a search and allocation-free.
   int i = 0;
