@@ -333,7 +333,13 @@ TEST_CASE("loopback: send_now sends the command at once when flying and only sto
   CHECK(on_io(w, [&] { return w.session->send_now(forward); }) == quadtrack::TimePoint{});
   w.take_off();
   const auto before = tap.entries().size();
-  const quadtrack::TimePoint sent = on_io(w, [&] { return w.session->send_now(forward); });
+  // A send_now within drone.min_at_interval_ms of the keep-alive tick's datagram is
+  // rightly held back (the send-rate ceiling) and returns no time: ask again, bounded.
+  quadtrack::TimePoint sent{};
+  for (int attempt = 0; attempt < 50 && sent == quadtrack::TimePoint{}; ++attempt) {
+    sent = on_io(w, [&] { return w.session->send_now(forward); });
+    if (sent == quadtrack::TimePoint{}) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  }
   CHECK(sent != quadtrack::TimePoint{});
   const auto entries = tap.entries();
   bool found = false;
