@@ -36,6 +36,8 @@ class Hostile {
       ::setrlimit(RLIMIT_NOFILE, &limit);
     }
     for (auto& fd : fds_) fd = open_one();
+    // Counted before the churner starts: it owns fds_ from then on.
+    for (const int fd : fds_) held_at_start_ += fd >= 0 ? 1 : 0;
     churner_ = std::thread([this] {
       // Bounded: stops when told, or after 10 minutes whatever happens.
       const auto give_up = std::chrono::steady_clock::now() + 10min;
@@ -54,11 +56,7 @@ class Hostile {
     for (const int fd : fds_)
       if (fd >= 0) ::close(fd);
   }
-  std::size_t held() const {
-    std::size_t n = 0;
-    for (const int fd : fds_) n += fd >= 0 ? 1 : 0;
-    return n;
-  }
+  std::size_t held_at_start() const { return held_at_start_; }
   std::uint64_t reopened() const { return reopened_; }
 
  private:
@@ -69,6 +67,7 @@ class Hostile {
   }
   std::string path_;
   std::vector<int> fds_;
+  std::size_t held_at_start_ = 0;
   std::thread churner_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> reopened_{0};
@@ -87,7 +86,7 @@ TEST_CASE(
   std::size_t held = 0;
   {
     Hostile hostile(sock, 1000);
-    held = hostile.held();
+    held = hostile.held_at_start();
     std::this_thread::sleep_for(500ms);  // the churn is running
     for (int i = 0; i < 20; ++i) {
       const auto r = run_process(kCtl, {"--socket", sock, "emergency"}, 30s);
