@@ -119,7 +119,7 @@ mission:
     predict_s: 0.0         # s, [0, 1]; predict the target this far ahead at its estimated velocity (the known latency)
     stale_s: 0.2           # s, [0.005, 10]; no target pose this long: hold the last safe point...
     lost_grace_s: 2.0      # s, [0, 600]; ...and land if it is still stale this much longer; back before that: resume
-    fence_margin_m: 0.3    # m, [0, 10], under half the fence's extent; the reference stays this far inside geofence.*
+    fence_margin_m: 0.5    # m, [0, 10], under half the fence's extent; the reference stays this far inside geofence.* (room to stop: the fence acts on position + velocity x geofence.braking_time_ms)
     filter:                # the target's constant-velocity Kalman filter (its velocity feeds control.nmpc.feedforward_*)
       position_noise_m: 0.003  # m, [1e-6, 1]; mocap position noise of the target
       yaw_noise_rad: 0.01      # rad, [1e-6, 1]
@@ -245,6 +245,25 @@ supervisor:
   mission_start_timeout_ms: 30000  # ms, [1000, 600000]; not at the start point this long after setting out for it (a wind the position loop cannot cancel): within mission_start_wide_radius_m the mission starts from there (mission_started_wide), farther off it is abandoned (mission_start_timeout): an operator's flight holds at the start point, an autostart flight lands
   mission_start_wide_radius_m: 0.5  # m, [0.01, 100], >= mission_start_radius_m; how far off a mission may still start after mission_start_timeout_ms
   resume_mission: false    # true | false; a fault that clears within its grace period resumes the mission it interrupted (its clock ran on); false: hold there (an autostart flight lands)
+  frame_check:             # cross-checks of the mocap frame against the drone's own sensors (docs/flying.md)
+    ground: true           # true | false; refuse take-off while the mocap pose disagrees with the drone on the floor
+    floor_max_m: 0.2       # m, [0.01, 10]; |mocap z| with the drone on the floor at most this
+    tilt_max_deg: 5        # deg, [0.5, 45]; mocap roll / pitch vs navdata's
+    up_axis_tilt_deg: 60   # deg, [10, 90]; a mocap tilt beyond this is named an up-axis mix-up
+    still_speed_m_s: 0.1   # m/s, [0.01, 5]; one source says moving above this while the other says still (below half of it)
+    probe: true            # true | false; after our take-off: climb check, then a small forward and sideways probe before the controller flies
+    climb_tolerance_m: 0.2 # m, [0.01, 5]; mocap climb vs navdata's altitude change during the take-off
+    probe_command: 0.15    # [0.02, 0.5]; normalised PCMD pitch / roll of each probe leg (open loop, body frame)
+    settle_ms: 300         # ms, [0, 5000]; hover before the first leg
+    leg_ms: 800            # ms, [100, 3000]; each leg's command
+    brake_ms: 800          # ms, [100, 5000]; hover after each leg
+    min_move_m: 0.02       # m, [0.001, 1]; navdata's displacement of a leg at least this, else inconclusive (lands)
+    angle_max_deg: 30      # deg, [5, 80]; mocap vs navdata direction of each leg
+    scale_max: 2.0         # [1.1, 10]; mocap / navdata displacement of a leg within [1/x, x]
+    monitor: true          # true | false; in flight: navdata body velocity vs mocap velocity in the body frame
+    window_ms: 300         # ms, [50, 5000]; the innovation is averaged over this
+    velocity_max_m_s: 0.15 # m/s, [0.02, 5]; mean innovation above this...
+    sustain_ms: 300        # ms, [0, 10000]; ...this long: failsafe frame_mismatch (hover, then land)
 
 # --- failsafe: what the supervisor does when an input fails -----------------
 failsafe:
@@ -254,6 +273,7 @@ failsafe:
   navdata_grace_ms: 2000   # ms, [0, 60000]; ...and land if it persists
   geofence_grace_ms: 1000  # ms, [0, 60000]; outside the geofence: hover, then land after this
   controller_grace_ms: 2000  # ms, [0, 60000]; solver or estimate fault: hover, then land after this
+  frame_mismatch_grace_ms: 1000  # ms, [0, 60000]; mocap and navdata disagree in flight: hover, then land after this (never recovers)
   battery_land_pct: 25     # %, [0, 100]; below this in flight: land at once
 
 # --- geofence: the box the drone must stay in (world frame) -----------------
@@ -261,6 +281,7 @@ geofence:
   enabled: true            # true | false
   min_m: [-3, -3, -0.5]    # m, each [-1000, 1000]; x, y, z lower corner
   max_m: [3, 3, 3]         # m, each [-1000, 1000], above min_m; upper corner
+  braking_time_ms: 500     # ms, [0, 10000]; the fence acts on position + mocap velocity x this (where a hover stops it)
 
 # --- missions: more named missions for `quadtrackctl mission NAME` -------------
 # `mission` (above) is the default, named after its type; each entry here has
@@ -291,6 +312,11 @@ sim:
     model_euler_angle_max: 0.2094  # rad, [0.01, 0.52]; limits plant.model was identified at:
     model_control_vz_max: 0.7      # m/s, [0.05, 2]; the plant's gains scale by
     model_control_yaw: 1.745       # rad/s, [0.1, 6.11]; (drone's CONFIG limit / this)
+    navdata_noise:         # std. dev. of the fake drone's sensor noise on navdata; velocity and altitude only airborne
+      velocity_m_s: 0      # m/s, [0, 1]; vx, vy (optical flow)
+      tilt_deg: 0          # deg, [0, 10]; theta, phi
+      altitude_m: 0        # m, [0, 1]; ultrasound
+      seed: 1              # [0, 2^30]
   faults:                  # faults quadtrack-sim serve injects; scheduled ones count from the drone's first take-off
     seed: 1                # [0, 2^30]; every random fault draws from this: same seed, same faults
     at:                    # the AT link (daemon -> drone), before the fake drone parses it
@@ -390,6 +416,9 @@ sim:
       offset_m: [0, 0, 0]  # m, each [-1000, 1000]
     position_noise_m: 0.0  # m, [0, 1]; std. dev. per axis added to each report
     yaw_noise_rad: 0.0     # rad, [0, 1]; std. dev. of a rotation about z added to each report
+    frame_error: none      # none | yaw_90 | yaw_180 | swap_xy | mirror_x | y_up | tilt_10 | swap_body; a mocap setup mistake in the published pose (navdata stays true)
+    frame_error_at_s: 0    # s, [0, 86400]; swap_body: after the first take-off
+    frame_error_offset_m: [0.05, 0.05, 0]  # m, each [-100, 100]; swap_body: where the other object rests, from the drone
     dropout_probability: 0.0  # [0, 1]; per tracker and cycle: chance that a dropout starts
     dropout_cycles: 1      # [1, 100000]; report cycles one dropout lasts
     noise_seed: 1          # [0, 2^30]; seed of the noise and dropout generator

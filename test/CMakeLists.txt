@@ -45,7 +45,7 @@ if(TARGET quadtrack-test-mocap AND TARGET quadtrack-inspect)
 endif()
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
-quadtrack_add_tests(daemon quadtrack_daemon quadtrack_sim_drone quadtrack_sim_flight)
+quadtrack_add_tests(daemon quadtrack_daemon quadtrack_sim_drone quadtrack_sim_flight quadtrack_sim_mocap)
 quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect quadtrack_mocap_client
                    quadtrack_sim_mocap quadtrack_ardrone)
 if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect as processes

@@ -64,7 +64,7 @@ struct RequestSlot {
 struct RequestVerdict {
   std::uint64_t id = 0;
   Verdict verdict = Verdict::kAccepted;
-  char reason[96] = {};
+  char reason[400] = {};  // with a frame check's line, what it found
 };
 
 // How often "autostart waiting: ..." may repeat while the reason stays the same.
@@ -410,6 +410,12 @@ struct Daemon::Impl {
 
     loop->update(in, out);
     in.has_extra.fill(false);
+    if (out.frame_event) {
+      if (out.frame.probe == ProbeState::kPassed)
+        spdlog::info("frame check: {}", out.frame_message);
+      else
+        spdlog::warn("frame check: {}", out.frame_message);
+    }
     report_pose_gate();
     if (out.follow) report_follow();
     if (out.control.mismatch.warn) report_mismatch();
@@ -453,6 +459,9 @@ struct Daemon::Impl {
       }
       if (v.verdict != Verdict::kAccepted)
         describe_reason(why, session_status, v.reason, sizeof v.reason);
+      // A refused take-off on the frame check says what it found and how to fix it.
+      if (so.request_refused && why == TransitionReason::kFrameGround && out.frame_message[0] != '\0')
+        std::snprintf(v.reason, sizeof v.reason, "%s: %s", to_string(why), out.frame_message);
       verdicts.store(v);
       if (so.request_refused) {
         spdlog::warn("request {} refused: {}", to_string(in.request), v.reason);

@@ -51,6 +51,7 @@ FlightLoop::FlightLoop(const FlightLoopSettings& settings, const SupervisorSetti
     : settings_(settings),
       supervisor_(supervisor),
       missions_(std::move(missions)),
+      frame_check_(supervisor.frame_check),
       origin_(origin) {
   if (missions_.empty()) throw std::invalid_argument("FlightLoop: no mission");
   for (const auto& m : missions_) {
@@ -129,7 +130,8 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   // Only a pose the estimator took is news of the vehicle: one its jump gate
   // refused (a corrupted datagram) neither refreshes the mocap's freshness nor
   // moves the supervisor's position (geofence, hold point).
-  if (in.has_pose && estimation::accepted(out.control.pose_result)) {
+  const bool pose_taken = in.has_pose && estimation::accepted(out.control.pose_result);
+  if (pose_taken) {
     last_pose_ = in.pose;
     has_pose_ = true;
   }
@@ -148,6 +150,27 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
       run_controller(*missions_[i].controller, idle, ignored);
     }
   }
+
+  // The mocap-frame checks, on the supervisor's state of the previous tick.
+  FrameCheckInput fi;
+  fi.t_s = t;
+  fi.state = state_;
+  fi.takeoff_began = takeoff_began_;
+  fi.new_pose = pose_taken;
+  fi.pose_t_s = seconds_since(origin_, last_pose_.receive_time);
+  fi.pose_fresh =
+      has_pose_ && out.pose_age_s <= supervisor_.settings().mocap_stale_s;
+  fi.pose = has_pose_ ? &last_pose_ : nullptr;
+  fi.navdata_fresh = s.has_navdata && s.navdata.has_demo &&
+                     out.navdata_age_s <= supervisor_.settings().navdata_stale_s;
+  fi.new_navdata = new_navdata;
+  fi.navdata_t_s = seconds_since(origin_, s.navdata_time);
+  fi.demo = s.has_navdata && s.navdata.has_demo ? &s.navdata.demo : nullptr;
+  fi.drone = drone_state(s.has_navdata, s.navdata);
+  fi.mocap_stale_s = supervisor_.settings().mocap_stale_s;
+  frame_check_.update(fi, out.frame);
+  out.frame_event = out.frame.event != nullptr;
+  out.frame_message = out.frame_event ? out.frame.event : "";
 
   // Supervisor.
   std::size_t candidate = active_;
@@ -179,6 +202,12 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   si.request = in.request;
   si.autostart = settings_.autostart;
   si.shutdown = in.shutdown;
+  si.frame_ground_ok = out.frame.ground_ok;
+  si.frame_probe_done = out.frame.probe_done;
+  si.frame_probe_failed = out.frame.probe_failed;
+  si.frame_mismatch = out.frame.mismatch;
+  si.has_mocap_velocity = out.frame.has_velocity;
+  si.mocap_velocity = out.frame.velocity;
   out.result = supervisor_.update(si, out.supervisor);
   const SupervisorOutput& so = out.supervisor;
   if (out.result == SupervisorResult::kTransition) ++counters_.transitions;
@@ -192,8 +221,23 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   if (so.start_mission) missions_[active_].controller->start_mission(t);
   demand_ = so.demand;
   hold_target_ = so.hold_target;
+  state_ = so.state;
+  takeoff_began_ = so.flight_request == ardrone::FlightRequest::kTakeoff;
+  if (so.request_refused && so.refused_because == TransitionReason::kFrameGround)
+    out.frame_message = frame_check_.ground_message();
 
   out.command = session_command(out.control, so);
+  // The controller's first tick under command after a hover is a cold start at
+  // horizon 0 (u = 0 exactly): that goes as hover, not as a progressive PCMD of
+  // nothing (docs/protocols/ardrone.md §7 step 9); the next tick carries a solve.
+  if (ci.flying && !controller_flew_ && !out.command.hover && (out.command.u.array() == 0.0).all())
+    out.command.hover = true;
+  controller_flew_ = ci.flying;
+  // The frame probe's own small moves (body frame, open loop) while it runs.
+  if (so.state == SupervisorState::kTakingOff && out.frame.probe_command) {
+    out.command.hover = false;
+    out.command.u = out.frame.u;
+  }
   out.flight_request = so.flight_request;
   out.mission = missions_[active_].name.c_str();
   out.follow = follows_[active_] != nullptr;

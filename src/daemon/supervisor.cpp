@@ -144,6 +144,12 @@ const char* to_string(TransitionReason reason) {
       return "not_flying";
     case TransitionReason::kNotInEmergency:
       return "not_in_emergency";
+    case TransitionReason::kFrameGround:
+      return "frame_check_ground";
+    case TransitionReason::kFrameProbe:
+      return "frame_check_probe";
+    case TransitionReason::kFrameMismatch:
+      return "frame_mismatch";
   }
   return "?";
 }
@@ -161,13 +167,17 @@ Supervisor::Health Supervisor::assess(const SupervisorInput& in) const {
   h.navdata = in.has_navdata && in.navdata_age_s <= settings_.navdata_stale_s;
   h.battery = !(in.battery_pct < settings_.battery_land_pct);
   // Without a fresh pose the position is unknown: mocap_stale covers that case.
-  h.inside = !settings_.geofence.enabled || !h.mocap || settings_.geofence.contains(in.position);
+  h.inside = !settings_.geofence.enabled || !h.mocap ||
+             settings_.geofence.contains_predicted(in.position, in.has_mocap_velocity,
+                                                   in.mocap_velocity);
   h.link = in.link_ready;
   // The airborne fault that decides, most urgent first.
   if (!h.battery) {
     h.fault = TransitionReason::kBatteryLow;
   } else if (!h.inside) {
     h.fault = TransitionReason::kGeofence;
+  } else if (in.frame_mismatch) {
+    h.fault = TransitionReason::kFrameMismatch;
   } else if (!h.mocap) {
     h.fault = TransitionReason::kMocapStale;
   } else if (!h.navdata) {
@@ -193,6 +203,8 @@ double Supervisor::grace_s(TransitionReason fault) const {
     case TransitionReason::kNavdataLost:
     case TransitionReason::kLinkRecovering:  // the same outage, seen later: one grace
       return settings_.navdata_grace_s;
+    case TransitionReason::kFrameMismatch:
+      return settings_.frame_mismatch_grace_s;
     case TransitionReason::kSolverFault:
     case TransitionReason::kSolverNotConverged:
     case TransitionReason::kEstimateFault:
@@ -313,8 +325,12 @@ SupervisorResult Supervisor::update(const SupervisorInput& in, SupervisorOutput&
           // its start point); a hold cancels one. A take-off is under way already.
           if (in.request == SupervisorRequest::kMission) mission_pending_ = true;
           if (in.request == SupervisorRequest::kHold) mission_pending_ = false;
-          if (in.drone == DroneState::kFlying) {
+          if (in.drone == DroneState::kFlying && in.frame_probe_failed) {
+            begin_landing(TransitionReason::kFrameProbe, in, out);
+          } else if (in.drone == DroneState::kFlying && in.frame_probe_done) {
             adopt_airborne(in, h, out);
+          } else if (in.drone == DroneState::kFlying) {
+            // The frame probe flies the drone (hover and its own small moves): wait for it.
           } else if (seconds_since(state_since_, in.now) >= settings_.takeoff_timeout_s) {
             begin_landing(TransitionReason::kTakeoffTimeout, in, out);  // clears the take-off bit
           }
@@ -432,6 +448,8 @@ void Supervisor::update_landed(const SupervisorInput& in, const Health& h, Super
     blocked = TransitionReason::kBatteryLow;
   } else if (!h.inside) {
     blocked = TransitionReason::kGeofence;
+  } else if (!in.frame_ground_ok) {
+    blocked = TransitionReason::kFrameGround;
   }
   if (blocked != TransitionReason::kNone) {
     if (operator_wants) {

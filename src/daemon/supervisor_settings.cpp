@@ -21,6 +21,8 @@ SupervisorSettings SupervisorSettings::from_config(const config::Config& c) {
   s.navdata_grace_s = ms(c, "failsafe.navdata_grace_ms", s.navdata_grace_s, 0, 60000);
   s.geofence_grace_s = ms(c, "failsafe.geofence_grace_ms", s.geofence_grace_s, 0, 60000);
   s.controller_grace_s = ms(c, "failsafe.controller_grace_ms", s.controller_grace_s, 0, 60000);
+  s.frame_mismatch_grace_s =
+      ms(c, "failsafe.frame_mismatch_grace_ms", s.frame_mismatch_grace_s, 0, 60000);
   s.battery_land_pct = c.get_double("failsafe.battery_land_pct", s.battery_land_pct, 0, 100);
   s.battery_takeoff_pct =
       c.get_double("supervisor.battery_takeoff_pct", s.battery_takeoff_pct, 0, 100);
@@ -46,8 +48,11 @@ SupervisorSettings SupervisorSettings::from_config(const config::Config& c) {
                                   std::to_string(s.mission_start_radius_m) + ")");
   s.resume_mission = c.get_bool("supervisor.resume_mission", s.resume_mission);
 
+  s.frame_check = FrameCheckSettings::from_config(c);
+
   GeofenceSettings& g = s.geofence;
   g.enabled = c.get_bool("geofence.enabled", g.enabled);
+  g.braking_time_s = ms(c, "geofence.braking_time_ms", g.braking_time_s, 0, 10000);
   const auto lo = c.get_doubles("geofence.min_m", {g.min[0], g.min[1], g.min[2]}, -1000, 1000);
   const auto hi = c.get_doubles("geofence.max_m", {g.max[0], g.max[1], g.max[2]}, -1000, 1000);
   for (int i = 0; i < 3; ++i) {

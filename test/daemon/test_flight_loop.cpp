@@ -34,10 +34,16 @@ TEST_CASE("flight loop: autostart takes off - flies the square - lands") {
       ++mission_ticks;
     }
     if (!o.command.hover) ++moving_commands;
-    // Never a motion command unless the supervisor lets the controller fly.
-    if (!o.command.hover)
+    // Never a motion command unless the supervisor lets the controller fly, or
+    // the take-off's frame probe makes one of its small open-loop moves.
+    if (!o.command.hover && o.supervisor.state == SupervisorState::kTakingOff) {
+      REQUIRE(o.frame.probe_command);
+      REQUIRE(o.command.u.cwiseAbs().maxCoeff() <=
+              w.loop->frame_check().settings().probe_command);
+    } else if (!o.command.hover) {
       REQUIRE((o.supervisor.demand == ControlDemand::kHold ||
                o.supervisor.demand == ControlDemand::kMission));
+    }
   };
   REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kTakingOff; }, 10s));
   REQUIRE(w.run_until([&] { return w.state() == SupervisorState::kFlying; }, 10s));

@@ -216,7 +216,9 @@ TEST_CASE("flight loop properties: random requests and faults - finite commands 
   int ends[kSupervisorStateCount] = {};
   for (int i = 0; i < cases && failed < 3; ++i) {
     const std::uint64_t seed = quadtrack::test::case_seed(seed0, i);
-    const CaseResult r = run_case(seed, base, 1500);
+    // 22 s: the take-off's frame probe (about 3.5 s of hover and small moves) leaves
+    // most of it to the controller.
+    const CaseResult r = run_case(seed, base, 2200);
     commands += r.commands;
     pcmds += r.pcmds;
     motion += r.motion;
@@ -234,7 +236,9 @@ TEST_CASE("flight loop properties: random requests and faults - finite commands 
   WARN(cases << " cases, " << commands << " commands (" << airborne << " airborne, " << motion
              << " motion), " << pcmds << " PCMDs on the wire checked; ended:" << s.str());
   CHECK(failed == 0);
-  // Not vacuous: much of it flown under the controller.
-  CHECK(motion > commands / 4);
+  // Not vacuous: much of it flown under the controller. A fifth: each take-off's
+  // frame probe (3.5 s, mostly hover) took the share from 26-28 % to 23-26 %
+  // of the ticks (measured at 1500 to 2600 ticks a case).
+  CHECK(motion > commands / 5);
   CHECK(pcmds > commands / 10);
 }

@@ -1095,3 +1095,129 @@ TEST_CASE("supervisor: autostart that may not take off says why") {
   CHECK(b.out.autostart_waiting == TransitionReason::kNone);
   CHECK(b.out.state == SupervisorState::kTakingOff);
 }
+
+// --- the mocap-frame checks' hooks and the predicted geofence (issue 20) ---------
+
+namespace {
+
+// A supervisor with its own settings, from landed.
+struct SettingsBench {
+  SupervisorSettings settings;
+  Supervisor supervisor{settings};
+  TimePoint now = TimePoint{} + 100s;
+  SupervisorOutput out;
+  explicit SettingsBench(const SupervisorSettings& s = {}) : settings(s), supervisor(s) {}
+  SupervisorOutput& step(SupervisorInput in) {
+    now += 10ms;
+    in.now = now;
+    supervisor.update(in, out);
+    return out;
+  }
+  void take_off() {
+    step(healthy(DroneState::kLanded));
+    auto in = healthy(DroneState::kLanded);
+    in.request = SupervisorRequest::kTakeoff;
+    step(in);
+    REQUIRE(out.state == SupervisorState::kTakingOff);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("supervisor frame: a ground finding refuses the take-off - a right frame takes off") {
+  SettingsBench b;
+  b.step(healthy(DroneState::kLanded));
+  auto in = healthy(DroneState::kLanded);
+  in.frame_ground_ok = false;
+  in.request = SupervisorRequest::kTakeoff;
+  b.step(in);
+  CHECK(b.out.request_refused);
+  CHECK(b.out.refused_because == TransitionReason::kFrameGround);
+  CHECK(b.out.flight_request == ardrone::FlightRequest::kNone);
+  CHECK(b.out.state == SupervisorState::kLanded);
+  // Autostart waits on it too, then flies once the frame agrees.
+  in.request = SupervisorRequest::kNone;
+  in.autostart = true;
+  b.step(in);
+  CHECK(b.out.flight_request == ardrone::FlightRequest::kNone);
+  in.frame_ground_ok = true;
+  b.step(in);
+  CHECK(b.out.flight_request == ardrone::FlightRequest::kTakeoff);
+}
+
+TEST_CASE("supervisor frame: the probe holds the take-off until it passes") {
+  SettingsBench b;
+  b.take_off();
+  auto in = healthy(DroneState::kFlying);
+  in.frame_probe_done = false;
+  for (int i = 0; i < 300; ++i) {
+    b.step(in);
+    REQUIRE(b.out.state == SupervisorState::kTakingOff);
+    REQUIRE(b.out.demand == ControlDemand::kHover);  // never the controller
+  }
+  in.frame_probe_done = true;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  CHECK(b.out.reason == TransitionReason::kDroneAirborne);
+}
+
+TEST_CASE("supervisor frame: a failed probe lands at once") {
+  SettingsBench b;
+  b.take_off();
+  auto in = healthy(DroneState::kFlying);
+  in.frame_probe_done = false;
+  b.step(in);
+  in.frame_probe_failed = true;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.reason == TransitionReason::kFrameProbe);
+  CHECK(b.out.flight_request == ardrone::FlightRequest::kLand);
+}
+
+TEST_CASE("supervisor frame: a mismatch in flight hovers - then lands after its grace") {
+  SupervisorSettings s;
+  s.frame_mismatch_grace_s = 1.0;
+  SettingsBench b(s);
+  b.take_off();
+  b.step(healthy(DroneState::kFlying));
+  REQUIRE(b.out.state == SupervisorState::kFlying);
+  auto in = healthy(DroneState::kFlying);
+  in.frame_mismatch = true;
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFailsafe);
+  CHECK(b.out.reason == TransitionReason::kFrameMismatch);
+  CHECK(b.out.demand == ControlDemand::kHover);
+  for (int i = 0; i < 98; ++i) {
+    b.step(in);
+    REQUIRE(b.out.state == SupervisorState::kFailsafe);
+  }
+  for (int i = 0; i < 3 && b.out.state == SupervisorState::kFailsafe; ++i) b.step(in);
+  CHECK(b.out.state == SupervisorState::kLanding);
+  CHECK(b.out.reason == TransitionReason::kFrameMismatch);
+}
+
+TEST_CASE("supervisor frame: the geofence acts on the predicted position") {
+  SupervisorSettings s;
+  s.geofence.max = {3, 3, 3};
+  s.geofence.braking_time_s = 0.5;
+  SettingsBench b(s);
+  b.take_off();
+  b.step(healthy(DroneState::kFlying));
+  auto in = healthy(DroneState::kFlying);
+  in.position = {2.0, 0, 1};
+  in.has_mocap_velocity = true;
+  in.mocap_velocity = {-3.0, 0, 0};  // heading in: fine
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  in.mocap_velocity = {1.9, 0, 0};  // stops at 2.95 m
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  in.has_mocap_velocity = false;  // unknown: the position alone
+  in.mocap_velocity = {3.0, 0, 0};
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFlying);
+  in.has_mocap_velocity = true;  // 2 + 3 x 0.5 = 3.5 m: beyond the fence while still inside it
+  b.step(in);
+  CHECK(b.out.state == SupervisorState::kFailsafe);
+  CHECK(b.out.reason == TransitionReason::kGeofence);
+}

@@ -279,9 +279,19 @@ int serve_command(const std::vector<std::string>& args) {
       spdlog::info("fault: navdata blackout {}", navdata_dark ? "starts" : "ends");
     }
   });
+  // A setup mistake (sim.vrpn.frame_error) on the drone's pose; navdata stays true.
+  sim::FrameErrorModel frame_error(vrpn_settings.frame_error);
+  bool swap_logged = false;
   vrpn->set_pose_source([&](std::int32_t) -> std::optional<mocap::WorldPose> {
     if (mocap_dark) return std::nullopt;
-    return sim::level_pose(truth.state.head<3>(), truth.state(model::kPsi));
+    const auto pose = frame_error.apply(
+        sim::level_pose(truth.state.head<3>(), truth.state(model::kPsi)),
+        faults.took_off() ? faults.since_takeoff_s() : -1.0);
+    if (frame_error.swapped() && !swap_logged) {
+      swap_logged = true;
+      spdlog::info("fault: the tracker follows another object from now (swap_body)");
+    }
+    return pose;
   });
   if (target) {
     vrpn->set_pose_source(target_settings.tracker,

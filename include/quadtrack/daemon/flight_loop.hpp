@@ -21,6 +21,7 @@
 #include "quadtrack/ardrone/session/session_status.hpp"
 #include "quadtrack/control/controller.hpp"
 #include "quadtrack/control/follow/follow_reference.hpp"
+#include "quadtrack/daemon/frame_check.hpp"
 #include "quadtrack/daemon/supervisor.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 
@@ -108,6 +109,12 @@ struct FlightLoopOutput {
   // the target's age and speed, and the events of this tick (to log).
   bool follow = false;
   control::FollowStatus follow_status;
+  // The mocap-frame checks: their verdicts this tick, and a line to log when
+  // one of them found something (frame_event) or refused a take-off (the
+  // supervisor's refused_because kFrameGround: frame_message says why).
+  FrameCheckOutput frame;
+  const char* frame_message = "";
+  bool frame_event = false;
 };
 
 struct FlightLoopCounters {
@@ -155,6 +162,7 @@ class FlightLoop {
   const std::string& mission_name(std::size_t i) const { return missions_[i].name; }
   const FlightLoopCounters& counters() const { return counters_; }
   const Supervisor& supervisor() const { return supervisor_; }
+  const FrameCheck& frame_check() const { return frame_check_; }
   const FlightLoopSettings& settings() const { return settings_; }
   TimePoint origin() const { return origin_; }
 
@@ -173,6 +181,10 @@ class FlightLoop {
   mocap::TrackedPose last_pose_;
   TimePoint last_navdata_time_{};
   ControlDemand demand_ = ControlDemand::kIdle;  // the supervisor's, from the previous tick
+  FrameCheck frame_check_;
+  SupervisorState state_ = SupervisorState::kInit;  // the supervisor's, from the previous tick
+  bool takeoff_began_ = false;                      // the previous tick asked for a take-off
+  bool controller_flew_ = false;                    // the previous tick ran the controller flying
   control::Target hold_target_ = control::Target::Zero();
 };
 

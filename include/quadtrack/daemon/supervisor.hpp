@@ -11,7 +11,8 @@
 // mocap_grace_s; navdata lost -> hover, land after navdata_grace_s; battery
 // below battery_land_pct -> land; outside the geofence -> hover, land after
 // geofence_grace_s; controller fault (solver or estimate) -> hover, land after
-// controller_grace_s. A fault that clears within its grace period returns to
+// controller_grace_s; mocap frame mismatch in flight -> hover, land after
+// frame_mismatch_grace_s (latched: it never recovers). A fault that clears within its grace period returns to
 // flying, holding where the drone is. A mission that aborts (a follow
 // mission's target lost beyond its grace period) lands. A mission starts only with mocap and
 // navdata healthy and the drone reporting flying. Every transition is
@@ -114,6 +115,9 @@ enum class TransitionReason : std::uint8_t {
   kConfigNotAcknowledged,  // the drone did not acknowledge a CONFIG: no take-off (the key: status)
   kNotFlying,              // a mission (or hold) needs the drone in the air: take off first
   kNotInEmergency,         // reset outside emergency: nothing to reset
+  kFrameGround,     // take-off refused: the mocap frame disagrees with the drone on the floor
+  kFrameProbe,      // the post-take-off probe found the mocap frame wrong: landing
+  kFrameMismatch,   // in flight, navdata and mocap velocities disagree: hover, then land
 };
 const char* to_string(TransitionReason reason);
 
@@ -143,6 +147,14 @@ struct SupervisorInput {
   SupervisorRequest request = SupervisorRequest::kNone;     // at most one per tick
   bool autostart = false;                                   // daemon.autostart
   bool shutdown = false;                                    // SIGTERM / SIGINT: land, then exit
+  // The mocap-frame checks (frame_check.hpp); the defaults let everything fly.
+  bool frame_ground_ok = true;      // landed: the mocap pose agrees with the drone on the floor
+  bool frame_probe_done = true;     // taking off: the probe passed (or there is none)
+  bool frame_probe_failed = false;  // taking off: the probe found the frame wrong
+  bool frame_mismatch = false;      // flying: the in-flight monitor's latched verdict
+  // The mocap's velocity (world, m/s): the geofence acts on position + velocity x braking time.
+  bool has_mocap_velocity = false;
+  std::array<double, 3> mocap_velocity{0, 0, 0};
 };
 
 struct SupervisorOutput {

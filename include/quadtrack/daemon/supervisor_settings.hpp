@@ -5,6 +5,8 @@
 
 #include <array>
 
+#include "quadtrack/daemon/frame_check_settings.hpp"
+
 namespace quadtrack::config {
 class Config;
 }
@@ -16,11 +18,23 @@ struct GeofenceSettings {
   bool enabled = true;
   std::array<double, 3> min{-3.0, -3.0, -0.5};
   std::array<double, 3> max{3.0, 3.0, 3.0};
+  // The fence acts on where the drone would stop: position + velocity x this
+  // (a drone at 3 m/s is 1 m past a fence that only sees its position).
+  double braking_time_s = 0.5;
 
   bool contains(const std::array<double, 3>& p) const {
     for (int i = 0; i < 3; ++i)
       if (!(p[i] >= min[i] && p[i] <= max[i])) return false;  // NaN is outside
     return true;
+  }
+  // The position and, with a velocity, where braking from it ends, both inside.
+  bool contains_predicted(const std::array<double, 3>& p, bool has_velocity,
+                          const std::array<double, 3>& v) const {
+    if (!contains(p)) return false;
+    if (!has_velocity) return true;
+    std::array<double, 3> ahead{};
+    for (int i = 0; i < 3; ++i) ahead[i] = p[i] + v[i] * braking_time_s;
+    return contains(ahead);
   }
 };
 
@@ -33,6 +47,7 @@ struct SupervisorSettings {
   double navdata_grace_s = 2.0;
   double geofence_grace_s = 1.0;
   double controller_grace_s = 2.0;
+  double frame_mismatch_grace_s = 1.0;
   // Battery: below land_pct in flight it lands; below takeoff_pct no take-off.
   double battery_land_pct = 25.0;
   double battery_takeoff_pct = 30.0;
@@ -59,6 +74,7 @@ struct SupervisorSettings {
   // holds where the drone is (an autostart flight lands instead).
   bool resume_mission = false;
   GeofenceSettings geofence;
+  FrameCheckSettings frame_check;  // supervisor.frame_check.*
 
   // Reads `failsafe.*`, `supervisor.*` and `geofence.*`; throws
   // config::ConfigError naming the key, value and limit.

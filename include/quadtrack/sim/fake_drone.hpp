@@ -13,6 +13,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <random>
 #include <span>
 
 #include "quadtrack/ardrone/at_parser.hpp"
@@ -97,6 +98,8 @@ class FakeDrone {
   bool apply_config(std::string_view key, std::string_view value);
   void drop_client();
   ardrone::NavdataDemo demo_block() const;
+  // The block as the drone's sensors report it (settings_.navdata_noise).
+  ardrone::NavdataDemo measured(ardrone::NavdataDemo demo);
 
   FakeDroneSettings settings_;
   FakeVehicle vehicle_;
@@ -133,6 +136,9 @@ class FakeDrone {
   TimePoint stream_start_{};
   TimePoint next_navdata_{};
   std::uint32_t navdata_sequence_ = 0;
+
+  std::mt19937_64 noise_rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
 
   // Reboot.
   TimePoint down_until_{};

@@ -3,6 +3,7 @@
 // the same keys the daemon sends to).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -39,6 +40,17 @@ struct FakeVehicleSettings {
                                          const std::string& plant_prefix);
 };
 
+// Noise on the navdata the fake drone reports (its sensors: optical flow,
+// IMU, ultrasound), one standard deviation each; 0 = exact. Velocities and
+// altitude carry it only airborne (on the ground the real drone reports 0).
+struct NavdataNoiseSettings {
+  double velocity_m_s = 0.0;  // vx, vy
+  double tilt_deg = 0.0;      // theta, phi
+  double altitude_m = 0.0;
+  std::uint64_t seed = 1;
+  bool any() const { return velocity_m_s > 0 || tilt_deg > 0 || altitude_m > 0; }
+};
+
 // The drone's link rules (docs/protocols/ardrone.md §2.1, §3.6-3.8, §5, §6).
 struct FakeDroneSettings {
   int watchdog_ms = 50;              // no command this long: state bit 30 (until AT*COMWDG)
@@ -50,6 +62,7 @@ struct FakeDroneSettings {
   // A multi-config session left active by another tool ("00000000" = none): CONFIGs
   // without CONFIG_IDS are then ignored.
   std::string initial_session_id = "00000000";
+  NavdataNoiseSettings navdata_noise;  // <prefix>.navdata_noise.*
   FakeVehicleSettings vehicle;
 
   // Reads `<prefix>.watchdog_ms` ... (prefix "sim.drone") and the plant at `plant_prefix`.

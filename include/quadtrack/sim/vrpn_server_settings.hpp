@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "quadtrack/mocap/frames.hpp"
+#include "quadtrack/sim/frame_error.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -25,6 +26,7 @@ struct VrpnServerSettings {
   double rate_hz = 100;               // report rate
   std::vector<VrpnTrackerSpec> trackers{VrpnTrackerSpec{}};
   mocap::FrameSettings frame;      // the mocap frame the poses are published in
+  FrameErrorSettings frame_error;  // a setup mistake the poses carry (none by default)
   double position_noise_m = 0;     // std. dev. per axis
   double yaw_noise_rad = 0;        // std. dev. of a rotation about world z
   double dropout_probability = 0;  // per tracker and report cycle: start a dropout

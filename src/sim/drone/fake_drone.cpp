@@ -56,7 +56,10 @@ bool apply_id(std::string_view value, std::array<char, 8>& id) {
 }  // namespace
 
 FakeDrone::FakeDrone(const FakeDroneSettings& settings, TimePoint now)
-    : settings_(settings), vehicle_(settings.vehicle), last_update_(now) {
+    : settings_(settings),
+      vehicle_(settings.vehicle),
+      last_update_(now),
+      noise_rng_(settings.navdata_noise.seed) {
   active_ids_.fill(kDefaultId);
   active_ids_[0] = to_id(settings_.initial_session_id);
 }
@@ -316,6 +319,20 @@ ardrone::NavdataDemo FakeDrone::demo_block() const {
   return d;
 }
 
+ardrone::NavdataDemo FakeDrone::measured(ardrone::NavdataDemo d) {
+  const NavdataNoiseSettings& n = settings_.navdata_noise;
+  if (!n.any()) return d;
+  const auto noise = [&](double sigma) { return sigma > 0 ? sigma * normal_(noise_rng_) : 0.0; };
+  d.theta_mdeg += static_cast<float>(noise(n.tilt_deg * 1000.0));
+  d.phi_mdeg += static_cast<float>(noise(n.tilt_deg * 1000.0));
+  if (vehicle_.airborne()) {
+    d.vx_mm_s += static_cast<float>(noise(n.velocity_m_s * 1000.0));
+    d.vy_mm_s += static_cast<float>(noise(n.velocity_m_s * 1000.0));
+    d.altitude_mm += static_cast<std::int32_t>(std::lround(noise(n.altitude_m * 1000.0)));
+  }
+  return d;
+}
+
 std::span<const std::uint8_t> FakeDrone::update(TimePoint now) {
   // A stalled simulator thread must not make the vehicle jump.
   const double dt = std::clamp(duration<double>(now - last_update_).count(), 0.0, 0.5);
@@ -347,10 +364,10 @@ std::span<const std::uint8_t> FakeDrone::update(TimePoint now) {
   ++counters_.navdata_sent;
   const std::uint32_t state = state_word();
   if (bootstrap_) return writer_.bootstrap(state, navdata_sequence_);
-  if (demo_mode_) return writer_.demo_packet(state, navdata_sequence_, demo_block());
+  if (demo_mode_) return writer_.demo_packet(state, navdata_sequence_, measured(demo_block()));
   const auto seconds = static_cast<std::uint32_t>(time_s_);
   const auto micros = static_cast<std::uint32_t>((time_s_ - seconds) * 1e6);
-  return writer_.full_packet(state, navdata_sequence_, demo_block(),
+  return writer_.full_packet(state, navdata_sequence_, measured(demo_block()),
                              ardrone::make_navdata_time(seconds, micros));
 }
 

@@ -56,6 +56,12 @@ FakeDroneSettings FakeDroneSettings::from_config(const config::Config& config,
   if (!detail::is_config_id(s.initial_session_id))
     throw config::ConfigError(key("initial_session_id"),
                               "'" + s.initial_session_id + "' is not an id of 8 hex digits");
+  NavdataNoiseSettings& n = s.navdata_noise;
+  n.velocity_m_s = config.get_double(key("navdata_noise.velocity_m_s"), n.velocity_m_s, 0.0, 1.0);
+  n.tilt_deg = config.get_double(key("navdata_noise.tilt_deg"), n.tilt_deg, 0.0, 10.0);
+  n.altitude_m = config.get_double(key("navdata_noise.altitude_m"), n.altitude_m, 0.0, 1.0);
+  n.seed = static_cast<std::uint64_t>(
+      config.get_int(key("navdata_noise.seed"), static_cast<int>(n.seed), 0, 1 << 30));
   s.vehicle = FakeVehicleSettings::from_config(config, prefix, plant_prefix);
   return s;
 }

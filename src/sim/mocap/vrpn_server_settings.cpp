@@ -80,6 +80,16 @@ VrpnServerSettings VrpnServerSettings::from_config(const config::Config& config,
     }
   }
   s.frame = mocap::FrameSettings::from_config(config, prefix + ".frame");
+  // get_enum names the allowed values; frame_error_from_string knows each of them.
+  s.frame_error.error = *frame_error_from_string(config.get_enum(
+      prefix + ".frame_error", to_string(s.frame_error.error),
+      {"none", "yaw_90", "yaw_180", "swap_xy", "mirror_x", "y_up", "tilt_10", "swap_body"}));
+  s.frame_error.at_s =
+      config.get_double(prefix + ".frame_error_at_s", s.frame_error.at_s, 0, 86400);
+  const auto& o = s.frame_error.offset_m;
+  const auto offset =
+      config.get_doubles(prefix + ".frame_error_offset_m", {o.x(), o.y(), o.z()}, -100, 100);
+  s.frame_error.offset_m = Eigen::Vector3d(offset[0], offset[1], offset[2]);
   s.position_noise_m = config.get_double(prefix + ".position_noise_m", s.position_noise_m, 0, 1);
   s.yaw_noise_rad = config.get_double(prefix + ".yaw_noise_rad", s.yaw_noise_rad, 0, 1);
   s.dropout_probability =

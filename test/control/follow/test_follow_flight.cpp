@@ -73,14 +73,14 @@ TEST_CASE("follow flight - a target that leaves the geofence - the drone stops a
   INFO("outside " << r.summary.target_outside_s << " s, drone excess " << r.summary.fence_excess_m);
   CHECK(r.summary.target_outside_s > 20.0);
   CHECK(r.summary.fence_excess_m == 0.0);
-  // The reference itself stayed fence_margin_m (0.3 m) inside.
+  // The reference itself stayed fence_margin_m (0.5 m) inside.
   double max_x = -1e9;
   for (const auto& row : r.rows) {
-    REQUIRE(row.reference.w(0) <= 2.7 + 1e-9);
-    REQUIRE(row.reference.w(1) <= 2.7 + 1e-9);
+    REQUIRE(row.reference.w(0) <= 2.5 + 1e-9);
+    REQUIRE(row.reference.w(1) <= 2.5 + 1e-9);
     max_x = std::max(max_x, row.x(0));
   }
-  CHECK(max_x > 2.5);  // it did go to the fence
+  CHECK(max_x > 2.3);  // it did go to its fence box (2.5 m)
   CHECK(max_x < 3.0);
   CHECK(r.summary.hover_ticks == 0);
 }

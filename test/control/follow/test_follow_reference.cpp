@@ -64,6 +64,7 @@ FollowSettings settings() {
   s.offset_m = Vector3d(0, 0, 1.5);
   s.limits.max_speed_mps = 0.5;
   s.limits.max_accel_mps2 = 0.5;
+  s.fence_margin_m = 0.3;  // the tests' fence box: [-2.7, 2.7] x [-2.7, 2.7] x [-0.2, 2.7]
   return s;
 }
 

@@ -213,12 +213,13 @@ TEST_CASE("quadtrackd: --check-config of the follow preset") {
 
 TEST_CASE("quadtrackd follows a random walk - a 2 m jump within the limits - target lost lands") {
   // A random walk at 0.2 m/s in x [-2, 0.5] (the jumped target, 2 m further
-  // in x, stays inside the fence); 15 s after take-off its pose jumps 2 m, 25 s
-  // after take-off it is gone for good.
+  // in x, stays inside the fence); 18.5 s after take-off its pose jumps 2 m,
+  // 28.5 s after take-off it is gone for good (3.5 s later than before the
+  // take-off's frame probe, which comes first).
   FollowWorld w({"sim.target.area_min_m=[-2, -1.5]", "sim.target.area_max_m=[0.5, 1.5]",
-                 "sim.target.start=[-0.5, 0]", "sim.target.jump.at_s=15",
+                 "sim.target.start=[-0.5, 0]", "sim.target.jump.at_s=18.5",
                  "sim.target.jump.duration_s=1000", "sim.target.jump.offset_m=[2, 0, 0]",
-                 "sim.target.blackout.at_s=25", "sim.target.blackout.duration_s=1000"});
+                 "sim.target.blackout.at_s=28.5", "sim.target.blackout.duration_s=1000"});
   Watcher watcher(w.serve.vrpn_port);
   Process daemon(kDaemon, w.follow_args({"daemon.autostart=true", "daemon.exit_when_landed=true",
                                          "mission.follow.max_speed_mps=0.5",
@@ -255,10 +256,11 @@ TEST_CASE("quadtrackd follows a random walk - a 2 m jump within the limits - tar
   const auto samples = watcher.samples();
   const double t0 = takeoff_time(samples);
   REQUIRE(t0 > 0);
-  // Following: from 6 s after take-off (climbed, caught up) to just before the jump.
-  const Distance before = distance(samples, t0 + 6.0, t0 + 14.8);
+  // Following: from 9.5 s after take-off (climbed, the frame probe's 3.5 s done,
+  // caught up) to just before the jump.
+  const Distance before = distance(samples, t0 + 9.5, t0 + 18.3);
   // After the jump, once caught up again (2 m at 0.5 m/s), until the target goes.
-  const Distance after = distance(samples, t0 + 21.0, t0 + 24.8);
+  const Distance after = distance(samples, t0 + 24.5, t0 + 28.3);
   INFO("take-off at " << t0 << " s; true distance to the offset target: RMS " << before.rms
                       << " max " << before.max << " m (" << before.n
                       << " samples); after the jump RMS " << after.rms << " max " << after.max);
@@ -276,7 +278,7 @@ TEST_CASE("quadtrackd follows a random walk - a 2 m jump within the limits - tar
   // The drone itself after the jump (10-sample differences of its true position).
   double peak = 0;
   for (std::size_t i = 10; i < samples.size(); ++i)
-    if (samples[i].t > t0 + 15.0 && samples[i].t < t0 + 24.8)
+    if (samples[i].t > t0 + 18.5 && samples[i].t < t0 + 28.3)
       peak = std::max(peak, (samples[i].drone - samples[i - 10].drone).norm() /
                                 (samples[i].t - samples[i - 10].t));
   // Measured 0.71-0.74 m/s: the drone lags the accelerating reference and the
@@ -284,17 +286,17 @@ TEST_CASE("quadtrackd follows a random walk - a 2 m jump within the limits - tar
   // even without TPC); the reference itself keeps 0.5 m/s (above).
   INFO("drone peak speed after the jump " << peak << " m/s");
   CHECK(peak < 0.9);
-  // Target lost (25 s): stale after 0.2 s, the reference brakes to a halt at
+  // Target lost (28.5 s): stale after 0.2 s, the reference brakes to a halt at
   // its stopping point (the last mission row's w) and holds there; the drone,
   // which overshoots a braking reference on this plant, stays within 0.1 m of
-  // it from half a second after the stale until it lands (at 27.2 s).
+  // it from half a second after the stale until it lands (at 30.7 s).
   double off_hold = 0;
   int n = 0;
   std::ostringstream track;
   for (const auto& s : samples) {
-    if (s.t > t0 + 24.8 && s.t < t0 + 27.3 && static_cast<int>(s.t * 50) % 10 == 0)
+    if (s.t > t0 + 28.3 && s.t < t0 + 30.8 && static_cast<int>(s.t * 50) % 10 == 0)
       track << " " << s.t - t0 << ": " << s.drone.transpose() << ";";
-    if (s.t < t0 + 25.7 || s.t > t0 + 27.1) continue;
+    if (s.t < t0 + 29.2 || s.t > t0 + 30.6) continue;
     off_hold = std::max(off_hold, (s.drone - ref.last).norm());
     ++n;
   }
@@ -306,7 +308,7 @@ TEST_CASE("quadtrackd follows a random walk - a 2 m jump within the limits - tar
 
 TEST_CASE("quadtrackd: mission follow - a target outside the geofence - the drone stops at it") {
   // A square of 6 m from (0, -1) at 0.5 m/s: its first side runs out of the
-  // +-3 m fence along x (the reference stops 0.3 m inside).
+  // +-3 m fence along x (the reference stops mission.follow.fence_margin_m inside).
   FollowWorld w({"sim.target.path=square", "sim.target.square_side_m=6", "sim.target.start=[0, -1]",
                  "sim.target.speed_mps=0.5"});
   Watcher watcher(w.serve.vrpn_port);

@@ -175,6 +175,10 @@ TEST_CASE("quadtrackd: telemetry - PlotJuggler JSON over UDP with timestamp - st
                "telemetry.port=" + std::to_string(plotjuggler.port()), "telemetry.rate_hz=20"});
   Process daemon(kDaemon, w.daemon_args(sets));
   REQUIRE(saw(daemon, "-> flying", 30s));
+  // The ones queued since start-up (the take-off and its frame probe) first: the
+  // check below is on datagrams as they come.
+  while (plotjuggler.next(std::chrono::milliseconds(1))) {
+  }
   // Datagrams while flying: each one JSON object; the state and d as flown.
   int datagrams = 0, flying = 0;
   double last_timestamp = 0;

@@ -56,7 +56,9 @@ struct FollowSettings {
   double lost_grace_s = 2.0;  // held this long: abort (land)
   TargetFilterSettings filter;
   FenceBox fence;  // the geofence (geofence.*); the reference stays fence_margin_m inside it
-  double fence_margin_m = 0.3;
+  // Room to stop: the geofence acts on position + velocity x geofence.braking_time_ms
+  // (0.5 s), so at the follow's 0.5 m/s the drone needs 0.25 m, plus its overshoot.
+  double fence_margin_m = 0.5;
 
   // Reads `<prefix>.*` (prefix e.g. "mission.follow") and the top-level
   // `geofence.*`; throws config::ConfigError naming the key. `validate_fence`:
