@@ -78,7 +78,9 @@ quadtrack_add_library(estimation DEPS quadtrack_model)
 quadtrack_add_library(control/follow DEPS quadtrack_estimation quadtrack_config)
 quadtrack_add_library(control DEPS quadtrack_control_nmpc quadtrack_control_follow quadtrack_estimation)
 quadtrack_add_library(ardrone DEPS quadtrack_model)
-quadtrack_add_library(ardrone/session DEPS quadtrack_ardrone asio spdlog::spdlog)
+# The link to one drone: SessionCore (pure, on explicit time) and, in io/, Session over UDP.
+quadtrack_add_library(ardrone/session DEPS quadtrack_ardrone quadtrack_config)
+quadtrack_add_library(ardrone/session/io DEPS quadtrack_ardrone_session asio spdlog::spdlog)
 quadtrack_add_library(mocap DEPS quadtrack_model)
 quadtrack_add_library(mocap/client DEPS quadtrack_mocap asio spdlog::spdlog)
 quadtrack_add_library(sim/flight DEPS quadtrack_control quadtrack_plant)
@@ -87,18 +89,20 @@ quadtrack_add_library(sim/faults DEPS quadtrack_config asio)
 quadtrack_add_library(sim/drone DEPS quadtrack_ardrone quadtrack_plant quadtrack_sim_faults asio
                       spdlog::spdlog)
 quadtrack_add_library(sim/mocap DEPS quadtrack_mocap quadtrack_sim_faults asio spdlog::spdlog)
-# The daemon's core (supervisor, adapters, flight loop, assembly).
-quadtrack_add_library(daemon DEPS quadtrack_control quadtrack_ardrone_session quadtrack_mocap_client
-                      quadtrack_daemon_io
+# The daemon's pure core (supervisor, adapters, flight loop, frame checks, mocap watch): no Asio.
+quadtrack_add_library(daemon DEPS quadtrack_control quadtrack_ardrone_session quadtrack_mocap
                       quadtrack_config)
 quadtrack_add_library(inspect DEPS quadtrack_ardrone quadtrack_mocap PkgConfig::PCAP)
-# quadtrack-replay's library: a capture through the daemon's flight loop; and
-# the daemon on a virtual clock (virtual_flight) for its tests and benchmark.
-quadtrack_add_library(replay DEPS quadtrack_daemon quadtrack_inspect quadtrack_sim_drone
-                      quadtrack_sim_mocap asio)
 # quadtrackd's I/O parts: control socket and protocol, status, flight log, pcap, telemetry...
 quadtrack_add_library(daemon/io DEPS quadtrack_control asio spdlog::spdlog nlohmann_json::nlohmann_json
                       PkgConfig::PCAP PkgConfig::SYSTEMD)
+# quadtrackd itself: DaemonSettings and the Daemon (its threads, the core over the sockets).
+quadtrack_add_library(daemon/app DEPS quadtrack_daemon quadtrack_daemon_io quadtrack_ardrone_session_io
+                      quadtrack_mocap_client quadtrack_config spdlog::spdlog)
+# quadtrack-replay's library: a capture through the daemon's flight loop; and
+# the daemon on a virtual clock (virtual_flight) for its tests and benchmark.
+quadtrack_add_library(replay DEPS quadtrack_daemon_app quadtrack_inspect quadtrack_sim_drone
+                      quadtrack_sim_mocap asio)
 
 # Programs: each folder in tools/ with C++ sources is one executable.
 function(quadtrack_add_tool name folder)
@@ -120,7 +124,7 @@ add_custom_target(quadtrack_version
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
           -DOUT=${PROJECT_BINARY_DIR}/generated/quadtrack_version.hpp -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/quadtrack_version.hpp)
-quadtrack_add_tool(quadtrackd quadtrackd quadtrack_daemon spdlog::spdlog)
+quadtrack_add_tool(quadtrackd quadtrackd quadtrack_daemon_app spdlog::spdlog)
 if(TARGET quadtrackd)
   add_dependencies(quadtrackd quadtrack_version)
   target_include_directories(quadtrackd PRIVATE ${PROJECT_BINARY_DIR}/generated)

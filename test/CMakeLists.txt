@@ -26,7 +26,7 @@ function(quadtrack_add_tests folder)
 endfunction()
 
 # The loader, and (the schema walk, data files) every program's validation of it.
-quadtrack_add_tests(config quadtrack_config quadtrack_daemon quadtrack_sim_flight quadtrack_sim_drone
+quadtrack_add_tests(config quadtrack_config quadtrack_daemon_app quadtrack_sim_flight quadtrack_sim_drone
                     quadtrack_sim_mocap quadtrack_sim_faults)
 if(TARGET quadtrack-test-config)  # test_config_programs runs the programs
   add_dependencies(quadtrack-test-config quadtrackd quadtrack-sim quadtrack-replay)
@@ -38,14 +38,14 @@ quadtrack_add_tests(estimation quadtrack_estimation)
 quadtrack_add_tests(control quadtrack_control quadtrack_sim_flight)
 quadtrack_add_tests(control/follow quadtrack_control quadtrack_sim_flight)
 quadtrack_add_tests(ardrone quadtrack_ardrone quadtrack_inspect)
-quadtrack_add_tests(ardrone/session quadtrack_ardrone_session quadtrack_sim_drone)
+quadtrack_add_tests(ardrone/session quadtrack_ardrone_session_io quadtrack_sim_drone)
 quadtrack_add_tests(mocap quadtrack_mocap quadtrack_inspect PkgConfig::PCAP)
 if(TARGET quadtrack-test-mocap AND TARGET quadtrack-inspect)
   add_dependencies(quadtrack-test-mocap quadtrack-inspect)  # test_inspect_json runs the program
 endif()
 quadtrack_add_tests(mocap/client quadtrack_mocap_client quadtrack_sim_mocap quadtrack_inspect)
 quadtrack_add_tests(inspect quadtrack_inspect)
-quadtrack_add_tests(daemon quadtrack_daemon quadtrack_sim_drone quadtrack_sim_flight quadtrack_sim_mocap)
+quadtrack_add_tests(daemon quadtrack_daemon_app quadtrack_sim_drone quadtrack_sim_flight quadtrack_sim_mocap)
 quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect quadtrack_mocap_client
                    quadtrack_sim_mocap quadtrack_ardrone)
 if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect as processes
@@ -56,14 +56,14 @@ if(QUADTRACK_BUILD_INTEROP)
 endif()
 
 # The config reference: config/default.yaml against what the programs read.
-quadtrack_add_tests(docs quadtrack_daemon quadtrack_daemon_io quadtrack_sim_flight quadtrack_sim_drone
+quadtrack_add_tests(docs quadtrack_daemon_app quadtrack_daemon_io quadtrack_sim_flight quadtrack_sim_drone
                     quadtrack_sim_mocap)
 
 # The simulator's fault injection (pure, virtual time) and the fake drone's faults.
 quadtrack_add_tests(sim/faults quadtrack_sim_faults quadtrack_sim_drone)
 
 # The simulator as a user runs it (needs the quadtrack-sim program).
-quadtrack_add_tests(sim quadtrack_ardrone_session quadtrack_mocap_client)
+quadtrack_add_tests(sim quadtrack_ardrone_session_io quadtrack_mocap_client)
 if(TARGET quadtrack-test-sim)
   add_dependencies(quadtrack-test-sim quadtrack-sim)
 endif()

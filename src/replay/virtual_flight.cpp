@@ -6,14 +6,14 @@
 #include <stdexcept>
 #include <vector>
 
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/daemon/io/pcap_recorder.hpp"
 #include "quadtrack/mocap/vrpn_cookie.hpp"
 #include "quadtrack/mocap/vrpn_encoder.hpp"
 #include "quadtrack/replay/replayer.hpp"
-#include "quadtrack/sim/fake_drone.hpp"
-#include "quadtrack/sim/fake_drone_settings.hpp"
-#include "quadtrack/sim/vrpn_server_frame.hpp"
+#include "quadtrack/sim/drone/fake_drone.hpp"
+#include "quadtrack/sim/drone/fake_drone_settings.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 #include "session_mirror.hpp"
 
 namespace quadtrack::replay {

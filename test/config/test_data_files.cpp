@@ -16,9 +16,9 @@
 #include "quadtrack/config/bounded_file.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/control/csv_reference.hpp"
-#include "quadtrack/daemon/daemon_settings.hpp"
-#include "quadtrack/sim/flight.hpp"
-#include "quadtrack/sim/target_path.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
+#include "quadtrack/sim/flight/target_path.hpp"
 
 using namespace quadtrack;
 using config::read_bounded_file;

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 using namespace quadtrack;
 

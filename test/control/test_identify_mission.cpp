@@ -7,7 +7,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/control/identify_reference.hpp"
 #include "quadtrack/control/mission.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 using namespace quadtrack;
 using control::IdentifyReference;

@@ -9,7 +9,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/control/constant_velocity_reference.hpp"
 #include "quadtrack/control/controller.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::control;

@@ -7,7 +7,7 @@
 
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/control/mismatch_monitor.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 using namespace quadtrack;
 using control::MismatchInput;

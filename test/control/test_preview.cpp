@@ -11,7 +11,7 @@
 #include "quadtrack/control/path_reference.hpp"
 #include "quadtrack/control/preview.hpp"
 #include "quadtrack/plant/plant.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 #include "support/allocation_counter.hpp"
 
 using namespace quadtrack;

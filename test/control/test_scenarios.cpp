@@ -9,7 +9,7 @@
 
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 using namespace quadtrack;
 

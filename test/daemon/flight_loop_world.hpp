@@ -15,7 +15,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
-#include "quadtrack/sim/fake_drone.hpp"
+#include "quadtrack/sim/drone/fake_drone.hpp"
 
 namespace quadtrack::test::flight_world {
 

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::daemon;

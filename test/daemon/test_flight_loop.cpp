@@ -13,7 +13,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::daemon;

@@ -7,7 +7,7 @@
 
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/adapters.hpp"
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
 #include "quadtrack/daemon/supervisor.hpp"
 

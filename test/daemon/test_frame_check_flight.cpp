@@ -1,6 +1,6 @@
 // The mocap-frame checks in the closed loop: the real flight loop, session and
 // fake drone on a virtual clock (flight_loop_world.hpp), the mocap pose passed
-// through the simulator's frame errors (sim/frame_error.hpp) while the fake
+// through the simulator's frame errors (sim/mocap/frame_error.hpp) while the fake
 // drone's navdata stays true (with sensor noise). For each class: caught where
 // the issue wants it (before any motor turns, or before the drone is 0.3 m
 // from its take-off point), and the same flight without the checks for the
@@ -16,8 +16,8 @@
 #include <string>
 
 #include "flight_loop_world.hpp"
-#include "quadtrack/sim/frame_error.hpp"
-#include "quadtrack/sim/vrpn_server_frame.hpp"
+#include "quadtrack/sim/mocap/frame_error.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::test::flight_world;

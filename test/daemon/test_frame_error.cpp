@@ -1,11 +1,11 @@
-// The simulator's mocap setup mistakes (sim/frame_error.hpp): each one maps
+// The simulator's mocap setup mistakes (sim/mocap/frame_error.hpp): each one maps
 // the true pose as a lab's misconfigured mocap would report it.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 
-#include "quadtrack/sim/frame_error.hpp"
-#include "quadtrack/sim/vrpn_server_frame.hpp"
+#include "quadtrack/sim/mocap/frame_error.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 
 using namespace quadtrack;
 using sim::FrameError;

@@ -11,7 +11,7 @@ set(quadtrack_fuzz_deps_vrpn-datagram quadtrack_mocap)
 set(quadtrack_fuzz_deps_vrpn-stream quadtrack_mocap)
 set(quadtrack_fuzz_deps_pcap quadtrack_inspect nlohmann_json::nlohmann_json)
 set(quadtrack_fuzz_deps_control-request quadtrack_daemon_io nlohmann_json::nlohmann_json)
-set(quadtrack_fuzz_deps_config quadtrack_daemon quadtrack_config quadtrack_sim_flight quadtrack_sim_drone
+set(quadtrack_fuzz_deps_config quadtrack_daemon_app quadtrack_config quadtrack_sim_flight quadtrack_sim_drone
     quadtrack_sim_mocap quadtrack_sim_faults)
 
 foreach(target ${QUADTRACK_FUZZ_TARGETS})

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/fake_drone_vehicle.hpp"
+#include "quadtrack/sim/drone/fake_drone_vehicle.hpp"
 
 using namespace quadtrack;
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <thread>
 
-#include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/ardrone/session/io/session.hpp"
 #include "quadtrack/common/clock.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"

@@ -10,12 +10,12 @@
 #include <vector>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/daemon/daemon_settings.hpp"
-#include "quadtrack/sim/fake_drone_settings.hpp"
-#include "quadtrack/sim/flight.hpp"
-#include "quadtrack/sim/sim_faults.hpp"
-#include "quadtrack/sim/target_path.hpp"
-#include "quadtrack/sim/vrpn_server_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
+#include "quadtrack/sim/drone/fake_drone_settings.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
+#include "quadtrack/sim/faults/sim_faults.hpp"
+#include "quadtrack/sim/flight/target_path.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_settings.hpp"
 
 namespace quadtrack::test {
 

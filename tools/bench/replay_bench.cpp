@@ -13,7 +13,7 @@
 
 #include "bench.hpp"
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/inspect/pcap_reader.hpp"
 #include "quadtrack/replay/flight_csv.hpp"
 #include "quadtrack/replay/replayer.hpp"

@@ -10,7 +10,7 @@
 
 #include "quadtrack/common/process_signals.hpp"
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/daemon/daemon.hpp"
+#include "quadtrack/daemon/app/daemon.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack/daemon/io/logging.hpp"
 #include "quadtrack/daemon/io/pcap_recorder.hpp"

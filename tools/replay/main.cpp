@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/inspect/pcap_reader.hpp"
 #include "quadtrack/inspect/vrpn_capture.hpp"
 #include "quadtrack/replay/flight_csv.hpp"

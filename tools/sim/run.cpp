@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 namespace quadtrack::sim_tool {
 namespace {

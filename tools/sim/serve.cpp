@@ -1,7 +1,7 @@
 // `quadtrack-sim serve`: the simulated world on the network. Every endpoint
 // runs on one io_context (one thread); each is a few lines below. With
 // `sim.target.enabled` the VRPN server also publishes a moving target body
-// (sim/target_path.hpp) as the tracker `sim.target.tracker`.
+// (sim/flight/target_path.hpp) as the tracker `sim.target.tracker`.
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -21,11 +21,11 @@
 #include "commands.hpp"
 #include "quadtrack/common/process_signals.hpp"
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/fake_drone_endpoint.hpp"
-#include "quadtrack/sim/sim_faults.hpp"
-#include "quadtrack/sim/target_path.hpp"
-#include "quadtrack/sim/vrpn_server.hpp"
-#include "quadtrack/sim/vrpn_server_frame.hpp"
+#include "quadtrack/sim/drone/fake_drone_endpoint.hpp"
+#include "quadtrack/sim/faults/sim_faults.hpp"
+#include "quadtrack/sim/flight/target_path.hpp"
+#include "quadtrack/sim/mocap/vrpn_server.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 
 namespace quadtrack::sim_tool {
 namespace {

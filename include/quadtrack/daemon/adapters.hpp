@@ -11,7 +11,7 @@
 #include "quadtrack/control/controller.hpp"
 #include "quadtrack/daemon/supervisor.hpp"
 #include "quadtrack/estimation/state_estimator.hpp"
-#include "quadtrack/mocap/client/vrpn_client.hpp"
+#include "quadtrack/mocap/tracked_pose.hpp"
 
 namespace quadtrack::daemon {
 

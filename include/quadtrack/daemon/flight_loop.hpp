@@ -23,7 +23,7 @@
 #include "quadtrack/control/follow/follow_reference.hpp"
 #include "quadtrack/daemon/frame_check.hpp"
 #include "quadtrack/daemon/supervisor.hpp"
-#include "quadtrack/mocap/client/vrpn_client.hpp"
+#include "quadtrack/mocap/tracked_pose.hpp"
 
 namespace quadtrack::daemon {
 

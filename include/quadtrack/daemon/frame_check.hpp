@@ -15,7 +15,7 @@
 #include "quadtrack/daemon/frame_probe.hpp"
 #include "quadtrack/daemon/mocap_velocity.hpp"
 #include "quadtrack/daemon/supervisor.hpp"
-#include "quadtrack/mocap/client/vrpn_client.hpp"
+#include "quadtrack/mocap/tracked_pose.hpp"
 
 namespace quadtrack::daemon {
 

@@ -16,7 +16,8 @@
 #include <string>
 
 #include "quadtrack/common/clock.hpp"
-#include "quadtrack/mocap/client/vrpn_client.hpp"
+#include "quadtrack/mocap/client_settings.hpp"
+#include "quadtrack/mocap/client_status.hpp"
 
 namespace quadtrack::daemon {
 

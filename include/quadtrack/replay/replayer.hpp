@@ -32,7 +32,7 @@
 
 #include "quadtrack/ardrone/at_command.hpp"
 #include "quadtrack/common/clock.hpp"
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
 #include "quadtrack/inspect/pcap_reader.hpp"
 

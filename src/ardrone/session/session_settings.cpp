@@ -1,10 +1,9 @@
 #include "quadtrack/ardrone/session/session_settings.hpp"
 
-#include <asio/ip/address_v4.hpp>
 #include <cctype>
-#include <system_error>
 
 #include "quadtrack/config/config.hpp"
+#include "quadtrack/config/ipv4_literal.hpp"
 
 namespace quadtrack::ardrone {
 namespace {
@@ -23,9 +22,7 @@ std::string read_hex_id(const config::Config& config, const std::string& key,
 std::string read_address(const config::Config& config, const std::string& key,
                          const std::string& default_value) {
   std::string value = config.get_string(key, default_value);
-  std::error_code error;
-  (void)asio::ip::make_address_v4(value, error);
-  if (error) throw config::ConfigError(key, "'" + value + "' is not an IPv4 address");
+  if (!config::is_ipv4_literal(value)) throw config::ConfigError(key, "'" + value + "' is not an IPv4 address");
   return value;
 }
 

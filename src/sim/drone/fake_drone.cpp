@@ -1,4 +1,4 @@
-#include "quadtrack/sim/fake_drone.hpp"
+#include "quadtrack/sim/drone/fake_drone.hpp"
 
 #include <algorithm>
 #include <charconv>

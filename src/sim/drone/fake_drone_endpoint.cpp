@@ -1,4 +1,4 @@
-#include "quadtrack/sim/fake_drone_endpoint.hpp"
+#include "quadtrack/sim/drone/fake_drone_endpoint.hpp"
 
 #include <spdlog/spdlog.h>
 

@@ -1,4 +1,4 @@
-#include "quadtrack/sim/fake_drone_settings.hpp"
+#include "quadtrack/sim/drone/fake_drone_settings.hpp"
 
 #include <algorithm>
 #include <asio/ip/address_v4.hpp>

@@ -1,4 +1,4 @@
-#include "quadtrack/sim/fake_drone_vehicle.hpp"
+#include "quadtrack/sim/drone/fake_drone_vehicle.hpp"
 
 #include <algorithm>
 

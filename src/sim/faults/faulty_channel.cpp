@@ -1,4 +1,4 @@
-#include "quadtrack/sim/faulty_channel.hpp"
+#include "quadtrack/sim/faults/faulty_channel.hpp"
 
 namespace quadtrack::sim {
 

@@ -1,4 +1,4 @@
-#include "quadtrack/sim/link_faults.hpp"
+#include "quadtrack/sim/faults/link_faults.hpp"
 
 #include <algorithm>
 #include <cmath>

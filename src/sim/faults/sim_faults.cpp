@@ -1,4 +1,4 @@
-#include "quadtrack/sim/sim_faults.hpp"
+#include "quadtrack/sim/faults/sim_faults.hpp"
 
 #include <asio/ip/address_v4.hpp>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 #include <algorithm>
 #include <cmath>

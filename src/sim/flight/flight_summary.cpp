@@ -1,4 +1,4 @@
-#include "quadtrack/sim/flight_summary.hpp"
+#include "quadtrack/sim/flight/flight_summary.hpp"
 
 #include <algorithm>
 #include <cmath>

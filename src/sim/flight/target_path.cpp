@@ -1,4 +1,4 @@
-#include "quadtrack/sim/target_path.hpp"
+#include "quadtrack/sim/flight/target_path.hpp"
 
 #include <algorithm>
 #include <cmath>

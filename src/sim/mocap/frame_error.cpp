@@ -1,4 +1,4 @@
-#include "quadtrack/sim/frame_error.hpp"
+#include "quadtrack/sim/mocap/frame_error.hpp"
 
 #include <Eigen/Geometry>
 #include <array>

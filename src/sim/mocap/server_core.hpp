@@ -14,9 +14,9 @@
 #include "quadtrack/mocap/vrpn_decoder.hpp"
 #include "quadtrack/mocap/vrpn_encoder.hpp"
 #include "quadtrack/mocap/vrpn_stream.hpp"
-#include "quadtrack/sim/faulty_channel.hpp"
-#include "quadtrack/sim/vrpn_server.hpp"
-#include "quadtrack/sim/vrpn_server_frame.hpp"
+#include "quadtrack/sim/faults/faulty_channel.hpp"
+#include "quadtrack/sim/mocap/vrpn_server.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 
 namespace quadtrack::sim::detail {
 

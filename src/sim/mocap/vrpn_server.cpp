@@ -1,4 +1,4 @@
-#include "quadtrack/sim/vrpn_server.hpp"
+#include "quadtrack/sim/mocap/vrpn_server.hpp"
 
 #include "server_core.hpp"
 

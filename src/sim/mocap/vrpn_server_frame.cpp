@@ -1,4 +1,4 @@
-#include "quadtrack/sim/vrpn_server_frame.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 
 namespace quadtrack::sim {
 

@@ -1,4 +1,4 @@
-#include "quadtrack/sim/vrpn_server_settings.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_settings.hpp"
 
 #include <asio/ip/address_v4.hpp>
 #include <set>

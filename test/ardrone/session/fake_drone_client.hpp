@@ -9,7 +9,7 @@
 #include "quadtrack/ardrone/at_encoder.hpp"
 #include "quadtrack/ardrone/navdata.hpp"
 #include "quadtrack/ardrone/navdata_state.hpp"
-#include "quadtrack/sim/fake_drone.hpp"
+#include "quadtrack/sim/drone/fake_drone.hpp"
 
 namespace quadtrack::test {
 

@@ -15,7 +15,7 @@
 #include "quadtrack/ardrone/at_command.hpp"
 #include "quadtrack/ardrone/navdata_encoder.hpp"
 #include "quadtrack/ardrone/navdata_state.hpp"
-#include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/ardrone/session/io/session.hpp"
 #include "virtual_link.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "quadtrack/ardrone/session/session_core.hpp"
-#include "quadtrack/sim/fake_drone.hpp"
+#include "quadtrack/sim/drone/fake_drone.hpp"
 #include "support/allocation_counter.hpp"
 
 using namespace std::chrono_literals;

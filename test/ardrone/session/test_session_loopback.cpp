@@ -14,10 +14,10 @@
 
 #include "quadtrack/ardrone/navdata_encoder.hpp"
 #include "quadtrack/ardrone/navdata_state.hpp"
-#include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/ardrone/session/io/session.hpp"
 #include "quadtrack/common/clock.hpp"
 #include "quadtrack/common/datagram_tap.hpp"
-#include "quadtrack/sim/fake_drone_endpoint.hpp"
+#include "quadtrack/sim/drone/fake_drone_endpoint.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include "quadtrack/ardrone/session/config_handshake.hpp"
 #include "quadtrack/ardrone/session/session_settings.hpp"
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/fake_drone_settings.hpp"
+#include "quadtrack/sim/drone/fake_drone_settings.hpp"
 
 namespace {
 

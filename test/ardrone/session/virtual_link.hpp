@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "quadtrack/ardrone/session/session_core.hpp"
-#include "quadtrack/sim/fake_drone.hpp"
+#include "quadtrack/sim/drone/fake_drone.hpp"
 
 namespace quadtrack::test {
 

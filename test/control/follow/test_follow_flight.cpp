@@ -5,7 +5,7 @@
 #include <string>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/flight.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 
 using namespace quadtrack;
 

@@ -1,4 +1,4 @@
-// The simulator's target bodies (sim/target_path.hpp): bounded, seeded, and
+// The simulator's target bodies (sim/flight/target_path.hpp): bounded, seeded, and
 // faults only on what is observed.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/target_path.hpp"
+#include "quadtrack/sim/flight/target_path.hpp"
 
 using namespace quadtrack;
 using namespace quadtrack::sim;

@@ -13,8 +13,8 @@
 
 #include "quadtrack/common/clock.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
-#include "quadtrack/sim/vrpn_server.hpp"
-#include "quadtrack/sim/vrpn_server_frame.hpp"
+#include "quadtrack/sim/mocap/vrpn_server.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 
 namespace loopback {
 

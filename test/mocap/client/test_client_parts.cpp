@@ -11,11 +11,11 @@
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/mocap/client/backoff.hpp"
-#include "quadtrack/mocap/client/client_settings.hpp"
+#include "quadtrack/mocap/client_settings.hpp"
 #include "quadtrack/mocap/client/tcp_write_queue.hpp"
-#include "quadtrack/mocap/client/tracker_address.hpp"
-#include "quadtrack/sim/vrpn_server_frame.hpp"
-#include "quadtrack/sim/vrpn_server_settings.hpp"
+#include "quadtrack/mocap/tracker_address.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_settings.hpp"
 
 using namespace quadtrack;
 using mocap::ConnectionMode;

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "quadtrack/sim/link_faults.hpp"
+#include "quadtrack/sim/faults/link_faults.hpp"
 
 namespace {
 

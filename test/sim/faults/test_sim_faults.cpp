@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/sim_faults.hpp"
+#include "quadtrack/sim/faults/sim_faults.hpp"
 
 namespace {
 

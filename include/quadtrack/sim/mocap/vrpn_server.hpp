@@ -26,8 +26,8 @@
 
 #include "quadtrack/mocap/frames.hpp"
 #include "quadtrack/mocap/vrpn_error.hpp"
-#include "quadtrack/sim/link_faults.hpp"
-#include "quadtrack/sim/vrpn_server_settings.hpp"
+#include "quadtrack/sim/faults/link_faults.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_settings.hpp"
 
 namespace quadtrack::sim {
 

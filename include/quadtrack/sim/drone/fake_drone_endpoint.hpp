@@ -14,8 +14,8 @@
 #include <mutex>
 #include <optional>
 
-#include "quadtrack/sim/fake_drone.hpp"
-#include "quadtrack/sim/faulty_channel.hpp"
+#include "quadtrack/sim/drone/fake_drone.hpp"
+#include "quadtrack/sim/faults/faulty_channel.hpp"
 
 namespace quadtrack::sim {
 

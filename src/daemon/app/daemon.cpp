@@ -1,4 +1,4 @@
-#include "quadtrack/daemon/daemon.hpp"
+#include "quadtrack/daemon/app/daemon.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -19,7 +19,7 @@
 #include <system_error>
 #include <thread>
 
-#include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/ardrone/session/io/session.hpp"
 #include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/common/process_signals.hpp"

@@ -19,7 +19,7 @@
 #include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack/daemon/io/telemetry.hpp"
 #include "quadtrack/daemon/supervisor_settings.hpp"
-#include "quadtrack/mocap/client/client_settings.hpp"
+#include "quadtrack/mocap/client_settings.hpp"
 
 namespace quadtrack::config {
 class Config;

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "quadtrack/mocap/frames.hpp"
-#include "quadtrack/sim/frame_error.hpp"
+#include "quadtrack/sim/mocap/frame_error.hpp"
 
 namespace quadtrack::config {
 class Config;

@@ -10,7 +10,7 @@
 #include <functional>
 #include <span>
 
-#include "quadtrack/sim/link_faults.hpp"
+#include "quadtrack/sim/faults/link_faults.hpp"
 
 namespace quadtrack::sim {
 

@@ -13,8 +13,8 @@
 #include "quadtrack/control/controller.hpp"
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/plant/vehicle_plant.hpp"
-#include "quadtrack/sim/flight_summary.hpp"
-#include "quadtrack/sim/target_path.hpp"
+#include "quadtrack/sim/flight/flight_summary.hpp"
+#include "quadtrack/sim/flight/target_path.hpp"
 
 namespace quadtrack::config {
 class Config;

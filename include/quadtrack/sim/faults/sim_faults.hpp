@@ -11,7 +11,7 @@
 #include <string>
 
 #include "quadtrack/config/config.hpp"
-#include "quadtrack/sim/link_faults.hpp"
+#include "quadtrack/sim/faults/link_faults.hpp"
 
 namespace quadtrack::sim {
 

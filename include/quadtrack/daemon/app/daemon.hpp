@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
 
 namespace quadtrack::daemon {
 

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "quadtrack/mocap/client/tracker_address.hpp"
+#include "quadtrack/mocap/tracker_address.hpp"
 #include "quadtrack/mocap/frames.hpp"
 
 namespace quadtrack::config {

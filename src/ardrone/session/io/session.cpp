@@ -1,4 +1,4 @@
-#include "quadtrack/ardrone/session/session.hpp"
+#include "quadtrack/ardrone/session/io/session.hpp"
 
 #include <spdlog/spdlog.h>
 

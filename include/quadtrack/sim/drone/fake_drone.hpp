@@ -19,8 +19,8 @@
 #include "quadtrack/ardrone/at_parser.hpp"
 #include "quadtrack/ardrone/navdata_encoder.hpp"
 #include "quadtrack/common/clock.hpp"
-#include "quadtrack/sim/fake_drone_settings.hpp"
-#include "quadtrack/sim/fake_drone_vehicle.hpp"
+#include "quadtrack/sim/drone/fake_drone_settings.hpp"
+#include "quadtrack/sim/drone/fake_drone_vehicle.hpp"
 
 namespace quadtrack::sim {
 

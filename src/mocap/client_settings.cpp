@@ -1,8 +1,7 @@
-#include "quadtrack/mocap/client/client_settings.hpp"
-
-#include <asio/ip/address_v4.hpp>
+#include "quadtrack/mocap/client_settings.hpp"
 
 #include "quadtrack/config/config.hpp"
+#include "quadtrack/config/ipv4_literal.hpp"
 
 namespace quadtrack::mocap {
 
@@ -81,9 +80,7 @@ ClientSettings ClientSettings::from_config(const config::Config& config,
   const std::string local_key = prefix + ".local_address";
   s.local_address = config.get_string(local_key, s.local_address);
   if (!s.local_address.empty()) {
-    asio::error_code error;
-    (void)asio::ip::make_address_v4(s.local_address, error);
-    if (error) {
+    if (!config::is_ipv4_literal(s.local_address)) {
       throw config::ConfigError(local_key, "'" + s.local_address + "' is not an IPv4 address");
     }
   }

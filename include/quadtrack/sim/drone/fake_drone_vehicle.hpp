@@ -8,7 +8,7 @@
 
 #include "quadtrack/model/quadrotor_model.hpp"
 #include "quadtrack/plant/vehicle_plant.hpp"
-#include "quadtrack/sim/fake_drone_settings.hpp"
+#include "quadtrack/sim/drone/fake_drone_settings.hpp"
 
 namespace quadtrack::sim {
 

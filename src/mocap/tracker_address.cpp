@@ -1,4 +1,4 @@
-#include "quadtrack/mocap/client/tracker_address.hpp"
+#include "quadtrack/mocap/tracker_address.hpp"
 
 #include <cctype>
 

@@ -1,4 +1,4 @@
-#include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/app/daemon_settings.hpp"
 
 #include "quadtrack/config/config.hpp"
 

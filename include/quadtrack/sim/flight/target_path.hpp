@@ -25,7 +25,7 @@
 #include <string>
 
 #include "quadtrack/control/reference.hpp"
-#include "quadtrack/sim/sim_faults.hpp"
+#include "quadtrack/sim/faults/sim_faults.hpp"
 
 namespace quadtrack::config {
 class Config;
