@@ -32,7 +32,7 @@ nlohmann::json status_of(const std::string& sock) {
 }  // namespace
 
 TEST_CASE("quadtrackd: a 2.3 s navdata blackout in flight - the link is ready again and flies") {
-  World w({"sim.faults.navdata_blackout.at_s=4", "sim.faults.navdata_blackout.duration_s=2.3"});
+  World w({"sim.faults.navdata_blackout.at_s=9", "sim.faults.navdata_blackout.duration_s=2.3"});
   Process daemon(kDaemon, w.daemon_args({"mission.type=hover",
                                          "mission.hover.position=[0, 0, 1.0]"}));
   const std::string sock = w.dir + "/ctl.sock";

@@ -248,8 +248,9 @@ TEST_CASE("quadtrackd: SIGTERM on the ground exits at once") {
 }
 
 namespace {
-// An autostart hover at 1 m; the fault comes from the simulator; the daemon
-// must hover, then land, then exit 0 (exit_when_landed).
+// An autostart hover at 1 m; the fault comes from the simulator (timed after the
+// take-off's frame probe, about 5 s from the start); the daemon must hover, then
+// land, then exit 0 (exit_when_landed).
 std::string fly_into_fault(const std::vector<std::string>& serve_sets, const char* failsafe_line,
                            const char* landing_line) {
   World w(serve_sets);
@@ -269,12 +270,12 @@ std::string fly_into_fault(const std::vector<std::string>& serve_sets, const cha
 }  // namespace
 
 TEST_CASE("quadtrackd: mocap stopped mid-flight hovers - then lands") {
-  fly_into_fault({"sim.faults.mocap_blackout.at_s=3", "sim.faults.mocap_blackout.duration_s=6"},
+  fly_into_fault({"sim.faults.mocap_blackout.at_s=8", "sim.faults.mocap_blackout.duration_s=6"},
                  "flying -> failsafe: mocap_stale", "failsafe -> landing: mocap_stale");
 }
 
 TEST_CASE("quadtrackd: navdata stopped mid-flight hovers - then lands") {
-  fly_into_fault({"sim.faults.navdata_blackout.at_s=3", "sim.faults.navdata_blackout.duration_s=4"},
+  fly_into_fault({"sim.faults.navdata_blackout.at_s=8", "sim.faults.navdata_blackout.duration_s=4"},
                  "flying -> failsafe: navdata_lost", "failsafe -> landing: navdata_lost");
 }
 

@@ -56,7 +56,7 @@ Deviation deviation_from(const std::string& path, double from_s, double to_s, do
 TEST_CASE("quadtrackd: poses forged from the mocap server's address on another port are refused") {
   for (const int ahead : {0, 100000}) {
     INFO("forged seqno: the true stream's next + " << ahead);
-    World w({"sim.faults.spoof.at_s=4", "sim.faults.spoof.duration_s=8",
+    World w({"sim.faults.spoof.at_s=8.5", "sim.faults.spoof.duration_s=8",
              "sim.faults.spoof.address=127.0.0.1", "sim.faults.spoof.offset_m=[0.3, 0, 0]",
              "sim.faults.spoof.seqno_ahead=" + std::to_string(ahead)},
             90, "truth.csv");
@@ -88,8 +88,9 @@ TEST_CASE("quadtrackd: poses forged from the mocap server's address on another p
     CHECK(foreign <= spoofed);
     // The loss counter stays sane whatever the forged numbering.
     CHECK(number_after(err.substr(links), "udp_lost=") < 1000);
-    // The true vehicle held its point while the forgeries came (from 0.5 s in).
-    const Deviation d = deviation_from(w.dir + "/truth.csv", 4.5, 12.0, 0, 0, 1.0);
+    // The true vehicle held its point while the forgeries came (from 0.5 s in; they
+    // start after the take-off's frame probe, whose open-loop legs move it ~0.13 m).
+    const Deviation d = deviation_from(w.dir + "/truth.csv", 9.0, 16.5, 0, 0, 1.0);
     WARN("spoof (seqno +" << ahead << "): " << spoofed << " forged datagrams, " << foreign
                           << " refused as foreign; true vehicle within " << d.max_m
                           << " m of the hold point over " << d.rows << " rows");
