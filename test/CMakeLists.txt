@@ -174,20 +174,22 @@ endif()
 
 # tools/scenarios: the closed-loop fault scenarios (quadtrackd against quadtrack-sim serve
 # as processes), the CI subset (tools/scenarios --list marks it; --all runs the whole table
-# by hand). Alone, so that the other tests do not load the real-time flights.
+# by hand). Alone, so that the other tests do not load the real-time flights; four at a
+# time after the clean reference (a flight is ~2 % of a core; 197 s one by one, 71 s so).
 if(QUADTRACK_PYTHON3)
   add_test(NAME scenarios-ci
-           COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scenarios
+           COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scenarios --jobs 4
                    --sim $<TARGET_FILE:quadtrack-sim> --daemon $<TARGET_FILE:quadtrackd>)
   set_tests_properties(scenarios-ci PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
   # tools/soak scaled down: 75 s of quadtrackd against quadtrack-sim serve with
-  # one land / take-off cycle, the same resource and flight-log checks.
+  # one land / take-off cycle, the same resource and flight-log checks. Not alone: what
+  # it judges (RSS, threads, fds, ticks, flight-log rows) must hold on a loaded machine.
   add_test(NAME soak-short
            COMMAND ${QUADTRACK_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/soak --minutes 1.25
                    --cycle-minutes 0.6 --sample-s 2 --warmup-s 30
                    --sim $<TARGET_FILE:quadtrack-sim> --daemon $<TARGET_FILE:quadtrackd>
                    --ctl $<TARGET_FILE:quadtrackctl>)
-  set_tests_properties(soak-short PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(soak-short PROPERTIES TIMEOUT 300)
 endif()
 
 # Fuzz targets: the replay of their kept corpus and crashes (fuzz-regress.*), and with

@@ -77,12 +77,15 @@ class NullTap final : public DatagramTap {
 }  // namespace
 
 TEST_CASE(
-    "virtual soak: 30 simulated minutes - no allocation per tick after warm-up - flat memory") {
+    "virtual soak: 30 simulated minutes (5 under ASan) - no allocation per tick after warm-up - "
+    "flat memory") {
   const auto config = test::square_config({"mission.square.laps=0",  // without end
                                            "sim.drone.battery_drain_pct_per_min=0"});
   // The virtual daemon's clock starts at 1000 s (virtual_flight.cpp).
   const TimePoint t0 = TimePoint{} + std::chrono::seconds(1000);
-  const double minutes = 30;
+  // Under ASan the run is for memory errors, which a lap shows as well as 180 laps,
+  // and its RSS is not judged (below): 5 minutes, not 150 s of CI time for 30.
+  const double minutes = QUADTRACK_UNDER_ASAN ? 5 : 30;
   Watch watch(t0 + std::chrono::seconds(60), t0);
   replay::VirtualFlightSettings s;
   s.duration_s = minutes * 60;
@@ -108,7 +111,7 @@ TEST_CASE(
   CHECK(watch.pieces > r.ticks);
   CHECK(watch.allocations == 0);
   const auto& rss = watch.rss();
-  REQUIRE(rss.size() >= 30);
+  REQUIRE(rss.size() >= static_cast<std::size_t>(minutes));
   REQUIRE(rss.front() > 0);
   // After the first two minutes: within 256 KiB (64 pages), and the last
   // sample not above the one at minute 15 by more than that.
@@ -125,6 +128,6 @@ TEST_CASE(
   WARN("ASan build: RSS not judged (quarantine); " << lo << " .. " << hi << " KiB");
 #else
   CHECK(hi - lo <= 256);
-  CHECK(rss.back() - rss[15] <= 256);
+  CHECK(rss.back() - rss[rss.size() / 2] <= 256);
 #endif
 }
