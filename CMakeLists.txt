@@ -54,8 +54,11 @@ set(QUADTRACK_BUILD_FLAGS
 # One static library per source folder: src/<path>/*.cpp -> quadtrack_<path with _>.
 # Headers live in include/quadtrack/<module>/. Sub-folders (control/nmpc) are
 # libraries of their own so that each part builds and tests on its own.
+# DEPS are the layers below it: a file of the library may include only headers
+# of the library and of its DEPS, followed through (cmake/layers.cmake checks
+# it at build time). PURE: no I/O library (Asio, spdlog, ...) below it either.
 function(quadtrack_add_library folder)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "PURE" "" "DEPS" ${ARGN})
   string(REPLACE "/" "_" name "${folder}")
   file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${folder}/*.cpp)
   if(sources)
@@ -68,29 +71,40 @@ function(quadtrack_add_library folder)
     target_link_libraries(quadtrack_${name} INTERFACE ${ARG_DEPS})
   endif()
   add_library(quadtrack::${name} ALIAS quadtrack_${name})  # e.g. quadtrack::control_nmpc
+  set_property(GLOBAL APPEND PROPERTY QUADTRACK_LAYERS ${name})
+  set_property(GLOBAL PROPERTY QUADTRACK_LAYER_${name}_FOLDER ${folder})
+  set_property(GLOBAL PROPERTY QUADTRACK_LAYER_${name}_DEPS ${ARG_DEPS})
+  set_property(GLOBAL PROPERTY QUADTRACK_LAYER_${name}_PURE ${ARG_PURE})
 endfunction()
 
-quadtrack_add_library(config DEPS yaml-cpp)
-quadtrack_add_library(model DEPS Eigen3::Eigen quadtrack_config)
-quadtrack_add_library(plant DEPS quadtrack_model)
-quadtrack_add_library(control/nmpc DEPS quadtrack_model)
-quadtrack_add_library(estimation DEPS quadtrack_model)
-quadtrack_add_library(control/follow DEPS quadtrack_estimation quadtrack_config)
-quadtrack_add_library(control DEPS quadtrack_control_nmpc quadtrack_control_follow quadtrack_estimation)
-quadtrack_add_library(ardrone DEPS quadtrack_model)
+# The bottom layer: the clock, latest-value slots, the datagram tap (header-only).
+quadtrack_add_library(common PURE)
+quadtrack_add_library(config PURE DEPS quadtrack_common yaml-cpp)
+quadtrack_add_library(model PURE DEPS Eigen3::Eigen quadtrack_config)
+quadtrack_add_library(plant PURE DEPS quadtrack_model)
+quadtrack_add_library(control/nmpc PURE DEPS quadtrack_model)
+quadtrack_add_library(estimation PURE DEPS quadtrack_model)
+# What every mission is: the reference w(t) and its samples (header-only).
+quadtrack_add_library(control/reference PURE DEPS Eigen3::Eigen)
+quadtrack_add_library(control/follow PURE DEPS quadtrack_control_reference quadtrack_estimation
+                      quadtrack_config)
+quadtrack_add_library(control PURE DEPS quadtrack_control_reference quadtrack_control_nmpc
+                      quadtrack_control_follow quadtrack_estimation)
+quadtrack_add_library(ardrone PURE DEPS quadtrack_model)
 # The link to one drone: SessionCore (pure, on explicit time) and, in io/, Session over UDP.
-quadtrack_add_library(ardrone/session DEPS quadtrack_ardrone quadtrack_config)
+quadtrack_add_library(ardrone/session PURE DEPS quadtrack_ardrone quadtrack_config)
 quadtrack_add_library(ardrone/session/io DEPS quadtrack_ardrone_session asio spdlog::spdlog)
-quadtrack_add_library(mocap DEPS quadtrack_model)
+quadtrack_add_library(mocap PURE DEPS quadtrack_model)
 quadtrack_add_library(mocap/client DEPS quadtrack_mocap asio spdlog::spdlog)
-quadtrack_add_library(sim/flight DEPS quadtrack_control quadtrack_plant)
-# The simulator's fault injection (sim.faults), shared by the fake drone and the VRPN server.
+# The simulator's fault injection (sim.faults), shared by the fake drone, the VRPN server
+# and the target path.
 quadtrack_add_library(sim/faults DEPS quadtrack_config asio)
+quadtrack_add_library(sim/flight DEPS quadtrack_control quadtrack_plant quadtrack_sim_faults)
 quadtrack_add_library(sim/drone DEPS quadtrack_ardrone quadtrack_plant quadtrack_sim_faults asio
                       spdlog::spdlog)
 quadtrack_add_library(sim/mocap DEPS quadtrack_mocap quadtrack_sim_faults asio spdlog::spdlog)
 # The daemon's pure core (supervisor, adapters, flight loop, frame checks, mocap watch): no Asio.
-quadtrack_add_library(daemon DEPS quadtrack_control quadtrack_ardrone_session quadtrack_mocap
+quadtrack_add_library(daemon PURE DEPS quadtrack_control quadtrack_ardrone_session quadtrack_mocap
                       quadtrack_config)
 quadtrack_add_library(inspect DEPS quadtrack_ardrone quadtrack_mocap PkgConfig::PCAP)
 # quadtrackd's I/O parts: control socket and protocol, status, flight log, pcap, telemetry...
@@ -103,6 +117,9 @@ quadtrack_add_library(daemon/app DEPS quadtrack_daemon quadtrack_daemon_io quadt
 # the daemon on a virtual clock (virtual_flight) for its tests and benchmark.
 quadtrack_add_library(replay DEPS quadtrack_daemon_app quadtrack_inspect quadtrack_sim_drone
                       quadtrack_sim_mocap asio)
+
+# The layers: what each library may include, checked at build time.
+include(cmake/layers.cmake)
 
 # Programs: each folder in tools/ with C++ sources is one executable.
 function(quadtrack_add_tool name folder)

@@ -1,6 +1,7 @@
 include(Catch)
 add_library(quadtrack_test_main STATIC test_main.cpp support/allocation_counter.cpp support/process.cpp
-  support/property.cpp support/sim_serve.cpp support/skip.cpp support/test_names.cpp)
+  support/property.cpp support/sim_serve.cpp support/skip.cpp support/temp_dir.cpp
+  support/test_names.cpp)
 target_link_libraries(quadtrack_test_main PUBLIC Catch2::Catch2)
 target_include_directories(quadtrack_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(quadtrack_test_main PUBLIC
@@ -58,6 +59,13 @@ endif()
 # The config reference: config/default.yaml against what the programs read.
 quadtrack_add_tests(docs quadtrack_daemon_app quadtrack_daemon_io quadtrack_sim_flight quadtrack_sim_drone
                     quadtrack_sim_mocap)
+
+# The layer check of the build (cmake/check_layers.cmake) on this tree and on seeded copies.
+quadtrack_add_tests(cmake)
+if(TARGET quadtrack-test-cmake)
+  target_compile_definitions(quadtrack-test-cmake PRIVATE QUADTRACK_CMAKE_COMMAND="${CMAKE_COMMAND}"
+                             QUADTRACK_LAYERS_FILE="${PROJECT_BINARY_DIR}/layers.cmake")
+endif()
 
 # The simulator's fault injection (pure, virtual time) and the fake drone's faults.
 quadtrack_add_tests(sim/faults quadtrack_sim_faults quadtrack_sim_drone)

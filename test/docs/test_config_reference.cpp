@@ -13,8 +13,8 @@
 #include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/daemon/io/telemetry.hpp"
 #include "quadtrack/sim/drone/fake_drone_settings.hpp"
-#include "quadtrack/sim/flight/flight.hpp"
 #include "quadtrack/sim/faults/sim_faults.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 #include "quadtrack/sim/mocap/vrpn_server_settings.hpp"
 
 using namespace quadtrack;

@@ -12,8 +12,8 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/sim/drone/fake_drone_settings.hpp"
-#include "quadtrack/sim/flight/flight.hpp"
 #include "quadtrack/sim/faults/sim_faults.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
 #include "quadtrack/sim/flight/target_path.hpp"
 #include "quadtrack/sim/mocap/vrpn_server_settings.hpp"
 

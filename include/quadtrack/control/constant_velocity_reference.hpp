@@ -2,7 +2,7 @@
 // ramp, eq. (9) (0.2 m/s along x at 1.5 m).
 #pragma once
 
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::control {
 

@@ -14,7 +14,7 @@
 #include "quadtrack/control/mismatch_monitor.hpp"
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
 #include "quadtrack/control/preview.hpp"
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 #include "quadtrack/control/tpc.hpp"
 #include "quadtrack/estimation/state_estimator.hpp"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::control {
 

@@ -3,7 +3,7 @@
 // serves the single target of a tick and each point of a mission preview.
 #pragma once
 
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
 namespace quadtrack::control {

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "quadtrack/control/follow/fence_box.hpp"
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::config {
 class Config;

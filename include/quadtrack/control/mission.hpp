@@ -10,7 +10,7 @@
 
 #include "quadtrack/control/follow/follow_reference.hpp"
 #include "quadtrack/control/identify_reference.hpp"
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::config {
 class Config;

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::control {
 

@@ -8,7 +8,7 @@
 
 #include "quadtrack/control/feedforward.hpp"
 #include "quadtrack/control/nmpc/stage_targets.hpp"
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::control {
 

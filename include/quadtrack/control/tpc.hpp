@@ -17,7 +17,7 @@
 #include <cstdint>
 #include <string>
 
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::config {
 class Config;

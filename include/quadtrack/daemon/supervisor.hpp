@@ -24,7 +24,7 @@
 
 #include "quadtrack/ardrone/session/session_status.hpp"
 #include "quadtrack/common/clock.hpp"
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 #include "quadtrack/daemon/supervisor_settings.hpp"
 
 namespace quadtrack::daemon {

@@ -6,8 +6,8 @@
 #include <string_view>
 #include <vector>
 
-#include "quadtrack/mocap/tracker_address.hpp"
 #include "quadtrack/mocap/frames.hpp"
+#include "quadtrack/mocap/tracker_address.hpp"
 
 namespace quadtrack::config {
 class Config;

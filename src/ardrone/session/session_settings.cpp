@@ -22,7 +22,8 @@ std::string read_hex_id(const config::Config& config, const std::string& key,
 std::string read_address(const config::Config& config, const std::string& key,
                          const std::string& default_value) {
   std::string value = config.get_string(key, default_value);
-  if (!config::is_ipv4_literal(value)) throw config::ConfigError(key, "'" + value + "' is not an IPv4 address");
+  if (!config::is_ipv4_literal(value))
+    throw config::ConfigError(key, "'" + value + "' is not an IPv4 address");
   return value;
 }
 

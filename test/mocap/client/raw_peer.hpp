@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "quadtrack/mocap/client/wall_time.hpp"
 #include "quadtrack/mocap/vrpn_cookie.hpp"
 #include "quadtrack/mocap/vrpn_decoder.hpp"
 #include "quadtrack/mocap/vrpn_encoder.hpp"
 #include "quadtrack/mocap/vrpn_stream.hpp"
+#include "quadtrack/mocap/wall_time.hpp"
 
 namespace raw {
 

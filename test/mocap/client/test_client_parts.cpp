@@ -12,7 +12,7 @@
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/mocap/client/backoff.hpp"
 #include "quadtrack/mocap/client_settings.hpp"
-#include "quadtrack/mocap/client/tcp_write_queue.hpp"
+#include "quadtrack/mocap/tcp_write_queue.hpp"
 #include "quadtrack/mocap/tracker_address.hpp"
 #include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 #include "quadtrack/sim/mocap/vrpn_server_settings.hpp"

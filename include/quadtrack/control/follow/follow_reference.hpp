@@ -26,7 +26,7 @@
 #include "quadtrack/control/follow/fence_box.hpp"
 #include "quadtrack/control/follow/reference_limiter.hpp"
 #include "quadtrack/control/follow/target_filter.hpp"
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::config {
 class Config;

@@ -11,7 +11,7 @@
 #include <array>
 #include <cstdint>
 
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::control {
 

@@ -30,7 +30,7 @@
 namespace quadtrack::mocap {
 
 namespace detail {
-class ClientCore;
+class ClientImpl;
 }
 
 class VrpnClient {
@@ -76,7 +76,7 @@ class VrpnClient {
   bool inject_udp_unreachable();
 
  private:
-  std::shared_ptr<detail::ClientCore> core_;
+  std::shared_ptr<detail::ClientImpl> impl_;
 };
 
 }  // namespace quadtrack::mocap

@@ -24,7 +24,7 @@
 #include <random>
 #include <string>
 
-#include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/reference/reference.hpp"
 #include "quadtrack/sim/faults/sim_faults.hpp"
 
 namespace quadtrack::config {

@@ -56,7 +56,7 @@ struct VrpnServerCounters {
 };
 
 namespace detail {
-class ServerCore;
+class ServerImpl;
 }
 
 class VrpnServer {
@@ -96,7 +96,7 @@ class VrpnServer {
   const VrpnServerSettings& settings() const;
 
  private:
-  std::shared_ptr<detail::ServerCore> core_;
+  std::shared_ptr<detail::ServerImpl> impl_;
 };
 
 }  // namespace quadtrack::sim

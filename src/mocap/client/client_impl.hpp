@@ -1,5 +1,5 @@
 // Internals of VrpnClient: the link state machine on one io_context. Every
-// asynchronous handler holds the core alive (shared_from_this) and carries
+// asynchronous handler holds the implementation alive (shared_from_this) and carries
 // the generation it was started in, so a handler that completes after its
 // link was dropped does nothing.
 #pragma once
@@ -16,18 +16,18 @@
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/mocap/client/backoff.hpp"
 #include "quadtrack/mocap/client/report_rate.hpp"
-#include "quadtrack/mocap/client/tcp_write_queue.hpp"
 #include "quadtrack/mocap/client/vrpn_client.hpp"
 #include "quadtrack/mocap/frames.hpp"
+#include "quadtrack/mocap/tcp_write_queue.hpp"
 #include "quadtrack/mocap/vrpn_decoder.hpp"
 #include "quadtrack/mocap/vrpn_encoder.hpp"
 #include "quadtrack/mocap/vrpn_stream.hpp"
 
 namespace quadtrack::mocap::detail {
 
-class ClientCore : public std::enable_shared_from_this<ClientCore> {
+class ClientImpl : public std::enable_shared_from_this<ClientImpl> {
  public:
-  ClientCore(asio::io_context& io, ClientSettings settings);
+  ClientImpl(asio::io_context& io, ClientSettings settings);
 
   void start();
   void stop();

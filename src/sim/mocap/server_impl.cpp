@@ -1,13 +1,13 @@
-#include "server_core.hpp"
+#include "server_impl.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <asio/write.hpp>
 #include <system_error>
 
-#include "quadtrack/mocap/client/wall_time.hpp"
 #include "quadtrack/mocap/vrpn_connection_request.hpp"
 #include "quadtrack/mocap/vrpn_cookie.hpp"
+#include "quadtrack/mocap/wall_time.hpp"
 
 namespace quadtrack::sim::detail {
 
@@ -55,7 +55,7 @@ ServerLink::ServerLink(asio::io_context& io, const vrpn::LinkEncoder& names, boo
   encoder.reset_sequence();
 }
 
-ServerCore::ServerCore(asio::io_context& io, VrpnServerSettings settings)
+ServerImpl::ServerImpl(asio::io_context& io, VrpnServerSettings settings)
     : io_(io),
       settings_(std::move(settings)),
       frame_(settings_.frame),
@@ -71,7 +71,7 @@ ServerCore::ServerCore(asio::io_context& io, VrpnServerSettings settings)
   bind();
 }
 
-void ServerCore::register_names() {
+void ServerImpl::register_names() {
   names_.add_sender(vrpn::kControlSender);
   for (const auto type : kConnectionTypes) names_.add_type(type);
   for (const auto& spec : settings_.trackers) {
@@ -84,7 +84,7 @@ void ServerCore::register_names() {
   pong_type_ = *names_.types().find(vrpn::kPongType);
 }
 
-void ServerCore::bind() {
+void ServerImpl::bind() {
   address_ = asio::ip::make_address_v4(settings_.address);
   asio::error_code error;
   for (int attempt = 0; attempt < kBindAttempts; ++attempt) {
@@ -108,7 +108,7 @@ void ServerCore::bind() {
       error, "sim.vrpn: cannot bind " + settings_.address + ":" + std::to_string(settings_.port));
 }
 
-void ServerCore::start() {
+void ServerImpl::start() {
   if (running_) return;
   running_ = true;
   accept_next();
@@ -119,7 +119,7 @@ void ServerCore::start() {
                settings_.address, port_, settings_.rate_hz);
 }
 
-void ServerCore::stop() {
+void ServerImpl::stop() {
   running_ = false;
   asio::error_code ignored;
   acceptor_.close(ignored);
@@ -131,18 +131,18 @@ void ServerCore::stop() {
   links_.clear();
 }
 
-void ServerCore::set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed) {
+void ServerImpl::set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed) {
   if (!faults.any()) return;
   udp_faults_.emplace(
       io_, faults, seed,
       [this](std::span<const std::uint8_t> bytes, std::uint32_t id) { deliver_udp(bytes, id); });
 }
 
-void ServerCore::set_udp_faults_active(bool active) {
+void ServerImpl::set_udp_faults_active(bool active) {
   if (udp_faults_) udp_faults_->set_active(active);
 }
 
-void ServerCore::set_spoof(const std::optional<std::string>& address,
+void ServerImpl::set_spoof(const std::optional<std::string>& address,
                            const Eigen::Vector3d& offset_m, std::uint32_t seqno_ahead) {
   asio::error_code ignored;
   spoof_socket_.close(ignored);
@@ -157,11 +157,11 @@ void ServerCore::set_spoof(const std::optional<std::string>& address,
   spoof_socket_.non_blocking(true);
 }
 
-void ServerCore::set_source(MocapPoseSource source) {
+void ServerImpl::set_source(MocapPoseSource source) {
   for (auto& tracker : trackers_) tracker.source = source;
 }
 
-bool ServerCore::set_source(std::string_view name, MocapPoseSource source) {
+bool ServerImpl::set_source(std::string_view name, MocapPoseSource source) {
   for (auto& tracker : trackers_) {
     if (tracker.spec.name == name) {
       tracker.source = std::move(source);
@@ -171,18 +171,18 @@ bool ServerCore::set_source(std::string_view name, MocapPoseSource source) {
   return false;
 }
 
-std::size_t ServerCore::link_count() const {
+std::size_t ServerImpl::link_count() const {
   std::size_t count = 0;
   for (const auto& link : links_) count += link->closed ? 0 : 1;
   return count;
 }
 
-void ServerCore::drop_links() {
+void ServerImpl::drop_links() {
   for (const auto& link : links_) close_link(link, "dropped by the server");
   prune();
 }
 
-VrpnServerCounters ServerCore::counters() const {
+VrpnServerCounters ServerImpl::counters() const {
   VrpnServerCounters counters = counters_;
   counters.rejected = closed_rejected_;
   if (udp_faults_) counters.udp_faults = udp_faults_->counters();
@@ -195,7 +195,7 @@ VrpnServerCounters ServerCore::counters() const {
   return counters;
 }
 
-ServerCore::LinkPtr ServerCore::new_link(bool tcp_only) {
+ServerImpl::LinkPtr ServerImpl::new_link(bool tcp_only) {
   prune();
   auto link = std::make_shared<ServerLink>(io_, names_, tcp_only);
   link->id = next_link_id_++;
@@ -205,7 +205,7 @@ ServerCore::LinkPtr ServerCore::new_link(bool tcp_only) {
 
 // --- accepting links ---------------------------------------------------------
 
-void ServerCore::accept_next() {
+void ServerImpl::accept_next() {
   acceptor_.async_accept([self = shared_from_this()](asio::error_code error, tcp::socket socket) {
     if (!self->running_ || error == asio::error::operation_aborted) return;
     if (!error) {
@@ -221,7 +221,7 @@ void ServerCore::accept_next() {
   });
 }
 
-void ServerCore::receive_request() {
+void ServerImpl::receive_request() {
   request_socket_.async_receive_from(
       asio::buffer(request_buffer_), request_source_,
       [self = shared_from_this()](asio::error_code error, std::size_t size) {
@@ -231,7 +231,7 @@ void ServerCore::receive_request() {
       });
 }
 
-void ServerCore::on_request(std::size_t size) {
+void ServerImpl::on_request(std::size_t size) {
   ++counters_.requests;
   vrpn::ConnectionRequest request;
   const auto bytes = std::span<const std::uint8_t>(request_buffer_.data(), size);
@@ -266,7 +266,7 @@ void ServerCore::on_request(std::size_t size) {
 
 // --- one link ----------------------------------------------------------------
 
-void ServerCore::established(const LinkPtr& link) {
+void ServerImpl::established(const LinkPtr& link) {
   asio::error_code error;
   link->tcp.set_option(tcp::no_delay(true), error);
   link->out.append(vrpn::make_cookie(vrpn::LogMode::kNone));
@@ -274,7 +274,7 @@ void ServerCore::established(const LinkPtr& link) {
   read(link);
 }
 
-void ServerCore::read(const LinkPtr& link) {
+void ServerImpl::read(const LinkPtr& link) {
   const std::span<std::uint8_t> space = link->stream.writable();
   if (space.empty()) {
     close_link(link, "stream failed");
@@ -294,7 +294,7 @@ void ServerCore::read(const LinkPtr& link) {
       });
 }
 
-void ServerCore::process(const LinkPtr& link) {
+void ServerImpl::process(const LinkPtr& link) {
   for (vrpn::Decoded message; !link->closed;) {
     switch (link->stream.next(message)) {
       case vrpn::ReadStatus::kMessage:
@@ -314,7 +314,7 @@ void ServerCore::process(const LinkPtr& link) {
   }
 }
 
-void ServerCore::on_cookie(const LinkPtr& link) {
+void ServerImpl::on_cookie(const LinkPtr& link) {
   link->linked = true;
   ++counters_.links;
   if (link->tcp_only) ++counters_.links_tcp_only;
@@ -343,7 +343,7 @@ void ServerCore::on_cookie(const LinkPtr& link) {
                link->tcp_only ? "tcp-only" : "call-back");
 }
 
-void ServerCore::receive_udp_in(const LinkPtr& link) {
+void ServerImpl::receive_udp_in(const LinkPtr& link) {
   link->udp_in.async_receive_from(
       asio::buffer(link->udp_in_buffer), link->udp_in_source,
       [self = shared_from_this(), link](asio::error_code error, std::size_t size) {
@@ -361,7 +361,7 @@ void ServerCore::receive_udp_in(const LinkPtr& link) {
       });
 }
 
-void ServerCore::handle(const LinkPtr& link, const vrpn::Decoded& message) {
+void ServerImpl::handle(const LinkPtr& link, const vrpn::Decoded& message) {
   switch (message.kind) {
     case vrpn::MessageKind::kUdpDescription:
       // A TCP-only link ignores it, as the reference does (docs/protocols/vrpn.md §3).
@@ -380,7 +380,7 @@ void ServerCore::handle(const LinkPtr& link, const vrpn::Decoded& message) {
   }
 }
 
-void ServerCore::open_udp_out(ServerLink& link, const vrpn::UdpDescription& description) {
+void ServerImpl::open_udp_out(ServerLink& link, const vrpn::UdpDescription& description) {
   asio::error_code error;
   const auto host = asio::ip::make_address_v4(std::string(description.host), error);
   if (error) return;
@@ -393,7 +393,7 @@ void ServerCore::open_udp_out(ServerLink& link, const vrpn::UdpDescription& desc
   if (error) link.udp_out.close(error);
 }
 
-void ServerCore::learn(std::string_view name, bool sender) {
+void ServerImpl::learn(std::string_view name, bool sender) {
   const vrpn::NameTable& table = sender ? names_.senders() : names_.types();
   if (table.find(name)) return;
   const auto id = sender ? names_.add_sender(name) : names_.add_type(name);
@@ -418,7 +418,7 @@ void ServerCore::learn(std::string_view name, bool sender) {
   }
 }
 
-void ServerCore::answer_ping(const LinkPtr& link, std::string_view sender) {
+void ServerImpl::answer_ping(const LinkPtr& link, std::string_view sender) {
   // Only a device the server serves answers (the reference registers the
   // ping handler per device).
   for (const auto& tracker : trackers_) {
@@ -436,7 +436,7 @@ void ServerCore::answer_ping(const LinkPtr& link, std::string_view sender) {
 
 // --- reports -----------------------------------------------------------------
 
-void ServerCore::schedule_cycle() {
+void ServerImpl::schedule_cycle() {
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / settings_.rate_hz));
   next_cycle_ += period;
@@ -450,7 +450,7 @@ void ServerCore::schedule_cycle() {
   });
 }
 
-std::optional<mocap::WorldPose> ServerCore::sample(Tracker& tracker, std::int32_t sensor) {
+std::optional<mocap::WorldPose> ServerImpl::sample(Tracker& tracker, std::int32_t sensor) {
   std::optional<mocap::WorldPose> pose =
       tracker.source ? tracker.source(sensor) : std::optional<mocap::WorldPose>(mocap::WorldPose{});
   if (!pose) return pose;
@@ -467,7 +467,7 @@ std::optional<mocap::WorldPose> ServerCore::sample(Tracker& tracker, std::int32_
   return pose;
 }
 
-void ServerCore::on_cycle() {
+void ServerImpl::on_cycle() {
   ++counters_.cycles;
   const vrpn::TimeValue now = mocap::wall_time_now();
   for (auto& tracker : trackers_) {
@@ -505,7 +505,7 @@ void ServerCore::on_cycle() {
   prune();
 }
 
-void ServerCore::send_report(const LinkPtr& link, std::int32_t sender, const vrpn::PosQuat& report,
+void ServerImpl::send_report(const LinkPtr& link, std::int32_t sender, const vrpn::PosQuat& report,
                              const vrpn::TimeValue& time) {
   const std::int32_t type = pos_quat_type_;
   if (link->udp_out.is_open()) {
@@ -528,7 +528,7 @@ void ServerCore::send_report(const LinkPtr& link, std::int32_t sender, const vrp
   }
 }
 
-void ServerCore::flush_datagram(const LinkPtr& link) {
+void ServerImpl::flush_datagram(const LinkPtr& link) {
   if (link->datagram_writer.empty()) return;
   const auto bytes = link->datagram_writer.data();
   if (udp_faults_) {
@@ -539,7 +539,7 @@ void ServerCore::flush_datagram(const LinkPtr& link) {
   link->datagram_writer.clear();
 }
 
-void ServerCore::deliver_udp(std::span<const std::uint8_t> bytes, std::uint32_t link_id) {
+void ServerImpl::deliver_udp(std::span<const std::uint8_t> bytes, std::uint32_t link_id) {
   for (const auto& link : links_) {
     if (link->id == link_id && !link->closed && link->udp_out.is_open()) {
       send_udp(link, bytes);
@@ -548,7 +548,7 @@ void ServerCore::deliver_udp(std::span<const std::uint8_t> bytes, std::uint32_t 
   }
 }
 
-void ServerCore::spoof(const LinkPtr& link, std::int32_t sender, const vrpn::PosQuat& report,
+void ServerImpl::spoof(const LinkPtr& link, std::int32_t sender, const vrpn::PosQuat& report,
                        const vrpn::TimeValue& time) {
   asio::error_code error;
   const auto peer = link->udp_out.remote_endpoint(error);
@@ -570,7 +570,7 @@ void ServerCore::spoof(const LinkPtr& link, std::int32_t sender, const vrpn::Pos
   if (!error) ++counters_.spoofed_datagrams;
 }
 
-void ServerCore::send_udp(const LinkPtr& link, std::span<const std::uint8_t> bytes) {
+void ServerImpl::send_udp(const LinkPtr& link, std::span<const std::uint8_t> bytes) {
   asio::error_code error;
   link->udp_out.send(asio::buffer(bytes.data(), bytes.size()), 0, error);
   if (!error) {
@@ -583,7 +583,7 @@ void ServerCore::send_udp(const LinkPtr& link, std::span<const std::uint8_t> byt
 }
 
 template <typename Write>
-bool ServerCore::queue(const LinkPtr& link, Write&& write) {
+bool ServerImpl::queue(const LinkPtr& link, Write&& write) {
   vrpn::MessageWriter writer = link->out.writer();
   const bool ok = write(writer);
   link->out.commit(writer);
@@ -595,7 +595,7 @@ bool ServerCore::queue(const LinkPtr& link, Write&& write) {
   return ok;
 }
 
-void ServerCore::flush(const LinkPtr& link) {
+void ServerImpl::flush(const LinkPtr& link) {
   const auto bytes = link->out.begin_write();
   if (bytes.empty()) return;
   asio::async_write(link->tcp, asio::buffer(bytes.data(), bytes.size()),
@@ -610,7 +610,7 @@ void ServerCore::flush(const LinkPtr& link) {
                     });
 }
 
-void ServerCore::close_link(const LinkPtr& link, const char* why) {
+void ServerImpl::close_link(const LinkPtr& link, const char* why) {
   if (link->closed) return;
   link->closed = true;
   ++counters_.links_closed;
@@ -624,7 +624,7 @@ void ServerCore::close_link(const LinkPtr& link, const char* why) {
   link->udp_out.close(ignored);
 }
 
-void ServerCore::prune() {
+void ServerImpl::prune() {
   std::erase_if(links_, [](const LinkPtr& link) { return link->closed; });
 }
 

@@ -1,4 +1,4 @@
-#include "client_core.hpp"
+#include "client_impl.hpp"
 
 #include <netinet/in.h>
 #include <spdlog/spdlog.h>
@@ -11,9 +11,9 @@
 #include <cmath>
 #include <cstring>
 
-#include "quadtrack/mocap/client/wall_time.hpp"
 #include "quadtrack/mocap/vrpn_connection_request.hpp"
 #include "quadtrack/mocap/vrpn_cookie.hpp"
+#include "quadtrack/mocap/wall_time.hpp"
 
 namespace quadtrack::mocap::detail {
 
@@ -51,7 +51,7 @@ TimePoint kernel_receive_time(const timespec& stamp, TimePoint read_time) {
 
 }  // namespace
 
-ClientCore::ClientCore(asio::io_context& io, ClientSettings settings)
+ClientImpl::ClientImpl(asio::io_context& io, ClientSettings settings)
     : io_(io),
       settings_(std::move(settings)),
       converter_(settings_.frame),
@@ -88,13 +88,13 @@ ClientCore::ClientCore(asio::io_context& io, ClientSettings settings)
   publish_counters();
 }
 
-void ClientCore::start() {
+void ClientImpl::start() {
   if (running_) return;
   running_ = true;
   begin_attempt();
 }
 
-void ClientCore::stop() {
+void ClientImpl::stop() {
   running_ = false;
   ++generation_;
   close_sockets();
@@ -102,7 +102,7 @@ void ClientCore::stop() {
   set_state(LinkState::kStopped);
 }
 
-bool ClientCore::inject_udp_unreachable() {
+bool ClientImpl::inject_udp_unreachable() {
   if (!udp_.is_open()) return false;
   asio::error_code ignored;
   udp_.close(ignored);  // the pending receive completes as aborted
@@ -110,11 +110,11 @@ bool ClientCore::inject_udp_unreachable() {
   return true;
 }
 
-bool ClientCore::latest(std::size_t index, TrackedPose& out) const {
+bool ClientImpl::latest(std::size_t index, TrackedPose& out) const {
   return index < subscriptions_.size() && subscriptions_[index]->slot.load(out);
 }
 
-ClientCounters ClientCore::counters() const {
+ClientCounters ClientImpl::counters() const {
   ClientCounters snapshot;
   counters_slot_.load(snapshot);
   return snapshot;
@@ -122,7 +122,7 @@ ClientCounters ClientCore::counters() const {
 
 // --- attempt lifecycle -------------------------------------------------------
 
-bool ClientCore::resolve_server() {
+bool ClientImpl::resolve_server() {
   asio::error_code error;
   server_address_ = asio::ip::make_address_v4(settings_.server.host, error);
   if (!error) return true;
@@ -137,7 +137,7 @@ bool ClientCore::resolve_server() {
   return true;
 }
 
-void ClientCore::begin_attempt() {
+void ClientImpl::begin_attempt() {
   ++generation_;
   close_sockets();
   linked_ = false;
@@ -159,7 +159,7 @@ void ClientCore::begin_attempt() {
   publish_counters();
 }
 
-void ClientCore::connect_tcp_only() {
+void ClientImpl::connect_tcp_only() {
   set_state(LinkState::kConnecting);
   const tcp::endpoint server(server_address_, settings_.server.port);
   arm_handshake_timer();
@@ -174,7 +174,7 @@ void ClientCore::connect_tcp_only() {
                      });
 }
 
-void ClientCore::open_callback_sockets() {
+void ClientImpl::open_callback_sockets() {
   set_state(LinkState::kRequesting);
   asio::error_code error;
   if (!settings_.local_address.empty()) {
@@ -216,7 +216,7 @@ void ClientCore::open_callback_sockets() {
   send_request();
 }
 
-void ClientCore::send_request() {
+void ClientImpl::send_request() {
   const std::size_t size =
       vrpn::encode_connection_request(local_address_.to_string(), tcp_listen_port(), request_);
   if (size == 0) {
@@ -241,7 +241,7 @@ void ClientCore::send_request() {
   schedule_request();
 }
 
-void ClientCore::schedule_request() {
+void ClientImpl::schedule_request() {
   request_timer_.expires_after(milliseconds(settings_.request_interval_ms));
   request_timer_.async_wait([self = shared_from_this(), gen = generation_](asio::error_code error) {
     if (error || !self->current(gen) || self->state() != LinkState::kRequesting) return;
@@ -249,7 +249,7 @@ void ClientCore::schedule_request() {
   });
 }
 
-void ClientCore::accept_next() {
+void ClientImpl::accept_next() {
   acceptor_.async_accept(
       [self = shared_from_this(), gen = generation_](asio::error_code error, tcp::socket socket) {
         if (!self->current(gen)) return;
@@ -262,7 +262,7 @@ void ClientCore::accept_next() {
       });
 }
 
-void ClientCore::on_accepted(tcp::socket socket) {
+void ClientImpl::on_accepted(tcp::socket socket) {
   asio::error_code error;
   const auto peer = socket.remote_endpoint(error);
   if (error || peer.address() != asio::ip::address(server_address_)) {
@@ -284,7 +284,7 @@ void ClientCore::on_accepted(tcp::socket socket) {
   established();
 }
 
-void ClientCore::established() {
+void ClientImpl::established() {
   set_state(LinkState::kHandshake);
   asio::error_code error;
   tcp_.set_option(tcp::no_delay(true), error);
@@ -300,7 +300,7 @@ void ClientCore::established() {
   read_tcp();
 }
 
-void ClientCore::arm_handshake_timer() {
+void ClientImpl::arm_handshake_timer() {
   handshake_timer_.expires_after(milliseconds(settings_.handshake_timeout_ms));
   handshake_timer_.async_wait(
       [self = shared_from_this(), gen = generation_](asio::error_code error) {
@@ -309,7 +309,7 @@ void ClientCore::arm_handshake_timer() {
       });
 }
 
-void ClientCore::on_cookie() {
+void ClientImpl::on_cookie() {
   handshake_timer_.cancel();
   const vrpn::CookieInfo& cookie = stream_.cookie();
   if (cookie.minor_mismatch) {
@@ -346,7 +346,7 @@ void ClientCore::on_cookie() {
   schedule_tick();
 }
 
-void ClientCore::schedule_tick() {
+void ClientImpl::schedule_tick() {
   tick_timer_.expires_after(kTickPeriod);
   tick_timer_.async_wait([self = shared_from_this(), gen = generation_](asio::error_code error) {
     if (error || !self->current(gen)) return;
@@ -354,7 +354,7 @@ void ClientCore::schedule_tick() {
   });
 }
 
-void ClientCore::on_tick() {
+void ClientImpl::on_tick() {
   const auto now = Clock::now();
   if (settings_.link_timeout_ms > 0 &&
       now - last_receive_ > milliseconds(settings_.link_timeout_ms)) {
@@ -372,7 +372,7 @@ void ClientCore::on_tick() {
   schedule_tick();
 }
 
-void ClientCore::drop(DropReason reason, const std::string& detail) {
+void ClientImpl::drop(DropReason reason, const std::string& detail) {
   const bool was_linked = linked_;
   ++counters_.drops[static_cast<std::size_t>(reason)];
   ++generation_;  // every handler of this attempt is now stale
@@ -390,7 +390,7 @@ void ClientCore::drop(DropReason reason, const std::string& detail) {
   schedule_retry();
 }
 
-void ClientCore::close_sockets() {
+void ClientImpl::close_sockets() {
   asio::error_code ignored;
   acceptor_.close(ignored);
   tcp_.shutdown(tcp::socket::shutdown_both, ignored);
@@ -404,7 +404,7 @@ void ClientCore::close_sockets() {
   udp_port_.store(0, std::memory_order_relaxed);
 }
 
-void ClientCore::schedule_retry() {
+void ClientImpl::schedule_retry() {
   if (!running_) return;
   set_state(LinkState::kBackoff);
   retry_timer_.expires_after(backoff_.next());
@@ -416,7 +416,7 @@ void ClientCore::schedule_retry() {
 
 // --- input -------------------------------------------------------------------
 
-void ClientCore::read_tcp() {
+void ClientImpl::read_tcp() {
   const std::span<std::uint8_t> space = stream_.writable();
   if (space.empty()) {
     drop(DropReason::kProtocol, "stream buffer full");
@@ -447,7 +447,7 @@ void ClientCore::read_tcp() {
                        });
 }
 
-void ClientCore::process_stream(TimePoint now) {
+void ClientImpl::process_stream(TimePoint now) {
   const std::uint64_t gen = generation_;
   for (vrpn::Decoded message;;) {
     switch (stream_.next(message)) {
@@ -469,7 +469,7 @@ void ClientCore::process_stream(TimePoint now) {
   }
 }
 
-void ClientCore::receive_udp() {
+void ClientImpl::receive_udp() {
   // Wait for readability, then recvmsg() ourselves: the kernel's receive
   // timestamp comes as ancillary data, which asio's receive does not return.
   udp_.async_wait(udp::socket::wait_read,
@@ -481,7 +481,7 @@ void ClientCore::receive_udp() {
                   });
 }
 
-void ClientCore::read_datagrams(std::uint64_t gen) {
+void ClientImpl::read_datagrams(std::uint64_t gen) {
   for (int i = 0; i < kMaxDatagramsPerWake; ++i) {
     sockaddr_in from{};
     iovec iov{datagram_.data(), datagram_.size()};
@@ -515,7 +515,7 @@ void ClientCore::read_datagrams(std::uint64_t gen) {
   }
 }
 
-void ClientCore::on_datagram(std::size_t size, TimePoint now) {
+void ClientImpl::on_datagram(std::size_t size, TimePoint now) {
   tap_record(TapTransport::kUdp, TapDirection::kIn,
              tap_endpoint(datagram_source_.address(), datagram_source_.port()), udp_local_, now,
              std::span<const std::uint8_t>(datagram_.data(), size));
@@ -563,7 +563,7 @@ void ClientCore::on_datagram(std::size_t size, TimePoint now) {
   publish_counters();
 }
 
-void ClientCore::tap_record(TapTransport transport, TapDirection direction,
+void ClientImpl::tap_record(TapTransport transport, TapDirection direction,
                             const TapEndpoint& source, const TapEndpoint& destination,
                             TimePoint time, std::span<const std::uint8_t> bytes) {
   if (tap == nullptr) return;
@@ -577,7 +577,7 @@ void ClientCore::tap_record(TapTransport transport, TapDirection direction,
   tap->on_datagram(record);
 }
 
-void ClientCore::handle(const vrpn::Decoded& message, TimePoint now) {
+void ClientImpl::handle(const vrpn::Decoded& message, TimePoint now) {
   switch (message.kind) {
     case vrpn::MessageKind::kPosQuat:
       on_pos_quat(message, now);
@@ -599,7 +599,7 @@ void ClientCore::handle(const vrpn::Decoded& message, TimePoint now) {
   }
 }
 
-void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
+void ClientImpl::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
   if (message.late) {
     ++counters_.late_reports;  // an older pose than one already published
     return;
@@ -637,7 +637,7 @@ void ClientCore::on_pos_quat(const vrpn::Decoded& message, TimePoint now) {
   }
 }
 
-void ClientCore::note_ignored(std::string_view sender, std::int32_t sensor) {
+void ClientImpl::note_ignored(std::string_view sender, std::int32_t sensor) {
   const std::size_t n = std::min(sender.size(), IgnoredTrackers::kNameBytes - 1);
   for (std::size_t i = 0; i < ignored_.count; ++i) {
     const IgnoredTrackers::Entry& e = ignored_.entries[i];
@@ -655,7 +655,7 @@ void ClientCore::note_ignored(std::string_view sender, std::int32_t sensor) {
   ignored_slot_.store(ignored_);  // only when the list changes: a few times per link
 }
 
-void ClientCore::answer_ping(std::string_view sender) {
+void ClientImpl::answer_ping(std::string_view sender) {
   // The pong names the same device in our numbering; a name we have not
   // described yet is described first, as the reference does.
   const bool known = encoder_.senders().find(sender).has_value();
@@ -679,7 +679,7 @@ void ClientCore::answer_ping(std::string_view sender) {
 // --- output ------------------------------------------------------------------
 
 template <typename Write>
-bool ClientCore::queue(Write&& write) {
+bool ClientImpl::queue(Write&& write) {
   vrpn::MessageWriter writer = out_.writer();
   const bool ok = write(writer);
   out_.commit(writer);
@@ -687,7 +687,7 @@ bool ClientCore::queue(Write&& write) {
   return ok;
 }
 
-void ClientCore::flush() {
+void ClientImpl::flush() {
   const std::span<const std::uint8_t> bytes = out_.begin_write();
   if (bytes.empty()) return;
   tap_record(TapTransport::kTcp, TapDirection::kOut, tcp_local_, tcp_remote_, Clock::now(), bytes);
@@ -704,7 +704,7 @@ void ClientCore::flush() {
       });
 }
 
-void ClientCore::send_ping() {
+void ClientImpl::send_ping() {
   // Pings the primary tracker (our sender 0): the server answers with a pong.
   last_ping_ = Clock::now();
   if (queue([&](vrpn::MessageWriter& w) {
@@ -714,7 +714,7 @@ void ClientCore::send_ping() {
   }
 }
 
-void ClientCore::publish_counters() {
+void ClientImpl::publish_counters() {
   const vrpn::Counters& codec = decoder_.counters();
   counters_.tcp_messages = codec.tcp_messages;
   counters_.udp_messages = codec.udp_messages;

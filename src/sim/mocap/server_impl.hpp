@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "quadtrack/mocap/client/tcp_write_queue.hpp"
+#include "quadtrack/mocap/tcp_write_queue.hpp"
 #include "quadtrack/mocap/vrpn_decoder.hpp"
 #include "quadtrack/mocap/vrpn_encoder.hpp"
 #include "quadtrack/mocap/vrpn_stream.hpp"
@@ -42,9 +42,9 @@ struct ServerLink {
   asio::ip::udp::endpoint udp_in_source;
 };
 
-class ServerCore : public std::enable_shared_from_this<ServerCore> {
+class ServerImpl : public std::enable_shared_from_this<ServerImpl> {
  public:
-  ServerCore(asio::io_context& io, VrpnServerSettings settings);
+  ServerImpl(asio::io_context& io, VrpnServerSettings settings);
 
   void start();
   void stop();
