@@ -381,6 +381,8 @@ sim:
       address: 127.0.0.2   # IPv4 they come from (a local address; the real port numbers where free: on 127.0.0.1, the servers' own address, another port)
       offset_m: [1, 0, 0]  # m, each [-1000, 1000]; added to the forged mocap position (world frame)
       seqno_ahead: 0       # [0, 1000000000]; the forged VRPN reports are numbered this far past the true stream's next seqno
+      same_port: false     # true | false; the mocap forgeries come from the server's own socket (address and port), ahead of the true report: only the frame check can tell them
+      ramp_s: 0            # s, [0, 600]; the mocap offset grows linearly to offset_m over this (0: at once; a slow ramp steers the drone)
   target:                  # a moving target body for mission.type follow: serve publishes it over VRPN, run flies it in-process
     enabled: false         # true | false; default false
     tracker: target        # VRPN tracker name (added to sim.vrpn.trackers); match mocap.extra_trackers and mission.follow.tracker

@@ -668,7 +668,17 @@ struct Daemon::Impl {
     s.navdata_missing = n.navdata_missing;
     s.drone_reconnects = n.reconnects;
     s.at_sends_deferred = n.at_sends_deferred;
-    s.mocap_datagrams = mocap->counters().datagrams;
+    const mocap::ClientCounters& m = mocap->counters();
+    s.mocap_datagrams = m.datagrams;
+    s.mocap_rejected = m.rejected.total();
+    s.mocap_rejected_source = m.rejected_source;
+    s.mocap_udp_foreign = m.udp_foreign;
+    s.mocap_rejected_pose = m.rejected_pose;
+    s.mocap_udp_lost = m.udp_lost;
+    s.mocap_udp_out_of_order = m.udp_out_of_order;
+    s.mocap_udp_jumps = m.udp_jumps;
+    s.mocap_late_reports = m.late_reports;
+    s.mocap_reconnects = m.reconnects;
     if (recorder) {
       s.pcap_records = recorder->records();
       s.pcap_dropped = recorder->dropped();

@@ -51,8 +51,8 @@ FlightLoop::FlightLoop(const FlightLoopSettings& settings, const SupervisorSetti
     : settings_(settings),
       supervisor_(supervisor),
       missions_(std::move(missions)),
-      frame_check_(supervisor.frame_check),
-      origin_(origin) {
+      origin_(origin),
+      frame_check_(supervisor.frame_check) {
   if (missions_.empty()) throw std::invalid_argument("FlightLoop: no mission");
   for (const auto& m : missions_) {
     if (!m.controller) throw std::invalid_argument("FlightLoop: mission without a controller");

@@ -227,6 +227,11 @@ std::optional<ExitStatus> Process::wait(std::chrono::milliseconds timeout) {
     if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  // The exit can come before the reader thread has drained the pipes: wait until
+  // both reached their end, so that stdout_text() and stderr_text() hold the last
+  // lines (bounded: a child the process left behind may hold a pipe open).
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, std::chrono::seconds(2), [&] { return out_.closed && err_.closed; });
   return exit_;
 }
 

@@ -251,7 +251,8 @@ int serve_command(const std::vector<std::string>& args) {
       try {
         drone->set_spoof(from);
         vrpn->set_spoof(from, Eigen::Vector3d(o[0], o[1], o[2]),
-                        static_cast<std::uint32_t>(fault_settings.spoof.seqno_ahead));
+                        static_cast<std::uint32_t>(fault_settings.spoof.seqno_ahead),
+                        fault_settings.spoof.same_port, fault_settings.spoof.ramp_s);
         spdlog::info("fault: spoofed navdata and mocap from {} {}", fault_settings.spoof.address,
                      spoofing ? "start" : "end");
       } catch (const std::system_error& error) {

@@ -67,6 +67,8 @@ struct SpoofFault {
   std::string address = "127.0.0.2";  // IPv4 the spoofed datagrams come from (a local address)
   std::array<double, 3> offset_m{1.0, 0.0, 0.0};  // m, added to the spoofed mocap position
   int seqno_ahead = 0;  // added to the link's next VRPN seqno in the forged reports
+  bool same_port = false;  // mocap forgeries from the server's own socket (address and port)
+  double ramp_s = 0;       // s; the mocap offset grows linearly to offset_m over this
 };
 
 struct SimFaultSettings {

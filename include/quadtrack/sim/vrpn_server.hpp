@@ -88,9 +88,13 @@ class VrpnServer {
   // `offset_m` (world frame), from `address` (the server's port number there,
   // or any free port: on the server's own address another port than its
   // link's), numbered `seqno_ahead` past the link's next seqno; nullopt stops
-  // it. Throws std::system_error if the address cannot be bound.
+  // it. With `same_port` they go out of the link's own socket instead (its
+  // address and port: what only a frame check against the drone can tell),
+  // sent before the cycle's true datagram, so that they win the seqno race.
+  // The offset grows linearly to `offset_m` over `ramp_s` (0: at once).
+  // Throws std::system_error if the address cannot be bound.
   void set_spoof(const std::optional<std::string>& address, const Eigen::Vector3d& offset_m,
-                 std::uint32_t seqno_ahead = 0);
+                 std::uint32_t seqno_ahead = 0, bool same_port = false, double ramp_s = 0);
 
   VrpnServerCounters counters() const;
   const VrpnServerSettings& settings() const;

@@ -79,6 +79,15 @@ std::string to_json(const DaemonStatus& s) {
   j["navdata_missing"] = s.navdata_missing;
   j["drone_reconnects"] = s.drone_reconnects;
   j["mocap_datagrams"] = s.mocap_datagrams;
+  j["mocap_rejected"] = s.mocap_rejected;
+  j["mocap_rejected_source"] = s.mocap_rejected_source;
+  j["mocap_udp_foreign"] = s.mocap_udp_foreign;
+  j["mocap_rejected_pose"] = s.mocap_rejected_pose;
+  j["mocap_udp_lost"] = s.mocap_udp_lost;
+  j["mocap_udp_out_of_order"] = s.mocap_udp_out_of_order;
+  j["mocap_udp_jumps"] = s.mocap_udp_jumps;
+  j["mocap_late_reports"] = s.mocap_late_reports;
+  j["mocap_reconnects"] = s.mocap_reconnects;
   j["flight_log_rows"] = s.flight_log_rows;
   j["flight_log_dropped"] = s.flight_log_dropped;
   j["pcap_records"] = s.pcap_records;

@@ -53,6 +53,8 @@ SimFaultSettings SimFaultSettings::from_config(const config::Config& c, const st
                                     -1000.0, 1000.0);
   s.spoof.offset_m = {offset[0], offset[1], offset[2]};
   s.spoof.seqno_ahead = c.get_int(spoof + ".seqno_ahead", s.spoof.seqno_ahead, 0, 1'000'000'000);
+  s.spoof.same_port = c.get_bool(spoof + ".same_port", s.spoof.same_port);
+  s.spoof.ramp_s = c.get_double(spoof + ".ramp_s", s.spoof.ramp_s, 0.0, 600.0);
   return s;
 }
 

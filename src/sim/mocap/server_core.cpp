@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <asio/write.hpp>
 #include <system_error>
 
@@ -143,12 +144,17 @@ void ServerCore::set_udp_faults_active(bool active) {
 }
 
 void ServerCore::set_spoof(const std::optional<std::string>& address,
-                           const Eigen::Vector3d& offset_m, std::uint32_t seqno_ahead) {
+                           const Eigen::Vector3d& offset_m, std::uint32_t seqno_ahead,
+                           bool same_port, double ramp_s) {
   asio::error_code ignored;
   spoof_socket_.close(ignored);
   spoof_offset_m_ = offset_m;
   spoof_seqno_ahead_ = seqno_ahead;
-  if (!address) return;
+  spoofing_ = address.has_value();
+  spoof_same_port_ = same_port;
+  spoof_ramp_cycles_ = std::max(0.0, ramp_s) * settings_.rate_hz;
+  spoof_from_cycle_ = counters_.cycles;
+  if (!address || same_port) return;
   const auto host = asio::ip::make_address_v4(*address);
   spoof_socket_.open(udp::v4());
   asio::error_code error;
@@ -487,9 +493,12 @@ void ServerCore::on_cycle() {
       for (const auto& link : links_) {
         if (link->linked && !link->closed) send_report(link, tracker.sender, report, now);
       }
-      if (spoof_socket_.is_open()) {
+      if (spoofing_ && (spoof_same_port_ || spoof_socket_.is_open())) {
+        const double cycles = static_cast<double>(counters_.cycles - spoof_from_cycle_);
+        const double share =
+            spoof_ramp_cycles_ > 0 ? std::min(1.0, cycles / spoof_ramp_cycles_) : 1.0;
         mocap::WorldPose forged = *pose;
-        forged.position += spoof_offset_m_;
+        forged.position += share * spoof_offset_m_;
         const vrpn::PosQuat forged_report = frame_.convert(forged, sensor);
         for (const auto& link : links_) {
           if (link->linked && !link->closed) spoof(link, tracker.sender, forged_report, now);
@@ -566,7 +575,11 @@ void ServerCore::spoof(const LinkPtr& link, std::int32_t sender, const vrpn::Pos
     for (int i = 23; i >= 20; --i, seqno >>= 8)
       spoof_buffer_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(seqno);
   }
-  spoof_socket_.send_to(asio::buffer(bytes.data(), bytes.size()), peer, 0, error);
+  if (spoof_same_port_) {
+    link->udp_out.send(asio::buffer(bytes.data(), bytes.size()), 0, error);
+  } else {
+    spoof_socket_.send_to(asio::buffer(bytes.data(), bytes.size()), peer, 0, error);
+  }
   if (!error) ++counters_.spoofed_datagrams;
 }
 

@@ -56,7 +56,7 @@ class ServerCore : public std::enable_shared_from_this<ServerCore> {
   void set_udp_faults(const LinkFaultSettings& faults, std::uint64_t seed);
   void set_udp_faults_active(bool active);
   void set_spoof(const std::optional<std::string>& address, const Eigen::Vector3d& offset_m,
-                 std::uint32_t seqno_ahead);
+                 std::uint32_t seqno_ahead, bool same_port, double ramp_s);
   VrpnServerCounters counters() const;
   const VrpnServerSettings& settings() const { return settings_; }
 
@@ -131,6 +131,10 @@ class ServerCore : public std::enable_shared_from_this<ServerCore> {
   asio::ip::udp::socket spoof_socket_;
   Eigen::Vector3d spoof_offset_m_ = Eigen::Vector3d::Zero();
   std::uint32_t spoof_seqno_ahead_ = 0;
+  bool spoofing_ = false;
+  bool spoof_same_port_ = false;       // forgeries from the link's own socket
+  double spoof_ramp_cycles_ = 0;       // report cycles over which the offset grows
+  std::uint64_t spoof_from_cycle_ = 0;  // counters_.cycles when the spoof began
   std::vector<std::uint8_t> spoof_buffer_;
 
   VrpnServerCounters counters_;

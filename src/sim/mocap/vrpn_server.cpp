@@ -24,8 +24,9 @@ void VrpnServer::set_udp_faults(const LinkFaultSettings& faults, std::uint64_t s
 }
 void VrpnServer::set_udp_faults_active(bool active) { core_->set_udp_faults_active(active); }
 void VrpnServer::set_spoof(const std::optional<std::string>& address,
-                           const Eigen::Vector3d& offset_m, std::uint32_t seqno_ahead) {
-  core_->set_spoof(address, offset_m, seqno_ahead);
+                           const Eigen::Vector3d& offset_m, std::uint32_t seqno_ahead,
+                           bool same_port, double ramp_s) {
+  core_->set_spoof(address, offset_m, seqno_ahead, same_port, ramp_s);
 }
 VrpnServerCounters VrpnServer::counters() const { return core_->counters(); }
 const VrpnServerSettings& VrpnServer::settings() const { return core_->settings(); }

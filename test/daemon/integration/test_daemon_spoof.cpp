@@ -5,7 +5,9 @@
 // ahead of it. The daemon must refuse and count them while the true vehicle
 // (serve's --truth CSV) holds its point. Before the lock to the first valid
 // report's address and port, the forgery won every seqno race and moved
-// the vehicle by the offset.
+// the vehicle by the offset. A forger with the server's own address *and*
+// port passes that lock: the frame monitor (navdata vs mocap velocity) is
+// what catches it, the second test.
 #include <signal.h>
 
 #include <algorithm>
@@ -15,7 +17,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "daemon_fixture.hpp"
 
@@ -24,14 +29,18 @@ using namespace std::chrono_literals;
 
 namespace {
 
+const std::string kCtl = QUADTRACK_BINARY_DIR "/quadtrackctl";
+
 struct Deviation {
   int rows = 0;
-  double max_m = 0;  // largest 3-D distance from the hold point
+  double max_m = 0;  // largest distance from the hold point
 };
 
-// Rows of serve's truth CSV with since_takeoff_s in [from_s, to_s].
+// The largest distance of serve's true vehicle (its --truth CSV) from (x, y, z)
+// over the rows with since_takeoff_s in [from_s, to_s]; `horizontal`: in x and y
+// only (for a window with a landing in it).
 Deviation deviation_from(const std::string& path, double from_s, double to_s, double x, double y,
-                         double z) {
+                         double z, bool horizontal = false) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);  // t_s,since_takeoff_s,mode,x,y,z,...
@@ -44,7 +53,7 @@ Deviation deviation_from(const std::string& path, double from_s, double to_s, do
     const double t = std::stod(cells[1]);
     if (t < from_s || t > to_s) continue;
     const double dx = std::stod(cells[3]) - x, dy = std::stod(cells[4]) - y,
-                 dz = std::stod(cells[5]) - z;
+                 dz = horizontal ? 0.0 : std::stod(cells[5]) - z;
     d.max_m = std::max(d.max_m, std::sqrt(dx * dx + dy * dy + dz * dz));
     ++d.rows;
   }
@@ -63,6 +72,15 @@ TEST_CASE("quadtrackd: poses forged from the mocap server's address on another p
     Process daemon(kDaemon, w.daemon_args({"daemon.autostart=true", "mission.type=hover",
                                            "mission.hover.position=[0, 0, 1.0]"}));
     REQUIRE(saw(w.serve.process, "spoofed navdata and mocap from 127.0.0.1 start", 60s));
+    // While it lasts, status shows the refusals (not only the exit line).
+    std::this_thread::sleep_for(2s);
+    const auto r = run_process(kCtl, {"--socket", w.dir + "/ctl.sock", "status", "--json"}, 10s);
+    const auto during = nlohmann::json::parse(r.out, nullptr, false);
+    INFO(r.out << r.err);
+    REQUIRE(during.is_object());
+    CHECK(during.value("state", "") == "flying");
+    CHECK(during.value("mocap_udp_foreign", 0) > 100);  // 2 s of 100 Hz forgeries
+    CHECK(during.value("mocap_udp_lost", 0) < 1000);
     REQUIRE(saw(w.serve.process, "spoofed navdata and mocap from 127.0.0.1 end", 30s));
     REQUIRE(daemon.signal(SIGTERM));  // lands, then exits
     const auto status = daemon.wait(40s);
@@ -97,4 +115,75 @@ TEST_CASE("quadtrackd: poses forged from the mocap server's address on another p
     CHECK(d.rows > 400);
     CHECK(d.max_m < 0.1);
   }
+}
+
+namespace {
+
+struct SamePortRun {
+  std::string err;
+  Deviation during;  // the true vehicle from the spoof's start to its end
+  double spoofed = -1;
+};
+
+// Forgeries from the server's own socket (its address and port), each sent
+// ahead of the cycle's true datagram so that it wins the seqno race, their
+// offset growing to 1 m in x over 4 s (0.25 m/s): no transport check can tell
+// them, so they steer the drone unless the frame monitor sees navdata's
+// velocity disagree with the mocap's (issue 25's defence in depth, issue 20).
+SamePortRun fly_same_port_spoof(const std::vector<std::string>& daemon_sets) {
+  World w({"sim.faults.spoof.at_s=9", "sim.faults.spoof.duration_s=8",
+           "sim.faults.spoof.same_port=true", "sim.faults.spoof.ramp_s=4",
+           "sim.faults.spoof.offset_m=[1, 0, 0]", "sim.faults.spoof.address=127.0.0.1"},
+          90, "truth.csv");
+  std::vector<std::string> sets = {"daemon.autostart=true", "mission.type=hover",
+                                   "mission.hover.position=[0, 0, 1.0]"};
+  sets.insert(sets.end(), daemon_sets.begin(), daemon_sets.end());
+  Process daemon(kDaemon, w.daemon_args(sets));
+  SamePortRun run;
+  REQUIRE(saw(w.serve.process, "spoofed navdata and mocap from 127.0.0.1 start", 60s));
+  REQUIRE(saw(w.serve.process, "spoofed navdata and mocap from 127.0.0.1 end", 30s));
+  daemon.signal(SIGTERM);  // lands if it is still up, then exits
+  const auto status = daemon.wait(40s);
+  run.err = daemon.stderr_text();
+  INFO(run.err);
+  REQUIRE(status.has_value());
+  CHECK(status->success());
+  REQUIRE(w.serve.process.signal(SIGTERM));
+  REQUIRE(w.serve.process.wait(10s).has_value());
+  run.spoofed = number_after(w.serve.process.stdout_text(), "\"spoofed_datagrams\":");
+  run.during = deviation_from(w.dir + "/truth.csv", 9.0, 17.0, 0, 0, 1.0, true);
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("quadtrackd: poses forged from the server's own socket steer slowly - the frame "
+          "monitor lands") {
+  const SamePortRun run = fly_same_port_spoof({});
+  INFO(run.err);
+  CHECK(run.spoofed > 400);
+  // Caught by the in-flight monitor, not by a transport check: hover, then land.
+  const auto caught = run.err.find("flying -> failsafe: frame_mismatch");
+  CHECK(caught != std::string::npos);
+  CHECK(run.err.find("failsafe -> landing: frame_mismatch") != std::string::npos);
+  CHECK(run.err.find("landing -> landed") != std::string::npos);
+  WARN("same-port spoof ramping 0.25 m/s, monitor on: " << run.spoofed
+                                                         << " forged datagrams; the true vehicle "
+                                                         << "within " << run.during.max_m
+                                                         << " m of its hold point in x-y");
+  CHECK(run.during.rows > 400);
+  // Without the monitor the same attack moves it 1 m (the [by-hand] case below).
+  CHECK(run.during.max_m < 0.3);
+}
+
+// The attack without the defence, for the figure: run by hand with
+//   build/test/quadtrack-test-daemon-integration "[by-hand]"
+TEST_CASE("quadtrackd: same-port spoof with the frame monitor off steers the drone", "[.][by-hand]") {
+  const SamePortRun run = fly_same_port_spoof({"supervisor.frame_check.monitor=false"});
+  WARN("same-port spoof ramping 0.25 m/s, monitor off: " << run.spoofed
+                                                          << " forged datagrams; the true vehicle "
+                                                          << "up to " << run.during.max_m
+                                                          << " m from its hold point in x-y");
+  CHECK(run.err.find("frame_mismatch") == std::string::npos);
+  CHECK(run.during.max_m > 0.5);
 }

@@ -61,6 +61,18 @@ struct DaemonStatus {
   std::uint64_t navdata_missing = 0;
   std::uint64_t drone_reconnects = 0;
   std::uint64_t mocap_datagrams = 0;     // VRPN UDP datagrams read from the server
+  // The mocap link (mocap::ClientCounters): datagrams refused (malformed, from
+  // another sender than the server, from the server's address on another port,
+  // poses out of reach), UDP sequence numbers missed, late or far ahead, reconnects.
+  std::uint64_t mocap_rejected = 0;
+  std::uint64_t mocap_rejected_source = 0;
+  std::uint64_t mocap_udp_foreign = 0;
+  std::uint64_t mocap_rejected_pose = 0;
+  std::uint64_t mocap_udp_lost = 0;
+  std::uint64_t mocap_udp_out_of_order = 0;
+  std::uint64_t mocap_udp_jumps = 0;
+  std::uint64_t mocap_late_reports = 0;
+  std::uint64_t mocap_reconnects = 0;
   std::uint64_t flight_log_rows = 0;     // rows written to the flight log
   std::uint64_t flight_log_dropped = 0;  // rows dropped (writer behind, or size cap)
   std::uint64_t pcap_records = 0;        // datagrams written by --record
