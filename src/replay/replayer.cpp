@@ -8,9 +8,9 @@
 
 #include "quadtrack/ardrone/at_parser.hpp"
 #include "quadtrack/config/config.hpp"
+#include "quadtrack/daemon/flight_core.hpp"
 #include "quadtrack/inspect/vrpn_capture.hpp"
 #include "quadtrack/mocap/frames.hpp"
-#include "session_mirror.hpp"
 
 namespace quadtrack::replay {
 
@@ -91,11 +91,9 @@ struct Replayer::Impl {
   Impl(const daemon::DaemonSettings& s, const CaptureEndpoints& e)
       : settings(s),
         endpoints(e),
-        loop(daemon::make_flight_loop(s, TimePoint{})),
-        session(s.session),
+        core(daemon::make_flight_loop(s, TimePoint{}), s.session),
         vrpn(e.mocap_port),
-        converter(s.mocap.frame),
-        deadline_period(s.flight_loop().deadline_period()) {
+        converter(s.mocap.frame) {
     tracker = s.mocap.subscriptions.front().tracker;
     sensor = s.mocap.subscriptions.front().sensor;
     poses.reserve(64);
@@ -103,13 +101,11 @@ struct Replayer::Impl {
 
   daemon::DaemonSettings settings;
   CaptureEndpoints endpoints;
-  std::unique_ptr<daemon::FlightLoop> loop;
-  SessionMirror session;
+  daemon::FlightCore core;
   inspect::VrpnCapture vrpn;
   mocap::FrameConverter converter;
   std::string tracker;
   std::int32_t sensor = 0;
-  Duration deadline_period;
   TickHandler handler;
   TimePoint now{};  // of the packet being fed to `vrpn`
   const inspect::VrpnCapture::Handler vrpn_handler = [this](const inspect::VrpnEvent& e) {
@@ -122,22 +118,13 @@ struct Replayer::Impl {
   TimePoint first{}, last{};
 
   bool session_started = false;
-  bool session_started_before = false;         // a session tick has been replayed
-  TimePoint keepalive_due = TimePoint::max();  // when the keep-alive timer is due next
   ardrone::SessionOutput session_out;
-
-  // The flight loop's deadline timer.
-  bool deadline_armed = false;
-  bool idle_wait = false;  // the deadline armed is the slow idle one
-  TimePoint deadline{};
 
   // Poses of the packet at hand not ticked yet (a frame may hold several).
   std::vector<mocap::TrackedPose> poses;
   std::size_t next_pose = 0;
 
   // The last tick, until what the capture says about it is known.
-  daemon::FlightLoopInput in;
-  daemon::FlightLoopOutput out;
   ReplayTick tick;
   bool pending = false;              // `tick` not reported yet
   bool awaiting_send = false;        // the session would send for it at once: the next datagram
@@ -172,7 +159,7 @@ struct Replayer::Impl {
         ++counters.navdata_early;  // the daemon had no socket for it yet
         return;
       }
-      session.core().on_navdata(p.payload, t);
+      core.on_navdata(p.payload, t);
       return;
     }
     now = t;
@@ -199,22 +186,18 @@ struct Replayer::Impl {
     // timers asio runs the one due first (Session::schedule's due time).
     if (!awaiting_send) {
       settle();
-      if (!awaiting_send) fire_deadlines(keepalive_due < t ? keepalive_due : t, true);
+      if (!awaiting_send && session_started)
+        fire_deadlines(std::min(core.keepalive_due(), t), true);
     }
     const bool attributed = awaiting_send;
     awaiting_send = false;
-    session_tick(t);
-    // Session::schedule: the next keep-alive a period after this one was due
-    // (never in the past), or after now if the tick was send_now's.
-    const Duration period = settings.session.period();
-    keepalive_due =
-        attributed || !session_started_before ? t + period : std::max(keepalive_due + period, t);
-    session_started_before = true;
+    session_tick(t, attributed);
     group_open = true;
     group_trigger_only = kind == Kind::kTrigger;
     if (!attributed) return;  // the keep-alive
     tick.sent = true;
     // As the daemon computes it (to the same rounding).
+    const daemon::FlightLoopInput& in = core.input();
     tick.latency_us =
         in.has_pose ? std::chrono::duration<double, std::micro>(t - in.pose.receive_time).count()
                     : kNaN;
@@ -278,7 +261,7 @@ struct Replayer::Impl {
     while (!awaiting_send && next_pose < poses.size()) {
       report();
       const mocap::TrackedPose& pose = poses[next_pose++];
-      flight_tick(daemon::TickCause::kPose, pose.receive_time, &pose);
+      flight_tick(daemon::TickCause::kPose, &pose);
     }
     if (next_pose == poses.size()) {
       poses.clear();
@@ -291,9 +274,9 @@ struct Replayer::Impl {
   // Before a session datagram (stop_at_send) a deadline tick that sends
   // stops here: that datagram is its.
   void fire_deadlines(TimePoint t, bool stop_at_send) {
-    while (deadline_armed && deadline < t && next_pose >= poses.size()) {
+    while (core.deadline_before(t) && next_pose >= poses.size()) {
       report();
-      flight_tick(daemon::TickCause::kDeadline, deadline, nullptr);
+      flight_tick(daemon::TickCause::kDeadline, nullptr);
       if (!awaiting_send) continue;
       if (stop_at_send) return;
       awaiting_send = false;
@@ -336,51 +319,38 @@ struct Replayer::Impl {
     poses.push_back(pose);
   }
 
-  // One Session::tick.
-  void session_tick(TimePoint t) {
+  // One session tick: the first is the session's start (the daemon arms its
+  // deadline right after); then the keep-alive, or the send of the tick
+  // before (`at_once`).
+  void session_tick(TimePoint t, bool at_once) {
     if (!session_started) {
-      // Session::start: the first tick at once; the daemon arms its deadline right after.
-      session.core().start(t);
+      core.start(t, session_out);
       session_started = true;
-      if (!deadline_armed) {
-        deadline_armed = true;
-        deadline = t + deadline_period;
-      }
+      core.begin_deadlines(t);
+    } else if (at_once) {
+      core.send_now(t, session_out);
+    } else {
+      core.keepalive(t, session_out);
     }
-    session.tick(t, session_out);
     ++counters.session_ticks;
   }
 
-  void flight_tick(daemon::TickCause cause, TimePoint now, const mocap::TrackedPose* pose) {
-    in.now = now;
-    in.started = TimePoint{};
+  void flight_tick(daemon::TickCause cause, const mocap::TrackedPose* pose) {
+    daemon::FlightTickInput in;
     in.cause = cause;
-    in.has_pose = pose != nullptr;
-    if (pose != nullptr) in.pose = *pose;
-    in.session = &session.status();
-    in.request = daemon::SupervisorRequest::kNone;
-    in.mission = -1;
-    in.shutdown = false;
-    in.after_idle_wait = idle_wait;
-    loop->update(in, out);
-    // Session::request, then Session::send_now: the command is the session's
-    // latest; it sends at once if the drone flies under command.
-    session.request(out.flight_request);
-    session.set_command(out.command, now);
-    // Daemon::Impl::arm_deadline, with the session as the tick began.
-    idle_wait = daemon::idle_deadline(out, session.status());
-    deadline_armed = true;
-    deadline = out.now + (idle_wait ? daemon::kIdleDeadline : deadline_period);
+    in.pose = pose;
+    const daemon::FlightLoopOutput& out = core.tick(in);
     ++counters.ticks;
     ++(pose != nullptr ? counters.pose_ticks : counters.deadline_ticks);
     if (out.airborne) ++counters.airborne_ticks;
     if (out.result == daemon::SupervisorResult::kTransition) ++counters.transitions;
     tick = ReplayTick{};
-    tick.in = &in;
+    tick.in = &core.input();
     tick.out = &out;
     tick.latency_us = kNaN;
     pending = true;
-    awaiting_send = session_started && session.sends_now(out.now);
+    // Session::send_now: it sends at once if the drone flies under command.
+    awaiting_send = core.hand_over(out.now) && session_started;
   }
 
   void finish() {

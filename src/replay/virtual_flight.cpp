@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quadtrack/daemon/daemon_settings.hpp"
+#include "quadtrack/daemon/flight_core.hpp"
 #include "quadtrack/daemon/io/pcap_recorder.hpp"
 #include "quadtrack/mocap/vrpn_cookie.hpp"
 #include "quadtrack/mocap/vrpn_encoder.hpp"
@@ -14,7 +15,6 @@
 #include "quadtrack/sim/fake_drone.hpp"
 #include "quadtrack/sim/fake_drone_settings.hpp"
 #include "quadtrack/sim/vrpn_server_frame.hpp"
-#include "session_mirror.hpp"
 
 namespace quadtrack::replay {
 
@@ -43,12 +43,10 @@ class VirtualDaemon {
         drone_settings_(sim::FakeDroneEndpointSettings::from_config(config)),
         endpoints_(CaptureEndpoints::from_settings(settings_)),
         t0_(TimePoint{} + std::chrono::seconds(1000)),
-        loop_(daemon::make_flight_loop(settings_, t0_)),
-        session_(settings_.session),
+        core_(daemon::make_flight_loop(settings_, t0_), settings_.session),
         drone_(drone_settings_.drone, t0_),
         to_mocap_(settings_.mocap.frame),
         from_mocap_(settings_.mocap.frame),
-        deadline_period_(settings_.flight_loop().deadline_period()),
         drone_period_(seconds(1.0 / drone_settings_.update_rate_hz)),
         pose_period_(seconds(vs.pose_period_s)),
         end_(t0_ + seconds(vs.duration_s)) {
@@ -61,10 +59,8 @@ class VirtualDaemon {
     // Session::start (its first tick at once), then the deadline armed.
     busy_until_ = t0_;
     next_drone_ = t0_;
-    session_.core().start(t0_);
-    session_tick(t0_);
-    next_session_ = t0_ + settings_.session.period();
-    arm_deadline(t0_);
+    session_tick(t0_, [this](TimePoint t, ardrone::SessionOutput& o) { core_.start(t, o); });
+    core_.begin_deadlines(t0_);
     connect_vrpn(t0_ + std::chrono::milliseconds(1));
     next_pose_ = t0_ + std::chrono::milliseconds(3);
     for (;;) {
@@ -72,7 +68,7 @@ class VirtualDaemon {
       // before timers when both are ready; the drone runs on its own.
       const TimePoint navdata_at = navdata_.empty() ? TimePoint::max() : navdata_.front().arrival;
       const TimePoint socket_at = std::min(navdata_at, next_pose_);
-      const TimePoint timer_at = std::min(deadline_, next_session_);
+      const TimePoint timer_at = std::min(core_.deadline(), core_.keepalive_due());
       const TimePoint ready =
           std::min(std::max(socket_at, busy_until_), std::max(timer_at, busy_until_));
       if (next_drone_ <= ready && next_drone_ <= end_) {
@@ -87,14 +83,14 @@ class VirtualDaemon {
         } else {
           on_pose(next_pose_);
         }
-      } else if (deadline_ < next_session_) {
-        on_deadline(std::max(deadline_, busy_until_));
+      } else if (core_.deadline() < core_.keepalive_due()) {
+        on_deadline(std::max(core_.deadline(), busy_until_));
       } else {
-        on_session_timer(std::max(next_session_, busy_until_));
+        on_session_timer(std::max(core_.keepalive_due(), busy_until_));
       }
     }
     result_.landed_after_flight =
-        flew_ && out_.supervisor.state == daemon::SupervisorState::kLanded;
+        flew_ && core_.output().supervisor.state == daemon::SupervisorState::kLanded;
     return result_;
   }
 
@@ -148,7 +144,7 @@ class VirtualDaemon {
 
   // quadtrackd's InputOrder: before a datagram is handled, the deadline ticks due before its time.
   void deadlines_before(TimePoint t) {
-    while (deadline_ < t) on_deadline(std::max(t, busy_until_));
+    while (core_.deadline_before(t)) on_deadline(std::max(t, busy_until_));
   }
 
   void on_navdata(TimePoint t) {
@@ -158,7 +154,7 @@ class VirtualDaemon {
     record(TapTransport::kUdp, TapDirection::kIn, drone_navdata(), {kLocal, kLocalNavdata}, t,
            n.bytes);
     begin_work(t);
-    session_.core().on_navdata(n.bytes, t);
+    core_.on_navdata(n.bytes, t);
     end_work(t);
     ++result_.navdata;
     busy_until_ = t;
@@ -193,45 +189,36 @@ class VirtualDaemon {
   }
 
   void on_deadline(TimePoint handled) {
-    flight_tick(daemon::TickCause::kDeadline, deadline_, nullptr, handled + seconds(vs_.handler_s));
+    flight_tick(daemon::TickCause::kDeadline, core_.deadline(), nullptr,
+                handled + seconds(vs_.handler_s));
   }
 
   void on_session_timer(TimePoint t) {
-    session_tick(t);
-    // Session::schedule: a period after the due time, never a burst to catch up.
-    next_session_ += settings_.session.period();
-    if (next_session_ < t) next_session_ = t;
+    session_tick(t, [this](TimePoint at, ardrone::SessionOutput& o) { core_.keepalive(at, o); });
     busy_until_ = t;
   }
 
-  // Daemon::Impl::tick, then Session::send_now at `send`.
+  // The flight core's tick, its command handed to the session at `send`.
   void flight_tick(daemon::TickCause cause, TimePoint now, const mocap::TrackedPose* pose,
                    TimePoint send) {
-    in_.now = now;
-    in_.started = std::max(now, busy_until_);
-    in_.cause = cause;
-    in_.has_pose = pose != nullptr;
-    if (pose != nullptr) in_.pose = *pose;
-    in_.session = &session_.status();
-    in_.after_idle_wait = idle_wait_;
+    daemon::FlightTickInput in;
+    in.cause = cause;
+    in.pose = pose;
+    in.started = std::max(now, busy_until_);
     begin_work(now);
-    loop_->update(in_, out_);
-    const bool idle = daemon::idle_deadline(out_, session_.status());
+    const daemon::FlightLoopOutput& out = core_.tick(in);
     ++result_.ticks;
     ++(pose != nullptr ? result_.pose_ticks : result_.deadline_ticks);
-    if (out_.control.mode == control::ControlMode::kMission) ++result_.mission_ticks;
-    if (out_.airborne) flew_ = true;
-    session_.request(out_.flight_request);
-    session_.set_command(out_.command, send);
+    if (out.control.mode == control::ControlMode::kMission) ++result_.mission_ticks;
+    if (out.airborne) flew_ = true;
+    const bool at_once = core_.hand_over(send);
     end_work(now);
-    if (session_.sends_now(send)) {
-      session_tick(send);
-      next_session_ = send + settings_.session.period();
+    if (at_once) {
+      session_tick(send,
+                   [this](TimePoint t, ardrone::SessionOutput& o) { core_.send_now(t, o); });
       ++result_.sends;
     }
     busy_until_ = send;
-    idle_wait_ = idle;
-    arm_deadline(now);
   }
 
   void begin_work(TimePoint t) {
@@ -241,15 +228,12 @@ class VirtualDaemon {
     if (vs_.observer != nullptr) vs_.observer->end(t);
   }
 
-  void arm_deadline(TimePoint from) {
-    deadline_ = from + (idle_wait_ ? daemon::kIdleDeadline : deadline_period_);
-  }
-
-  // Session::tick, and its datagrams sent.
-  void session_tick(TimePoint t) {
+  // A session tick (`run`: the flight core's), and its datagrams sent.
+  template <class Run>
+  void session_tick(TimePoint t, Run&& run) {
     for (; next_drone_ <= t; next_drone_ += drone_period_) run_drone(next_drone_);
     begin_work(t);
-    session_.tick(t, out_session_);
+    run(t, out_session_);
     end_work(t);
     ++result_.session_ticks;
     static constexpr std::uint8_t kTrigger[4] = {1, 0, 0, 0};
@@ -271,27 +255,23 @@ class VirtualDaemon {
   sim::FakeDroneEndpointSettings drone_settings_;
   CaptureEndpoints endpoints_;
   TimePoint t0_;
-  std::unique_ptr<daemon::FlightLoop> loop_;
-  SessionMirror session_;
+  daemon::FlightCore core_;
   sim::FakeDrone drone_;
   sim::WorldToMocap to_mocap_;
   mocap::FrameConverter from_mocap_;
   vrpn::LinkEncoder server_;
   std::int32_t sender_ = 0, type_ = 0;
   std::vector<std::uint8_t> buffer_;
-  Duration deadline_period_, drone_period_, pose_period_;
+  Duration drone_period_, pose_period_;
   TimePoint end_;
 
   TimePoint busy_until_{};
-  TimePoint next_drone_{}, next_pose_{}, deadline_{}, next_session_{};
+  TimePoint next_drone_{}, next_pose_{};
   std::deque<PendingNavdata> navdata_;
   std::uint64_t pose_index_ = 0, pose_ticks_ = 0;
 
-  daemon::FlightLoopInput in_;
-  daemon::FlightLoopOutput out_;
   ardrone::SessionOutput out_session_;
   bool flew_ = false;
-  bool idle_wait_ = false;
   VirtualFlightResult result_;
 };
 

@@ -83,28 +83,18 @@ std::uint32_t Session::request(FlightRequest request) {
 
 void Session::take_requests(TimePoint now) {
   const std::uint32_t pending = pending_requests_.exchange(0, std::memory_order_acquire);
-  if (pending == 0) return;
-  // Emergency first; then the others, land last so that it wins over a take-off.
-  static constexpr FlightRequest kOrder[] = {FlightRequest::kEmergency,
-                                             FlightRequest::kClearEmergency,
-                                             FlightRequest::kTakeoff, FlightRequest::kLand};
-  for (const FlightRequest r : kOrder) {
-    const auto kind = static_cast<std::size_t>(r);
-    if ((pending & (1u << kind)) != 0)
-      core_.request(r, now, request_ids_[kind].load(std::memory_order_relaxed));
-  }
+  ardrone::take_requests(
+      core_, pending,
+      [this](std::size_t kind) { return request_ids_[kind].load(std::memory_order_relaxed); }, now);
 }
 
 TimePoint Session::send_now(const SessionCommand& command) {
   set_command(command);
   if (!running_) return TimePoint{};
   const TimePoint now = Clock::now();
-  if (!core_.may_send_now(now)) {
-    // Held back by the send-rate ceiling (a backlog of poses): the next tick
-    // sends this command; otherwise nothing moves the drone now.
-    if (core_.flying_under_command() && !core_.status().degraded) core_.on_send_deferred();
-    return TimePoint{};
-  }
+  // Held back by the send-rate ceiling (a backlog of poses): the next tick
+  // sends this command; otherwise nothing moves the drone now.
+  if (!claim_send_now(core_, now)) return TimePoint{};
   last_at_send_ = TimePoint{};
   next_tick_ = Clock::now();  // tick() schedules the next keep-alive a period from now
   tick();
@@ -148,9 +138,9 @@ void Session::receive() {
 }
 
 void Session::schedule() {
-  next_tick_ += core_.settings().period();
-  const TimePoint now = Clock::now();
-  if (next_tick_ < now) next_tick_ = now;  // late (stalled thread): do not burst to catch up
+  // (send_now set next_tick_ to its own time: a period from then.)
+  next_tick_ = next_keepalive(SessionTickCause::kKeepalive, next_tick_, Clock::now(),
+                              core_.settings().period());
   timer_.expires_at(next_tick_);
   // send_now re-arms the timer; one that had already expired still runs its
   // old handler, which must not tick again (an extra datagram, and one a

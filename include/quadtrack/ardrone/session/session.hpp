@@ -10,10 +10,10 @@
 //   SessionStatus s = session.status();   // link, request state, error, navdata
 //
 // Flight requests cross threads as a set of pending bits (one per kind, with
-// the id of the latest of each kind), taken by the io thread every tick in a
-// fixed order: emergency first, so an emergency is never lost or overtaken
-// by a lesser request made within the same tick; of take-off and land in one
-// tick, land wins.
+// the id of the latest of each kind), taken by the io thread every tick in
+// the order session_driver.hpp gives (kRequestOrder: emergency first; of
+// take-off and land in one tick, land wins), the order the daemon's flight
+// core uses too.
 #pragma once
 
 #include <array>
@@ -25,6 +25,7 @@
 
 #include "quadtrack/ardrone/navdata.hpp"
 #include "quadtrack/ardrone/session/session_core.hpp"
+#include "quadtrack/ardrone/session/session_driver.hpp"
 #include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
 
@@ -101,7 +102,6 @@ class Session {
   std::uint16_t local_navdata_port_ = 0;
 
   LatestValue<CommandSlot> command_;
-  static constexpr std::size_t kRequestKinds = 5;                        // FlightRequest values
   std::atomic<std::uint32_t> pending_requests_{0};                       // bit per FlightRequest
   std::array<std::atomic<std::uint32_t>, kRequestKinds> request_ids_{};  // latest id per kind
   std::atomic<std::uint32_t> request_counter_{0};
