@@ -3,9 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "quadtrack/daemon/io/daemon_status.hpp"
-#include "quadtrack/daemon/io/flight_log.hpp"
-#include "quadtrack/daemon/supervisor.hpp"
+#include "quadtrack/daemon/flight_log_row.hpp"
 
 namespace quadtrack::replay {
 
@@ -20,17 +18,8 @@ bool FlightCsv::add(const ReplayTick& tick) {
   airborne_ = out.airborne;
   if (!out.airborne) return ok_;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  daemon::FlightLogRow row;
-  row.record = out.control;
+  daemon::FlightLogRow row = daemon::flight_log_row(out, tick.latency_us, kNaN);
   row.record.solve_us = kNaN;
-  row.time = tick.out->now;
-  daemon::set_text(row.state, daemon::to_string(out.supervisor.state));
-  row.pose_age_ms = out.pose_age_s * 1e3;
-  row.navdata_age_ms = out.navdata_age_s * 1e3;
-  row.latency_us = tick.latency_us;
-  row.jitter_us = out.jitter_s * 1e6;
-  row.compute_us = kNaN;
-  row.battery_pct = out.battery_pct;
   char line[daemon::kFlightLogRowMax + 2];
   const std::size_t n = daemon::format_flight_log_row(row, flight_start_, line, sizeof line - 1);
   if (n == 0) return ok_;

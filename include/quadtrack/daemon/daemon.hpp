@@ -36,6 +36,8 @@ class Daemon {
 
  private:
   struct Impl;
+  static int wait_for_exit(Impl& d);
+  static void log_exit(Impl& d);
   std::unique_ptr<Impl> impl_;
 };
 

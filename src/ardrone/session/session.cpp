@@ -2,52 +2,27 @@
 
 #include <spdlog/spdlog.h>
 
-#include <asio/ip/address_v4.hpp>
-
 namespace quadtrack::ardrone {
 
-using asio::ip::udp;
-
 Session::Session(asio::io_context& io, const SessionSettings& settings)
-    : core_(settings), at_socket_(io), navdata_socket_(io), timer_(io) {
-  const auto host = asio::ip::make_address_v4(settings.host);
-  at_endpoint_ = udp::endpoint(host, static_cast<std::uint16_t>(settings.at_port));
-  navdata_endpoint_ = udp::endpoint(host, static_cast<std::uint16_t>(settings.navdata_port));
-}
+    : core_(settings), sockets_(io, settings), timer_(io) {}
 
 Session::~Session() { stop(); }
 
 void Session::start() {
-  const auto local = asio::ip::make_address_v4(core_.settings().local_address);
-  for (udp::socket* socket : {&at_socket_, &navdata_socket_}) {
-    socket->open(udp::v4());
-    socket->bind(udp::endpoint(local, 0));
-    socket->non_blocking(true);  // a full send buffer drops the datagram, never waits
-  }
-  local_at_port_ = at_socket_.local_endpoint().port();
-  local_navdata_port_ = navdata_socket_.local_endpoint().port();
-  // Bound to any address: the one the kernel routes to the drone from (a
-  // connected probe socket; no datagram is sent), for the tap's records.
-  asio::ip::address_v4 source = local;
-  if (source.is_unspecified()) {
-    udp::socket probe(at_socket_.get_executor());
-    asio::error_code error;
-    probe.open(udp::v4(), error);
-    if (!error) probe.connect(at_endpoint_, error);
-    if (!error) source = probe.local_endpoint(error).address().to_v4();
-    if (error) source = local;
-  }
-  local_at_ = udp::endpoint(source, local_at_port_);
-  local_navdata_ = udp::endpoint(source, local_navdata_port_);
+  sockets_.open([this](std::span<const std::uint8_t> bytes, TimePoint now) {
+    core_.on_navdata(bytes, now);
+    publish(last_compute_time_s_);
+    change_log_.update(core_.status());
+  });
   running_ = true;
   const TimePoint now = Clock::now();
   core_.start(now);
   next_tick_ = now;
   spdlog::info("ardrone: connecting to {}:{} (AT) / {} (navdata) from local ports {} / {}",
                core_.settings().host, core_.settings().at_port, core_.settings().navdata_port,
-               local_at_port_, local_navdata_port_);
+               sockets_.local_at_port(), sockets_.local_navdata_port());
   publish(0.0);
-  receive();
   tick();
 }
 
@@ -56,11 +31,8 @@ void Session::stop() {
   running_ = false;
   timer_.cancel();
   core_.stop(Clock::now(), output_);
-  for (const AtBatch& datagram : output_.datagrams())
-    send(datagram.bytes(), at_endpoint_, at_socket_);
-  asio::error_code ignored;
-  at_socket_.close(ignored);
-  navdata_socket_.close(ignored);
+  sockets_.send(output_, core_);
+  sockets_.close();
   publish(last_compute_time_s_);  // the counters include the last datagram
 }
 
@@ -95,46 +67,8 @@ TimePoint Session::send_now(const SessionCommand& command) {
   // Held back by the send-rate ceiling (a backlog of poses): the next tick
   // sends this command; otherwise nothing moves the drone now.
   if (!claim_send_now(core_, now)) return TimePoint{};
-  last_at_send_ = TimePoint{};
   next_tick_ = Clock::now();  // tick() schedules the next keep-alive a period from now
-  tick();
-  return last_at_send_;
-}
-
-void Session::report(TapDirection direction, const udp::endpoint& local,
-                     const udp::endpoint& remote, std::span<const std::uint8_t> bytes,
-                     TimePoint time) {
-  TapRecord record;
-  record.transport = TapTransport::kUdp;
-  record.direction = direction;
-  const TapEndpoint l{local.address().to_v4().to_uint(), local.port()};
-  const TapEndpoint r{remote.address().to_v4().to_uint(), remote.port()};
-  record.source = direction == TapDirection::kOut ? l : r;
-  record.destination = direction == TapDirection::kOut ? r : l;
-  record.time = time;
-  record.payload = bytes;
-  tap_->on_datagram(record);
-}
-
-void Session::receive() {
-  navdata_socket_.async_receive_from(
-      asio::buffer(receive_buffer_), sender_, [this](const asio::error_code& error, std::size_t n) {
-        if (!running_ || error == asio::error::operation_aborted) return;
-        if (!error) {
-          const TimePoint now = Clock::now();
-          const std::span<const std::uint8_t> bytes(receive_buffer_.data(), n);
-          if (tap_ != nullptr) report(TapDirection::kIn, local_navdata_, sender_, bytes, now);
-          if (sender_ == navdata_endpoint_) {
-            core_.on_navdata(bytes, now);
-            publish(last_compute_time_s_);
-            log_changes();
-          } else {
-            // Not the drone: counted in the next tick's status (never decoded).
-            ++foreign_;
-          }
-        }
-        receive();
-      });
+  return tick();
 }
 
 void Session::schedule() {
@@ -151,21 +85,7 @@ void Session::schedule() {
   });
 }
 
-void Session::send(std::span<const std::uint8_t> bytes, const udp::endpoint& to,
-                   udp::socket& socket) {
-  asio::error_code error;
-  const TimePoint now = Clock::now();
-  socket.send_to(asio::buffer(bytes.data(), bytes.size()), to, 0, error);
-  if (error) {
-    core_.on_send_error();
-    return;
-  }
-  const bool at = &socket == &at_socket_;
-  if (at) last_at_send_ = now;
-  if (tap_ != nullptr) report(TapDirection::kOut, at ? local_at_ : local_navdata_, to, bytes, now);
-}
-
-void Session::tick() {
+TimePoint Session::tick() {
   const TimePoint start = Clock::now();
   take_requests(start);
   const CommandSlot slot = command_.load();
@@ -174,35 +94,20 @@ void Session::tick() {
   command.hover = slot.hover;
 
   core_.update(start, command, slot.time, output_);
-  static constexpr std::uint8_t kTrigger[4] = {1, 0, 0, 0};  // ARDroneLib's unicast trigger
-  if (output_.send_trigger) send(kTrigger, navdata_endpoint_, navdata_socket_);
-  for (const AtBatch& datagram : output_.datagrams())
-    send(datagram.bytes(), at_endpoint_, at_socket_);
+  const TimePoint sent = sockets_.send(output_, core_);
 
   last_compute_time_s_ = std::chrono::duration<double>(Clock::now() - start).count();
   publish(last_compute_time_s_);
-  log_changes();
+  change_log_.update(core_.status());
   schedule();
+  return sent;
 }
 
 void Session::publish(double compute_time_s) {
   SessionStatus status = core_.status();
-  status.counters.navdata_foreign = foreign_;
+  status.counters.navdata_foreign = sockets_.foreign();
   status.compute_time_s = compute_time_s;
   status_.store(status);
-}
-
-// Transitions only (a few lines per connection), never per packet.
-void Session::log_changes() {
-  const SessionStatus& s = core_.status();
-  if (s.link != logged_link_) {
-    spdlog::info("ardrone: link {} -> {}", to_string(logged_link_), to_string(s.link));
-    logged_link_ = s.link;
-  }
-  if (s.counters.errors != logged_errors_) {
-    spdlog::warn("ardrone: {}", describe_error(s));
-    logged_errors_ = s.counters.errors;
-  }
 }
 
 }  // namespace quadtrack::ardrone

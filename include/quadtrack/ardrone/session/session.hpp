@@ -1,5 +1,5 @@
-// The AR.Drone session over Asio: two UDP sockets on ephemeral local ports
-// (AT and navdata), a 30 ms timer, and the SessionCore state machine. The
+// The AR.Drone session over Asio: its sockets (SessionSockets), a 30 ms
+// timer, and the SessionCore state machine. The
 // io_context thread that runs it is the one owner of the sequence counter
 // and the sockets; other threads talk to it through lock-free slots:
 //
@@ -26,6 +26,7 @@
 #include "quadtrack/ardrone/navdata.hpp"
 #include "quadtrack/ardrone/session/session_core.hpp"
 #include "quadtrack/ardrone/session/session_driver.hpp"
+#include "quadtrack/ardrone/session/session_sockets.hpp"
 #include "quadtrack/common/datagram_tap.hpp"
 #include "quadtrack/common/latest_value.hpp"
 
@@ -60,12 +61,12 @@ class Session {
   // io thread (or before start()): every AT datagram sent and every navdata
   // datagram received is reported to `tap` (nullptr: none), with the local
   // and remote IPv4 endpoints and the read/send time.
-  void set_tap(DatagramTap* tap) { tap_ = tap; }
+  void set_tap(DatagramTap* tap) { sockets_.set_tap(tap); }
   // Thread-safe snapshot of the latest status (navdata included).
   SessionStatus status() const { return status_.load(); }
 
-  std::uint16_t local_at_port() const { return local_at_port_; }
-  std::uint16_t local_navdata_port() const { return local_navdata_port_; }
+  std::uint16_t local_at_port() const { return sockets_.local_at_port(); }
+  std::uint16_t local_navdata_port() const { return sockets_.local_navdata_port(); }
   const SessionSettings& settings() const { return core_.settings(); }
 
  private:
@@ -75,47 +76,25 @@ class Session {
     TimePoint time{};
   };
 
-  void receive();
   void schedule();
-  void tick();
+  TimePoint tick();  // returns when its last AT datagram left (TimePoint{}: none)
   void take_requests(TimePoint now);
-  void report(TapDirection direction, const asio::ip::udp::endpoint& local,
-              const asio::ip::udp::endpoint& remote, std::span<const std::uint8_t> bytes,
-              TimePoint time);
-  void send(std::span<const std::uint8_t> bytes, const asio::ip::udp::endpoint& to,
-            asio::ip::udp::socket& socket);
   void publish(double compute_time_s);
-  void log_changes();
 
   SessionCore core_;
-  asio::ip::udp::socket at_socket_;
-  asio::ip::udp::socket navdata_socket_;
+  SessionSockets sockets_;
   asio::steady_timer timer_;
-  asio::ip::udp::endpoint at_endpoint_;
-  asio::ip::udp::endpoint navdata_endpoint_;
-  asio::ip::udp::endpoint sender_;
-  std::array<std::uint8_t, kMaxNavdataBytes + 1> receive_buffer_{};  // +1: detect oversized
   SessionOutput output_;
   TimePoint next_tick_{};
   bool running_ = false;
-  std::uint16_t local_at_port_ = 0;
-  std::uint16_t local_navdata_port_ = 0;
 
   LatestValue<CommandSlot> command_;
   std::atomic<std::uint32_t> pending_requests_{0};                       // bit per FlightRequest
   std::array<std::atomic<std::uint32_t>, kRequestKinds> request_ids_{};  // latest id per kind
   std::atomic<std::uint32_t> request_counter_{0};
-  DatagramTap* tap_ = nullptr;
-  asio::ip::udp::endpoint local_at_;  // the real local address (not 0.0.0.0), for the tap
-  asio::ip::udp::endpoint local_navdata_;
-  TimePoint last_at_send_{};
-  std::uint64_t foreign_ = 0;  // navdata-socket datagrams not from the drone
   double last_compute_time_s_ = 0.0;
   LatestValue<SessionStatus> status_;
-
-  // For logging transitions (io thread only).
-  LinkState logged_link_ = LinkState::kIdle;
-  std::uint64_t logged_errors_ = 0;
+  SessionChangeLog change_log_;  // io thread only
 };
 
 }  // namespace quadtrack::ardrone
