@@ -74,9 +74,9 @@ control:
     enabled: true          # true | false; default true (the presets ramp/square turn it off)
     integral: continuous   # continuous (I = integral of e dt, K_I in 1/s) | per_sample (I = sum of e per tick); default continuous
     x: {kp: 2.0, ki: 0.001}  # K_P [0, 100], K_I [0, 100]; the paper's x channel (default 2, 0.001)
-    y: {kp: 3.0, ki: 0.001}  # the paper's y channel (default 3, 0.001)
-    z: {kp: 0.0, ki: 0.0}    # default 0, 0: w passes through
-    yaw: {kp: 0.0, ki: 0.0}  # default 0, 0: w passes through
+    y: {kp: 3.0, ki: 0.001}  # K_P [0, 100], K_I [0, 100]; the paper's y channel (default 3, 0.001)
+    z: {kp: 0.0, ki: 0.0}    # K_P [0, 100], K_I [0, 100]; default 0, 0: w passes through
+    yaw: {kp: 0.0, ki: 0.0}  # K_P [0, 100], K_I [0, 100]; default 0, 0: w passes through
     max_shift_m: 1.0       # m, [0, 100]; clamp of |x_des - w| per position channel (integrator frozen while clamped); default 1
     max_shift_rad: 0.5     # rad, [0, 3.2]; the same for yaw; default 0.5
     along_track_ki: 0.0    # 1/s (continuous) or 1/tick (per_sample), [0, 100]; beyond the paper: an integral of the error along the reference's horizontal direction of motion, kept across segments (a drone slower than the model lags the same on every edge) and applied along the present direction; clamped at max_shift_m; 0 = off (default)

@@ -91,6 +91,7 @@ if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
              COMMAND ${QUADTRACK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tune/test_tune.py ${case}
                      --tool ${PROJECT_SOURCE_DIR}/tools/quadtrack-tune
                      --sim $<TARGET_FILE:quadtrack-sim> --config-dir ${PROJECT_SOURCE_DIR}/config
+                     --quadtrackd $<TARGET_FILE:quadtrackd>
                      --work ${CMAKE_CURRENT_BINARY_DIR}/tune/${case})
     set_tests_properties(tune-${case} PROPERTIES TIMEOUT 900)
   endforeach()

@@ -464,6 +464,11 @@ std::string Config::get_path(const std::string& key, const std::string& default_
 
 std::string Config::get_enum(const std::string& key, const std::string& default_value,
                              std::initializer_list<std::string_view> allowed) const {
+  return get_enum(key, default_value, std::vector<std::string_view>(allowed));
+}
+
+std::string Config::get_enum(const std::string& key, const std::string& default_value,
+                             const std::vector<std::string_view>& allowed) const {
   const std::string value = get_string(key, default_value);
   std::string names;
   for (const auto& name : allowed) {

@@ -25,22 +25,20 @@ const char* to_string(TpcResult result) {
 }
 
 TpcSettings TpcSettings::from_config(const config::Config& c, const std::string& prefix) {
-  const TpcSettings d;
+  const config::SchemaReader r(c, kTpcSchema, prefix);
   TpcSettings s;
-  s.enabled = c.get_bool(prefix + ".enabled", d.enabled);
-  s.integral = c.get_enum(prefix + ".integral", to_string(d.integral),
-                          {"continuous", "per_sample"}) == std::string("continuous")
-                   ? IntegralForm::kContinuous
-                   : IntegralForm::kPerSample;
+  s.enabled = r.flag("enabled");
+  s.integral =
+      r.choice("integral") == "continuous" ? IntegralForm::kContinuous : IntegralForm::kPerSample;
   static constexpr const char* kChannels[4] = {"x", "y", "z", "yaw"};
   for (std::size_t i = 0; i < 4; ++i) {
-    const std::string channel = prefix + "." + kChannels[i];
-    s.gains[i].kp = c.get_double(channel + ".kp", d.gains[i].kp, 0, 100);
-    s.gains[i].ki = c.get_double(channel + ".ki", d.gains[i].ki, 0, 100);
+    const std::string channel = kChannels[i];
+    s.gains[i].kp = r.number(channel + ".kp");
+    s.gains[i].ki = r.number(channel + ".ki");
   }
-  s.max_shift_m = c.get_double(prefix + ".max_shift_m", d.max_shift_m, 0, 100);
-  s.max_shift_rad = c.get_double(prefix + ".max_shift_rad", d.max_shift_rad, 0, 3.2);
-  s.along_track_ki = c.get_double(prefix + ".along_track_ki", d.along_track_ki, 0, 100);
+  s.max_shift_m = r.number("max_shift_m");
+  s.max_shift_rad = r.number("max_shift_rad");
+  s.along_track_ki = r.number("along_track_ki");
   return s;
 }
 

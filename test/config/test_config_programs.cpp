@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <nlohmann/json.hpp>
 #include <vector>
 
+#include "quadtrack/daemon/daemon_schema.hpp"
 #include "support/process.hpp"
 
 namespace {
@@ -141,4 +143,19 @@ TEST_CASE("programs: extends on the command line and a key with a trailing dot a
     check_refused(program, run(program, {"--set", "control.rate_hz.=1"}),
                   "control.rate_hz.: empty component in key path");
   }
+}
+
+TEST_CASE("quadtrackd --print-schema: the schemas as JSON on stdout and exit 0") {
+  const auto result = quadtrack::test::run_process(QUADTRACK_BINARY_DIR "/quadtrackd",
+                                                   {"--print-schema"}, std::chrono::seconds(60));
+  INFO("stderr: " << result.err);
+  CHECK(result.status.exited);
+  CHECK(result.status.code == 0);
+  CHECK(result.err.empty());
+  CHECK(result.out == quadtrack::daemon::schema_json(quadtrack::daemon::daemon_schema()));
+  const auto json = nlohmann::json::parse(result.out);
+  bool kp = false;
+  for (const auto& key : json.at("keys"))
+    kp = kp || (key.at("key") == "control.tpc.x.kp" && key.at("max") == 100.0);
+  CHECK(kp);
 }

@@ -4,7 +4,6 @@
 // for with the caller's default (Config::defaults_asked), so reading every program's
 // settings from an empty config gives what the code reads, and its defaults.
 #include <catch2/catch.hpp>
-#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -16,8 +15,12 @@
 #include "quadtrack/sim/flight.hpp"
 #include "quadtrack/sim/sim_faults.hpp"
 #include "quadtrack/sim/vrpn_server_settings.hpp"
+#include "support/yaml_values.hpp"
 
 using namespace quadtrack;
+using test::at;
+using test::same_value;
+using test::text;
 
 namespace {
 
@@ -55,53 +58,6 @@ std::vector<Program> programs() {
 bool in_sections(const std::string& key, const std::vector<std::string>& sections) {
   for (const auto& s : sections)
     if (key == s || key.rfind(s + ".", 0) == 0) return true;
-  return false;
-}
-
-// The node at a dotted key of a YAML tree (undefined if absent). reset(), not
-// operator=: assigning a yaml-cpp node overwrites the node it refers to.
-YAML::Node at(const YAML::Node& root, const std::string& key) {
-  YAML::Node node;
-  node.reset(root);
-  std::size_t begin = 0;
-  while (begin <= key.size()) {
-    const std::size_t end = std::min(key.find('.', begin), key.size());
-    if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-    const YAML::Node& current = node;  // const: a lookup never inserts
-    const YAML::Node child = current[key.substr(begin, end - begin)];
-    if (!child.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
-    node.reset(child);
-    begin = end + 1;
-  }
-  return node;
-}
-
-std::string text(const YAML::Node& node) {
-  YAML::Emitter out;
-  out << YAML::Flow << node;
-  return out.c_str();
-}
-
-// Numbers compare as numbers (0.2 and 2e-1 are one default), the rest as text.
-bool same_scalar(const YAML::Node& a, const YAML::Node& b) {
-  double x = 0;
-  double y = 0;
-  if (YAML::convert<double>::decode(a, x) && YAML::convert<double>::decode(b, y))
-    return std::abs(x - y) <= 1e-12 * std::max({1.0, std::abs(x), std::abs(y)});
-  bool p = false;
-  bool q = false;
-  if (YAML::convert<bool>::decode(a, p) && YAML::convert<bool>::decode(b, q)) return p == q;
-  return a.Scalar() == b.Scalar();
-}
-
-bool same_value(const YAML::Node& code, const YAML::Node& documented) {
-  if (code.IsScalar() && documented.IsScalar()) return same_scalar(code, documented);
-  if (code.IsSequence() && documented.IsSequence()) {
-    if (code.size() != documented.size()) return false;
-    for (std::size_t i = 0; i < code.size(); ++i)
-      if (!same_value(code[i], documented[i])) return false;
-    return true;
-  }
   return false;
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """ctest cases of tools/quadtrack-tune.
 
-usage: test_tune.py CASE --tool TOOL [--sim QUADTRACK_SIM] --config-dir DIR --work DIR
+usage: test_tune.py CASE --tool TOOL [--sim QUADTRACK_SIM] [--quadtrackd QUADTRACKD]
+                    --config-dir DIR --work DIR
 CASE: synthetic | sim-kinematic | sim-paper | bad-input
 
 Where the fitted T and delay come from:
@@ -44,8 +45,13 @@ def check(condition, what):
         failures.append(what)
 
 
+QUADTRACKD = None  # --quadtrackd: the schema the tool takes its gain bound from
+
+
 def run_tool(tool, *args):
-    p = subprocess.run([sys.executable, tool, *args], capture_output=True, text=True, timeout=600)
+    extra = ["--quadtrackd", QUADTRACKD] if QUADTRACKD and "--quadtrackd" not in args else []
+    p = subprocess.run([sys.executable, tool, *args, *extra], capture_output=True, text=True,
+                       timeout=600)
     return p.returncode, p.stdout, p.stderr
 
 
@@ -111,6 +117,29 @@ def case_synthetic(args):
             check(abs(r["T_s"][c] - T) <= 0.10 * T,
                   f"synthetic T_{c} = {T} s, L = {L} s: fitted {r['T_s'][c]} s (10 %)")
         check(abs(r["delay_s"] - L) <= 0.020, f"synthetic L = {L} s: fitted {r['delay_s']} s (20 ms)")
+    schema_bounds_gains(args, path, r)
+
+
+def schema_bounds_gains(args, path, r):
+    """The gain bound is the daemon's (quadtrackd --print-schema), not a copy: a
+    quadtrackd whose schema allows at most 0.5 gets proposals within 0.5."""
+    bound = 0.5
+    check(max(r["kp"]["x"], r["ki"]["x"], r["kp"]["y"], r["ki"]["y"]) > bound,
+          f"with the real schema a gain is above {bound}: {r['kp']}, {r['ki']}")
+    fake = os.path.join(args.work, "fake-quadtrackd")
+    keys = [{"key": f"control.tpc.{c}.{g}", "type": "number", "default": 0, "min": 0,
+             "max": bound} for c in "xy" for g in ("kp", "ki")]
+    keys.append({"key": "control.tpc.max_shift_m", "type": "number", "default": 1.0, "min": 0,
+                 "max": 100})
+    with open(fake, "w") as f:
+        f.write(f"#!{sys.executable}\nprint({json.dumps(json.dumps({'keys': keys}))})\n")
+    os.chmod(fake, 0o755)
+    bounded = tune(args.tool, path, "--quadtrackd", fake)
+    check(max(bounded["kp"]["x"], bounded["ki"]["x"], bounded["kp"]["y"], bounded["ki"]["y"])
+          <= bound + 1e-9, f"with a schema bound of {bound}: {bounded['kp']}, {bounded['ki']}")
+    rc, out, err = run_tool(args.tool, path, "--quadtrackd", os.path.join(args.work, "nope"))
+    check(rc == 1 and out == "" and "--print-schema" in err and len(err.strip().splitlines()) == 1,
+          f"a quadtrackd that is not there: exit {rc}, one line: {err.strip()!r}")
 
 
 # --- simulated flights ------------------------------------------------------------
@@ -240,9 +269,12 @@ def main():
     p.add_argument("case", choices=("synthetic", "sim-kinematic", "sim-paper", "bad-input"))
     p.add_argument("--tool", required=True)
     p.add_argument("--sim")
+    p.add_argument("--quadtrackd")
     p.add_argument("--config-dir")
     p.add_argument("--work", required=True)
     args = p.parse_args()
+    global QUADTRACKD
+    QUADTRACKD = args.quadtrackd
     os.makedirs(args.work, exist_ok=True)
     {"synthetic": case_synthetic, "sim-kinematic": case_sim_kinematic,
      "sim-paper": case_sim_paper, "bad-input": case_bad_input}[args.case](args)

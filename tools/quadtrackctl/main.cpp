@@ -3,7 +3,7 @@
 //   quadtrackctl [--socket PATH] status [--json] | takeoff | land | hold |
 //                mission NAME | emergency | reset
 //
-// The socket is --socket, else $QUADTRACK_SOCKET, else /run/quadtrack/ctl.sock.
+// The socket is --socket, else $QUADTRACK_SOCKET, else daemon.socket's default.
 // Exit: 0 done (a flight request: the supervisor accepted it); 1 the daemon
 // answered with an error or the supervisor refused it (the reason is printed);
 // 64 usage; 69 the daemon is not running (or does not answer, or stays busy:
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "quadtrack/daemon/io/control_protocol.hpp"
+#include "quadtrack/daemon/io/control_socket_schema.hpp"
 #include "transport.hpp"
 
 namespace {
@@ -31,12 +32,15 @@ using quadtrackctl::kExitUnavailable;
 using quadtrackctl::kExitUsage;
 
 constexpr int kExitRefused = 1;
-constexpr const char* kDefaultSocket = "/run/quadtrack/ctl.sock";
+// The daemon's default (daemon/io/control_socket_schema.hpp).
+constexpr std::string_view kDefaultSocket = quadtrack::daemon::kControlSocketSchema.text("socket");
 
-constexpr const char* kUsage =
-    "usage: quadtrackctl [--socket PATH] status [--json] | takeoff | land | hold |\n"
-    "                    mission NAME | emergency | reset\n"
-    "  the socket defaults to $QUADTRACK_SOCKET, then /run/quadtrack/ctl.sock\n";
+std::string usage() {
+  return "usage: quadtrackctl [--socket PATH] status [--json] | takeoff | land | hold |\n"
+         "                    mission NAME | emergency | reset\n"
+         "  the socket defaults to $QUADTRACK_SOCKET, then " +
+         std::string(kDefaultSocket) + "\n";
+}
 
 struct Args {
   std::string socket;
@@ -45,7 +49,7 @@ struct Args {
 
 bool parse_args(int argc, char** argv, Args& args) {
   const char* env = std::getenv("QUADTRACK_SOCKET");
-  args.socket = env != nullptr && *env != '\0' ? env : kDefaultSocket;
+  args.socket = env != nullptr && *env != '\0' ? std::string(env) : std::string(kDefaultSocket);
   std::vector<std::string_view> words;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
@@ -149,7 +153,8 @@ void print_human(const nlohmann::json& s) {
               text(s, "drone_link").c_str());
   std::printf("distance:        %s\n", figure(s, "d_m", "%.3f m").c_str());
   std::printf("battery:         %s\n", figure(s, "battery_pct", "%.0f %%").c_str());
-  std::printf("pose age:        %s    navdata age: %s\n", figure(s, "pose_age_ms", "%.1f ms").c_str(),
+  std::printf("pose age:        %s    navdata age: %s\n",
+              figure(s, "pose_age_ms", "%.1f ms").c_str(),
               figure(s, "navdata_age_ms", "%.1f ms").c_str());
   const std::string target = text(s, "target_state");
   if (!target.empty())
@@ -188,7 +193,7 @@ void print_human(const nlohmann::json& s) {
 int main(int argc, char** argv) {
   Args args;
   if (!parse_args(argc, argv, args)) {
-    std::fputs(kUsage, stderr);
+    std::fputs(usage().c_str(), stderr);
     return kExitUsage;
   }
   std::string reply;

@@ -11,6 +11,7 @@
 #include "quadtrack/common/process_signals.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/daemon.hpp"
+#include "quadtrack/daemon/daemon_schema.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack/daemon/io/logging.hpp"
 #include "quadtrack/daemon/io/pcap_recorder.hpp"
@@ -25,6 +26,7 @@ constexpr const char* kDefaultConfig = "/etc/quadtrack/quadtrack.yaml";
 constexpr const char* kUsage =
     "usage: quadtrackd [--config FILE] [--set key=value ...] [--check-config]\n"
     "                  [--log-level trace|debug|info|warn|error] [--record FILE.pcap] [--version]\n"
+    "       quadtrackd --print-schema   (every config key: type, default, range, unit, doc; JSON)\n"
     "  FILE defaults to $QUADTRACK_CONFIG, then /etc/quadtrack/quadtrack.yaml;\n"
     "  QUADTRACK_SET=\"key=value;key=value\" applies before --set.\n"
     "signals:\n"
@@ -38,6 +40,7 @@ struct Args {
   std::vector<std::string> sets;
   bool check_config = false;
   bool version = false;
+  bool print_schema = false;
   spdlog::level::level_enum log_level = spdlog::level::info;
   std::string record;
 };
@@ -63,6 +66,8 @@ bool parse(int argc, char** argv, Args& args) {
       args.check_config = true;
     } else if (a == "--version") {
       args.version = true;
+    } else if (a == "--print-schema") {
+      args.print_schema = true;
     } else if (a == "--log-level") {
       std::string level, error;
       if (!value(level)) return false;
@@ -143,6 +148,10 @@ int main(int argc, char** argv) {
   }
   if (args.version) {
     std::cout << "quadtrackd " << QUADTRACK_VERSION << "\n";
+    return 0;
+  }
+  if (args.print_schema) {
+    std::cout << daemon::schema_json(daemon::daemon_schema());
     return 0;
   }
   // Before the logger's thread starts: no thread may take a signal with its

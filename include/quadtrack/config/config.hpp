@@ -87,6 +87,8 @@ class Config {
   std::string get_path(const std::string& key, const std::string& default_value) const;
   std::string get_enum(const std::string& key, const std::string& default_value,
                        std::initializer_list<std::string_view> allowed) const;
+  std::string get_enum(const std::string& key, const std::string& default_value,
+                       const std::vector<std::string_view>& allowed) const;
   // A fixed-size list of numbers, each within [min, max].
   std::vector<double> get_doubles(const std::string& key, const std::vector<double>& default_value,
                                   double min, double max) const;

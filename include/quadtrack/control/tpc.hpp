@@ -18,6 +18,7 @@
 #include <string>
 
 #include "quadtrack/control/reference.hpp"
+#include "quadtrack/control/tpc_schema.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -42,17 +43,21 @@ enum class TpcResult : std::uint8_t {
 const char* to_string(TpcResult result);
 
 struct TpcSettings {
-  bool enabled = true;
-  IntegralForm integral = IntegralForm::kContinuous;
-  // x, y, z, yaw. The paper's K_P,x = 2, K_I,x = 0.001, K_P,y = 3, K_I,y = 0.001;
-  // z and yaw pass w through.
-  std::array<TpcGains, 4> gains{{{2.0, 0.001}, {3.0, 0.001}, {0.0, 0.0}, {0.0, 0.0}}};
-  double max_shift_m = 1.0;     // per position channel, and the along-track shift
-  double max_shift_rad = 0.5;   // yaw channel
-  double along_track_ki = 0.0;  // 1/s (continuous) or 1/tick (per_sample); 0: off
+  // Defaults and ranges: control/tpc_schema.hpp.
+  bool enabled = kTpcSchema.flag("enabled");
+  IntegralForm integral = kTpcSchema.choice("integral") == "continuous"
+                              ? IntegralForm::kContinuous
+                              : IntegralForm::kPerSample;
+  // x, y, z, yaw.
+  std::array<TpcGains, 4> gains{{{kTpcSchema.number("x.kp"), kTpcSchema.number("x.ki")},
+                                 {kTpcSchema.number("y.kp"), kTpcSchema.number("y.ki")},
+                                 {kTpcSchema.number("z.kp"), kTpcSchema.number("z.ki")},
+                                 {kTpcSchema.number("yaw.kp"), kTpcSchema.number("yaw.ki")}}};
+  double max_shift_m = kTpcSchema.number("max_shift_m");  // per position channel, and along-track
+  double max_shift_rad = kTpcSchema.number("max_shift_rad");    // yaw channel
+  double along_track_ki = kTpcSchema.number("along_track_ki");  // 1/s or 1/tick; 0: off
 
-  // Reads `<prefix>.enabled`, `.integral`, `.x.kp`, `.x.ki` (and y, z, yaw), `.max_shift_m`,
-  // `.max_shift_rad`, `.along_track_ki`.
+  // Reads the keys of kTpcSchema below `prefix`.
   static TpcSettings from_config(const config::Config& config,
                                  const std::string& prefix = "control.tpc");
 };

@@ -30,23 +30,22 @@ constexpr const char* kUrgentTemporarySuffix = ".urgent~";
 }  // namespace
 
 ControlSocketSettings ControlSocketSettings::from_config(const config::Config& config) {
+  const config::SchemaReader r(config, kControlSocketSchema, "daemon");
   ControlSocketSettings s;
-  s.path = config.get_string("daemon.socket", s.path);
+  s.path = r.text("socket");
   static_assert(kMaxControlSocketPath + std::string_view(kUrgentTemporarySuffix).size() ==
                 sizeof(sockaddr_un::sun_path) - 1);
-  if (s.path.empty()) throw config::ConfigError("daemon.socket", "must name a path");
+  if (s.path.empty()) throw config::ConfigError(r.key("socket"), "must name a path");
   if (s.path.size() > kMaxControlSocketPath) {
-    throw config::ConfigError("daemon.socket",
+    throw config::ConfigError(r.key("socket"),
                               "'" + s.path + "' is " + std::to_string(s.path.size()) +
                                   " bytes, at most " + std::to_string(kMaxControlSocketPath) +
                                   " (a Unix socket path allows 107, and the urgent socket beside "
                                   "it needs 8 more)");
   }
-  s.max_clients = config.get_int("daemon.control.max_clients", s.max_clients, 1, 1024);
-  s.idle_timeout_s =
-      config.get_double("daemon.control.idle_timeout_s", s.idle_timeout_s, 0.01, 3600.0);
-  s.request_timeout_s =
-      config.get_double("daemon.control.request_timeout_s", s.request_timeout_s, 0.01, 3600.0);
+  s.max_clients = r.integer("control.max_clients");
+  s.idle_timeout_s = r.number("control.idle_timeout_s");
+  s.request_timeout_s = r.number("control.request_timeout_s");
   return s;
 }
 

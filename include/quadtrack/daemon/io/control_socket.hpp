@@ -36,6 +36,7 @@
 #include <string>
 
 #include "quadtrack/daemon/io/control_protocol.hpp"
+#include "quadtrack/daemon/io/control_socket_schema.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -44,14 +45,15 @@ class Config;
 namespace quadtrack::daemon {
 
 struct ControlSocketSettings {
-  std::string path = "/run/quadtrack/ctl.sock";  // daemon.socket
-  int max_clients = 8;                           // daemon.control.max_clients, [1, 1024]
-  // daemon.control.idle_timeout_s, [0.01, 3600]: each request must be complete
-  // (and its reply read) within this of connecting or of the previous reply.
-  double idle_timeout_s = 10.0;
-  // daemon.control.request_timeout_s, [0.01, 3600]: a request begun (its
-  // first byte read) must be complete within this (and the idle timeout).
-  double request_timeout_s = 1.0;
+  // Defaults and ranges: daemon/io/control_socket_schema.hpp.
+  std::string path{kControlSocketSchema.text("socket")};
+  int max_clients = kControlSocketSchema.integer("control.max_clients");
+  // Each request must be complete (and its reply read) within this of
+  // connecting or of the previous reply.
+  double idle_timeout_s = kControlSocketSchema.number("control.idle_timeout_s");
+  // A request begun (its first byte read) must be complete within this (and
+  // the idle timeout).
+  double request_timeout_s = kControlSocketSchema.number("control.request_timeout_s");
 
   // Reads and validates daemon.socket and daemon.control.*; throws
   // config::ConfigError naming the key.
