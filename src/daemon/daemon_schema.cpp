@@ -2,13 +2,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "quadtrack/control/nmpc/nmpc_schema.hpp"
 #include "quadtrack/control/tpc_schema.hpp"
 #include "quadtrack/daemon/io/control_socket_schema.hpp"
+#include "quadtrack/model/model_schema.hpp"
 
 namespace quadtrack::daemon {
 
 std::vector<config::Mount> daemon_schema() {
   return {
+      {"model", &model::kModelSchema},
+      {"control.nmpc", &control::kNmpcSchema},
       {"control.tpc", &control::kTpcSchema},
       {"daemon", &kControlSocketSchema},
   };

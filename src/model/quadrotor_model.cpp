@@ -2,18 +2,18 @@
 
 #include <cmath>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 
 namespace quadtrack::model {
 
 ModelParameters ModelParameters::from_config(const config::Config& config,
                                              const std::string& prefix) {
-  const ModelParameters d;
+  const config::SchemaReader r(config, kModelSchema, prefix);
   ModelParameters p;
-  p.velocity_damping = config.get_double(prefix + ".velocity_damping", d.velocity_damping, -50, 0);
-  p.velocity_gain = config.get_double(prefix + ".velocity_gain", d.velocity_gain, 1e-3, 100);
-  p.climb_gain = config.get_double(prefix + ".climb_gain", d.climb_gain, 1e-3, 100);
-  p.yaw_rate_gain = config.get_double(prefix + ".yaw_rate_gain", d.yaw_rate_gain, 1e-3, 100);
+  p.velocity_damping = r.number("velocity_damping");
+  p.velocity_gain = r.number("velocity_gain");
+  p.climb_gain = r.number("climb_gain");
+  p.yaw_rate_gain = r.number("yaw_rate_gain");
   return p;
 }
 

@@ -28,7 +28,7 @@ static_assert(kSchema.integer("count") == 8);
 static_assert(kSchema.flag("on"));
 static_assert(kSchema.text("name") == "/run/x.sock");
 static_assert(kSchema.choice("mode") == "fast");
-static_assert(kSchema.element("q", 2) == 3);
+static_assert(kSchema.list<3>("q") == std::array<double, 3>{1, 2, 3});
 
 std::string error_of(const std::function<void()>& read) {
   try {
@@ -48,6 +48,8 @@ TEST_CASE("schema reader: an absent key is the table's default and is recorded a
   CHECK(r.integer("count") == 8);
   CHECK(r.number("gain.kp") == 2.0);
   CHECK(r.numbers("q") == std::vector<double>{1, 2, 3});
+  CHECK(r.list<3>("q") == std::array<double, 3>{1, 2, 3});
+  CHECK_THROWS_AS(r.list<2>("q"), std::logic_error);
   CHECK(r.text("name") == "/run/x.sock");
   CHECK(r.path("file") == "data.csv");
   CHECK(r.choice("mode") == "fast");

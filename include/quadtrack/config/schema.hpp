@@ -10,11 +10,13 @@
 // - test/docs holds config/default.yaml (default, unit, range) to the tables.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -131,10 +133,13 @@ struct Schema {
   consteval std::string_view choice(std::string_view name) const {
     return at(name, KeyType::kEnum).text;
   }
-  consteval double element(std::string_view name, std::size_t i) const {
+  template <std::size_t n>
+  consteval std::array<double, n> list(std::string_view name) const {
     const Key& key = at(name, KeyType::kNumbers);
-    if (i >= key.list_size) throw "no such element in the list default";
-    return key.list[i];
+    if (key.list_size != n) throw "the list default has another length";
+    std::array<double, n> out{};
+    for (std::size_t i = 0; i < n; ++i) out[i] = key.list[i];
+    return out;
   }
 };
 
@@ -164,6 +169,15 @@ class SchemaReader {
   // depends on another key): the table's range is the outer one.
   double number(std::string_view name, double min, double max) const;
   std::vector<double> numbers(std::string_view name) const;
+  template <std::size_t n>
+  std::array<double, n> list(std::string_view name) const {
+    const auto values = numbers(name);  // as long as the default: n, or a defect
+    if (values.size() != n)
+      throw std::logic_error("config schema: " + key(name) + " is no list of " + std::to_string(n));
+    std::array<double, n> out{};
+    std::copy(values.begin(), values.end(), out.begin());
+    return out;
+  }
   std::string text(std::string_view name) const;
   std::string path(std::string_view name) const;
   std::string choice(std::string_view name) const;

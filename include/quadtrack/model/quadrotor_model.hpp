@@ -8,6 +8,8 @@
 #include <cmath>
 #include <string>
 
+#include "quadtrack/model/model_schema.hpp"
+
 namespace quadtrack::config {
 class Config;
 }
@@ -26,10 +28,11 @@ enum StateIndex : int { kX = 0, kY = 1, kZ = 2, kPsi = 3, kVx = 4, kVy = 5 };
 enum ControlIndex : int { kUf = 0, kUs = 1, kUz = 2, kUpsi = 3 };
 
 struct ModelParameters {
-  double velocity_damping = -0.5092;  // 1/s, d(v_V)/dt per v_V
-  double velocity_gain = 1.458;       // m/s^2 per unit u_f / u_s
-  double climb_gain = 1.0;            // m/s per unit u_z
-  double yaw_rate_gain = 1.6;         // rad/s per unit u_psi
+  // Defaults and ranges: model/model_schema.hpp.
+  double velocity_damping = kModelSchema.number("velocity_damping");  // 1/s, d(v_V)/dt per v_V
+  double velocity_gain = kModelSchema.number("velocity_gain");        // m/s^2 per unit u_f / u_s
+  double climb_gain = kModelSchema.number("climb_gain");              // m/s per unit u_z
+  double yaw_rate_gain = kModelSchema.number("yaw_rate_gain");        // rad/s per unit u_psi
 
   // Reads `<prefix>.velocity_damping` etc.; throws ConfigError on bad values.
   static ModelParameters from_config(const config::Config& config, const std::string& prefix);

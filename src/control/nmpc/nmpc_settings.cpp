@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
 
 namespace quadtrack::control {
@@ -21,46 +21,28 @@ std::string list(const std::array<double, n>& values) {
   return text + "]";
 }
 
-// A config list of exactly n numbers in [min, max].
-template <std::size_t n>
-std::array<double, n> get_array(const config::Config& config, const std::string& key,
-                                const std::array<double, n>& default_value, double min,
-                                double max) {
-  const auto values = config.get_doubles(
-      key, std::vector<double>(default_value.begin(), default_value.end()), min, max);
-  std::array<double, n> out{};
-  std::copy(values.begin(), values.end(), out.begin());
-  return out;
-}
-
 }  // namespace
 
 NmpcSettings NmpcSettings::from_config(const config::Config& config, const std::string& prefix) {
-  const NmpcSettings d;
-  const auto key = [&](const char* name) { return prefix + "." + name; };
+  const config::SchemaReader r(config, kNmpcSchema, prefix);
   NmpcSettings s;
-  s.horizon_s = config.get_double(key("horizon_s"), d.horizon_s, 0.01, 30);
-  s.horizon_alpha = config.get_double(key("horizon_alpha"), d.horizon_alpha, 0.01, 1000);
-  s.steps = config.get_int(key("steps"), d.steps, 1, 500);
-  s.gmres_iterations = config.get_int(key("gmres_iterations"), d.gmres_iterations, 1, 100);
-  s.zeta = config.get_double(key("zeta"), d.zeta, 0.01, 1e6);
-  s.q = get_array(config, key("q"), d.q, 0, 1e6);
-  s.r = get_array(config, key("r"), d.r, 1e-6, 1e6);
-  s.qf = get_array(config, key("qf"), d.qf, 0, 1e6);
-  s.dummy_weight = config.get_double(key("dummy_weight"), d.dummy_weight, 1e-6, 10);
-  s.jacobian =
-      config.get_enum(key("jacobian"), "analytic", {"analytic", "finite_difference"}) == "analytic"
-          ? NmpcJacobian::kAnalytic
-          : NmpcJacobian::kFiniteDifference;
-  s.fd_step = config.get_double(key("fd_step"), d.fd_step, 1e-12, 1e-2);
-  s.max_dt_s = config.get_double(key("max_dt_s"), d.max_dt_s, 1e-4, 10);
-  s.init_tolerance = config.get_double(key("init_tolerance"), d.init_tolerance, 1e-14, 1);
-  s.init_max_iterations =
-      config.get_int(key("init_max_iterations"), d.init_max_iterations, 1, 1000);
-  s.init_gmres_iterations =
-      config.get_int(key("init_gmres_iterations"), d.init_gmres_iterations, 1, 1000);
-  s.divergence_threshold =
-      config.get_double(key("divergence_threshold"), d.divergence_threshold, 1e-9, 1e12);
+  s.horizon_s = r.number("horizon_s");
+  s.horizon_alpha = r.number("horizon_alpha");
+  s.steps = r.integer("steps");
+  s.gmres_iterations = r.integer("gmres_iterations");
+  s.zeta = r.number("zeta");
+  s.q = r.list<6>("q");
+  s.r = r.list<4>("r");
+  s.qf = r.list<6>("qf");
+  s.dummy_weight = r.number("dummy_weight");
+  s.jacobian = r.choice("jacobian") == "analytic" ? NmpcJacobian::kAnalytic
+                                                  : NmpcJacobian::kFiniteDifference;
+  s.fd_step = r.number("fd_step");
+  s.max_dt_s = r.number("max_dt_s");
+  s.init_tolerance = r.number("init_tolerance");
+  s.init_max_iterations = r.integer("init_max_iterations");
+  s.init_gmres_iterations = r.integer("init_gmres_iterations");
+  s.divergence_threshold = r.number("divergence_threshold");
   s.model = model::ModelParameters::from_config(config, "model");
   return s;
 }

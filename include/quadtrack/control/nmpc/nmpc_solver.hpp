@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "quadtrack/control/nmpc/nmpc_schema.hpp"
 #include "quadtrack/control/nmpc/stage_targets.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
@@ -34,27 +35,25 @@ enum class NmpcJacobian {
 };
 
 struct NmpcSettings {
-  double horizon_s = 1.0;      // T_f, s (control.nmpc.horizon_s)
-  double horizon_alpha = 1.0;  // 1/s, T(t) = T_f (1 - exp(-alpha t)) (control.nmpc.horizon_alpha)
-  int steps = 20;              // N, forward-Euler steps over the horizon (control.nmpc.steps)
-  int gmres_iterations = 5;    // k_max per update (control.nmpc.gmres_iterations)
-  double zeta = 100.0;         // 1/s, stabilisation gain of the continuation (control.nmpc.zeta)
-  std::array<double, 6> q{1, 1, 8, 3, 1.5, 1.5};  // diag(Q), eq. (8) (control.nmpc.q)
-  std::array<double, 4> r{1.5, 1.5, 3.0, 3.1};    // diag(R), eq. (8) (control.nmpc.r)
-  std::array<double, 6> qf{0, 0, 0, 0, 0, 0};     // diag(Q_f), terminal weight; the paper has none
-  double dummy_weight =
-      0.01;  // r_d of the dummy-input penalty -r_d v_i (control.nmpc.dummy_weight)
-  NmpcJacobian jacobian = NmpcJacobian::kAnalytic;  // control.nmpc.jacobian
-  double fd_step = 1e-8;  // h of the forward differences (control.nmpc.fd_step)
-  double max_dt_s = 0.1;  // s, longest continuation step (control.nmpc.max_dt_s)
-  double init_tolerance =
-      1e-8;  // ||F|| at which the cold-start Newton stops (control.nmpc.init_tolerance)
-  int init_max_iterations =
-      50;  // Newton iterations of the cold start (control.nmpc.init_max_iterations)
-  int init_gmres_iterations =
-      40;  // Krylov dimension per Newton step (control.nmpc.init_gmres_iterations)
-  double divergence_threshold =
-      1e3;                       // ||F|| above this is a fault (control.nmpc.divergence_threshold)
+  // Defaults and ranges: control/nmpc/nmpc_schema.hpp.
+  double horizon_s = kNmpcSchema.number("horizon_s");          // T_f, s
+  double horizon_alpha = kNmpcSchema.number("horizon_alpha");  // 1/s
+  int steps = kNmpcSchema.integer("steps");                    // N
+  int gmres_iterations = kNmpcSchema.integer("gmres_iterations");
+  double zeta = kNmpcSchema.number("zeta");                  // 1/s
+  std::array<double, 6> q = kNmpcSchema.list<6>("q");        // diag(Q), eq. (8)
+  std::array<double, 4> r = kNmpcSchema.list<4>("r");        // diag(R), eq. (8)
+  std::array<double, 6> qf = kNmpcSchema.list<6>("qf");      // diag(Q_f); the paper has none
+  double dummy_weight = kNmpcSchema.number("dummy_weight");  // r_d
+  NmpcJacobian jacobian = kNmpcSchema.choice("jacobian") == "analytic"
+                              ? NmpcJacobian::kAnalytic
+                              : NmpcJacobian::kFiniteDifference;
+  double fd_step = kNmpcSchema.number("fd_step");
+  double max_dt_s = kNmpcSchema.number("max_dt_s");
+  double init_tolerance = kNmpcSchema.number("init_tolerance");
+  int init_max_iterations = kNmpcSchema.integer("init_max_iterations");
+  int init_gmres_iterations = kNmpcSchema.integer("init_gmres_iterations");
+  double divergence_threshold = kNmpcSchema.number("divergence_threshold");
   model::ModelParameters model;  // the prediction model (top-level `model.*`)
 
   // Reads `<prefix>.*` and the top-level `model.*`; throws config::ConfigError
