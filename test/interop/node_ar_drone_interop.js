@@ -76,7 +76,8 @@ async function main() {
   const simExited = new Promise((resolve) => sim.on('exit', resolve));
   sim.on('exit', (code) => { if (client && !stopping) finish(1, `quadtrack-sim exited early (${code})`); });
 
-  const ports = await step('quadtrack-sim serve start-up', 5000, (done) => {
+  // 20 s: an ASan build of quadtrack-sim on a loaded machine took over 5 s to start.
+  const ports = await step('quadtrack-sim serve start-up', 20000, (done) => {
     let text = '';
     sim.stdout.on('data', (chunk) => {
       text += chunk.toString();
