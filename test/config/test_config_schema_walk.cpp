@@ -16,6 +16,7 @@
 
 #include "quadtrack/config/config.hpp"
 #include "support/config_programs.hpp"
+#include "support/sanitizer.hpp"
 
 using namespace quadtrack;
 
@@ -90,11 +91,17 @@ TEST_CASE("schema walk: every key given every kind of node loads or fails with o
   int runs = 0;
   int refused = 0;
   std::map<std::string, int> escaped;  // what else escaped, by program and key
-  for (const char* base : {"sim.yaml", "follow-sim.yaml"}) {
+  // Under ASan (ten times slower: over its 300 s limit on a loaded machine) each
+  // key is walked from one of the two bases, in turn; the release run walks both.
+  const char* const bases[] = {"sim.yaml", "follow-sim.yaml"};
+  for (std::size_t b = 0; b < 2; ++b) {
+    const char* base = bases[b];
     // load_layered(file, {assignment}), with the file read once.
     const config::Config loaded =
         config::load_layered(QUADTRACK_SOURCE_DIR "/config/" + std::string(base), {});
-    for (const auto& [key, node] : keys) {
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (test::kUnderAsan && k % 2 != b) continue;
+      const auto& [key, node] = keys[k];
       for (const auto& [value, kind] : values()) {
         const std::string assignment = key + "=" + value;
         for (const auto& program : list) {
@@ -133,7 +140,7 @@ TEST_CASE("schema walk: every key given every kind of node loads or fails with o
   }
   CHECK(escaped.empty());
   // Some 400 keys x 17 values x 2 bases, most in one program's sections, some in two.
-  CHECK(runs > 18000);
+  CHECK(runs > (test::kUnderAsan ? 9000 : 18000));
   CHECK(refused > runs / 2);
   WARN(runs << " validations, " << refused << " refused with one line");
 }

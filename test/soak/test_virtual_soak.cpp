@@ -13,19 +13,10 @@
 #include "quadtrack/replay/virtual_flight.hpp"
 #include "replay/replay_support.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/sanitizer.hpp"
 
 using namespace quadtrack;
 
-#if defined(__SANITIZE_ADDRESS__)
-#define QUADTRACK_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define QUADTRACK_UNDER_ASAN 1
-#endif
-#endif
-#ifndef QUADTRACK_UNDER_ASAN
-#define QUADTRACK_UNDER_ASAN 0
-#endif
 namespace {
 
 long rss_kib() {
@@ -85,7 +76,7 @@ TEST_CASE(
   const TimePoint t0 = TimePoint{} + std::chrono::seconds(1000);
   // Under ASan the run is for memory errors, which a lap shows as well as 180 laps,
   // and its RSS is not judged (below): 5 minutes, not 150 s of CI time for 30.
-  const double minutes = QUADTRACK_UNDER_ASAN ? 5 : 30;
+  const double minutes = test::kUnderAsan ? 5 : 30;
   Watch watch(t0 + std::chrono::seconds(60), t0);
   replay::VirtualFlightSettings s;
   s.duration_s = minutes * 60;
@@ -121,13 +112,13 @@ TEST_CASE(
     hi = std::max(hi, rss[i]);
   }
   INFO("RSS after 2 min: " << lo << " .. " << hi << " KiB");
-#if QUADTRACK_UNDER_ASAN
-  // ASan keeps freed memory in its quarantine (up to 256 MB), so the RSS of an
-  // ASan build grows with whatever the simulated drone frees: not a figure of
-  // the daemon. The allocation count above is the check there.
-  WARN("ASan build: RSS not judged (quarantine); " << lo << " .. " << hi << " KiB");
-#else
-  CHECK(hi - lo <= 256);
-  CHECK(rss.back() - rss[rss.size() / 2] <= 256);
-#endif
+  if (test::kUnderAsan) {
+    // ASan keeps freed memory in its quarantine (up to 256 MB), so the RSS of an
+    // ASan build grows with whatever the simulated drone frees: not a figure of
+    // the daemon. The allocation count above is the check there.
+    WARN("ASan build: RSS not judged (quarantine); " << lo << " .. " << hi << " KiB");
+  } else {
+    CHECK(hi - lo <= 256);
+    CHECK(rss.back() - rss[rss.size() / 2] <= 256);
+  }
 }
