@@ -18,6 +18,8 @@ void run_controller(control::Controller& controller, const control::ControllerIn
   controller.update(in, out);  // the verdict is also out.result
 }
 
+constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+
 bool flies(ControlDemand demand) {
   return demand == ControlDemand::kHold || demand == ControlDemand::kMission;
 }
@@ -72,8 +74,25 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   const ardrone::SessionStatus& s = *in.session;
   ++counters_.ticks;
   ++(in.cause == TickCause::kPose ? counters_.pose_ticks : counters_.deadline_ticks);
+  Tick tick;
+  tick.now = clock_tick(in, out);
+  if (in.has_pose && !has_pose_) {
+    // The controllers' clock starts here, afresh (see the constructor).
+    origin_ = in.pose.receive_time;
+    for (auto& m : missions_) m.controller->reset();
+    last_navdata_time_ = TimePoint{};  // the navdata at hand is new to them
+  }
+  read_navdata(s, tick, out);
+  tick.t = seconds_since(origin_, tick.now);
+  const control::ControllerInput ci = run_controllers(in, s, tick, out);
+  check_frame(s, tick, out);
+  supervise(in, s, tick, out);
+  make_command(ci, out);
+}
 
-  // Time never goes back for the controllers, the supervisor and the log.
+// Time never goes back for the controllers, the supervisor and the log; the
+// timing figures come from when the tick really began.
+TimePoint FlightLoop::clock_tick(const FlightLoopInput& in, FlightLoopOutput& out) {
   const TimePoint now = has_last_tick_ && in.now < last_now_ ? last_now_ : in.now;
   if (now != in.now) ++counters_.late_ticks;
   last_now_ = now;
@@ -92,30 +111,30 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   }
   has_last_tick_ = true;
   last_tick_ = started;
+  return now;
+}
 
-  if (in.has_pose && !has_pose_) {
-    // The controllers' clock starts here, afresh (see the constructor).
-    origin_ = in.pose.receive_time;
-    for (auto& m : missions_) m.controller->reset();
-    last_navdata_time_ = TimePoint{};  // the navdata at hand is new to them
-  }
-  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
-  out.navdata_age_s = s.has_navdata ? seconds_since(s.navdata_time, now) : kUnknown;
-  const bool new_navdata =
-      s.has_navdata && s.navdata.has_demo && s.navdata_time != last_navdata_time_;
-  if (new_navdata) last_navdata_time_ = s.navdata_time;
+void FlightLoop::read_navdata(const ardrone::SessionStatus& s, Tick& tick, FlightLoopOutput& out) {
+  out.navdata_age_s = s.has_navdata ? seconds_since(s.navdata_time, tick.now) : kUnknown;
+  tick.new_navdata = s.has_navdata && s.navdata.has_demo && s.navdata_time != last_navdata_time_;
+  if (tick.new_navdata) last_navdata_time_ = s.navdata_time;
   // Only a packet of this connection tells the battery: after a loss it is unknown.
-  const bool battery_known = s.has_navdata && s.navdata.has_demo;
-  out.battery_pct = battery_known ? s.navdata.demo.battery_pct : kUnknown;
+  tick.battery_known = s.has_navdata && s.navdata.has_demo;
+  out.battery_pct = tick.battery_known ? s.navdata.demo.battery_pct : kUnknown;
+}
 
-  // Controller, with the supervisor's demand of the previous tick.
-  const double t = seconds_since(origin_, now);
+// The active mission's controller, with the supervisor's demand of the
+// previous tick; the others idle along. Returns the active one's input.
+control::ControllerInput FlightLoop::run_controllers(const FlightLoopInput& in,
+                                                     const ardrone::SessionStatus& s, Tick& tick,
+                                                     FlightLoopOutput& out) {
   control::ControllerInput ci;
-  ci.t_s = t;
+  ci.t_s = tick.t;
   ci.has_pose = in.has_pose;
   if (in.has_pose) ci.pose = pose_measurement(in.pose, origin_);
-  ci.has_velocity = new_navdata;
-  if (new_navdata) ci.velocity = velocity_measurement(s.navdata.demo, s.navdata_time, origin_);
+  ci.has_velocity = tick.new_navdata;
+  if (tick.new_navdata)
+    ci.velocity = velocity_measurement(s.navdata.demo, s.navdata_time, origin_);
   ci.flying = flies(demand_);
   ci.hold = demand_ == ControlDemand::kHold;
   ci.hold_target = hold_target_;
@@ -135,10 +154,11 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
     last_pose_ = in.pose;
     has_pose_ = true;
   }
+  tick.pose_taken = pose_taken;
   if (out.control.pose_result == estimation::MeasurementResult::kJump) ++counters_.poses_refused;
   if (out.control.pose_result == estimation::MeasurementResult::kRelocated)
     ++counters_.pose_relocations;
-  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, now) : kUnknown;
+  out.pose_age_s = has_pose_ ? seconds_since(last_pose_.receive_time, tick.now) : kUnknown;
   if (missions_.size() > 1) {
     // The other missions' estimators (and targets) stay current, so switching is seamless.
     control::ControllerInput idle = ci;
@@ -150,20 +170,24 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
       run_controller(*missions_[i].controller, idle, ignored);
     }
   }
+  return ci;
+}
 
-  // The mocap-frame checks, on the supervisor's state of the previous tick.
+// The mocap-frame checks, on the supervisor's state of the previous tick.
+void FlightLoop::check_frame(const ardrone::SessionStatus& s, const Tick& tick,
+                             FlightLoopOutput& out) {
   FrameCheckInput fi;
-  fi.t_s = t;
+  fi.t_s = tick.t;
   fi.state = state_;
   fi.takeoff_began = takeoff_began_;
-  fi.new_pose = pose_taken;
+  fi.new_pose = tick.pose_taken;
   fi.pose_t_s = seconds_since(origin_, last_pose_.receive_time);
   fi.pose_fresh =
       has_pose_ && out.pose_age_s <= supervisor_.settings().mocap_stale_s;
   fi.pose = has_pose_ ? &last_pose_ : nullptr;
   fi.navdata_fresh = s.has_navdata && s.navdata.has_demo &&
                      out.navdata_age_s <= supervisor_.settings().navdata_stale_s;
-  fi.new_navdata = new_navdata;
+  fi.new_navdata = tick.new_navdata;
   fi.navdata_t_s = seconds_since(origin_, s.navdata_time);
   fi.demo = s.has_navdata && s.navdata.has_demo ? &s.navdata.demo : nullptr;
   fi.drone = drone_state(s.has_navdata, s.navdata);
@@ -171,14 +195,40 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   frame_check_.update(fi, out.frame);
   out.frame_event = out.frame.event != nullptr;
   out.frame_message = out.frame_event ? out.frame.event : "";
+}
 
-  // Supervisor.
+void FlightLoop::supervise(const FlightLoopInput& in, const ardrone::SessionStatus& s,
+                           const Tick& tick, FlightLoopOutput& out) {
   std::size_t candidate = active_;
   if (in.request == SupervisorRequest::kMission && in.mission >= 0 &&
       static_cast<std::size_t>(in.mission) < missions_.size())
     candidate = static_cast<std::size_t>(in.mission);
+  const SupervisorInput si = supervisor_input(in, s, tick, candidate, out);
+  out.result = supervisor_.update(si, out.supervisor);
+  const SupervisorOutput& so = out.supervisor;
+  if (out.result == SupervisorResult::kTransition) ++counters_.transitions;
+  if (so.request_refused) ++counters_.refused_requests;
+  if (in.request == SupervisorRequest::kMission && !so.request_refused && candidate != active_) {
+    active_ = candidate;
+    // Its estimator ran on every tick (above): keep it, or the switch is an
+    // estimate fault (a failsafe tick) in flight.
+    missions_[active_].controller->reset_control();
+  }
+  if (so.start_mission) missions_[active_].controller->start_mission(tick.t);
+  demand_ = so.demand;
+  hold_target_ = so.hold_target;
+  state_ = so.state;
+  takeoff_began_ = so.flight_request == ardrone::FlightRequest::kTakeoff;
+  if (so.request_refused && so.refused_because == TransitionReason::kFrameGround)
+    out.frame_message = frame_check_.ground_message();
+}
+
+SupervisorInput FlightLoop::supervisor_input(const FlightLoopInput& in,
+                                             const ardrone::SessionStatus& s, const Tick& tick,
+                                             std::size_t candidate,
+                                             const FlightLoopOutput& out) const {
   SupervisorInput si;
-  si.now = now;
+  si.now = tick.now;
   si.link_ready = s.link == ardrone::LinkState::kReady;
   si.config_failed = s.link == ardrone::LinkState::kConfigFailed;
   si.drone = drone_state(s.has_navdata, s.navdata);
@@ -194,7 +244,7 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
     si.velocity = {demo.vx_mm_s * 1e-3, demo.vy_mm_s * 1e-3, demo.vz_mm_s * 1e-3};
   }
   // Unknown is not low: the navdata failsafe covers a drone we cannot hear.
-  si.battery_pct = battery_known ? out.battery_pct : 100.0;
+  si.battery_pct = tick.battery_known ? out.battery_pct : 100.0;
   si.controller = flies(demand_) ? controller_verdict(out.control) : ControllerVerdict::kOk;
   si.mission_finished = demand_ == ControlDemand::kMission && out.control.reference.finished;
   si.mission_aborted = demand_ == ControlDemand::kMission && out.control.reference.abort;
@@ -208,24 +258,11 @@ void FlightLoop::update(const FlightLoopInput& in, FlightLoopOutput& out) {
   si.frame_mismatch = out.frame.mismatch;
   si.has_mocap_velocity = out.frame.has_velocity;
   si.mocap_velocity = out.frame.velocity;
-  out.result = supervisor_.update(si, out.supervisor);
-  const SupervisorOutput& so = out.supervisor;
-  if (out.result == SupervisorResult::kTransition) ++counters_.transitions;
-  if (so.request_refused) ++counters_.refused_requests;
-  if (in.request == SupervisorRequest::kMission && !so.request_refused && candidate != active_) {
-    active_ = candidate;
-    // Its estimator ran on every tick (above): keep it, or the switch is an
-    // estimate fault (a failsafe tick) in flight.
-    missions_[active_].controller->reset_control();
-  }
-  if (so.start_mission) missions_[active_].controller->start_mission(t);
-  demand_ = so.demand;
-  hold_target_ = so.hold_target;
-  state_ = so.state;
-  takeoff_began_ = so.flight_request == ardrone::FlightRequest::kTakeoff;
-  if (so.request_refused && so.refused_because == TransitionReason::kFrameGround)
-    out.frame_message = frame_check_.ground_message();
+  return si;
+}
 
+void FlightLoop::make_command(const control::ControllerInput& ci, FlightLoopOutput& out) {
+  const SupervisorOutput& so = out.supervisor;
   out.command = session_command(out.control, so);
   // The controller's first tick under command after a hover is a cold start at
   // horizon 0 (u = 0 exactly): that goes as hover, not as a progressive PCMD of

@@ -167,6 +167,27 @@ class FlightLoop {
   TimePoint origin() const { return origin_; }
 
  private:
+  // What the parts of one tick pass on.
+  struct Tick {
+    TimePoint now{};
+    double t = 0;  // on the controllers' clock
+    bool new_navdata = false;
+    bool battery_known = false;
+    bool pose_taken = false;  // a new pose the estimator took
+  };
+  TimePoint clock_tick(const FlightLoopInput& in, FlightLoopOutput& out);
+  void read_navdata(const ardrone::SessionStatus& s, Tick& tick, FlightLoopOutput& out);
+  control::ControllerInput run_controllers(const FlightLoopInput& in,
+                                           const ardrone::SessionStatus& s, Tick& tick,
+                                           FlightLoopOutput& out);
+  void check_frame(const ardrone::SessionStatus& s, const Tick& tick, FlightLoopOutput& out);
+  void supervise(const FlightLoopInput& in, const ardrone::SessionStatus& s, const Tick& tick,
+                 FlightLoopOutput& out);
+  SupervisorInput supervisor_input(const FlightLoopInput& in, const ardrone::SessionStatus& s,
+                                   const Tick& tick, std::size_t candidate,
+                                   const FlightLoopOutput& out) const;
+  void make_command(const control::ControllerInput& ci, FlightLoopOutput& out);
+
   FlightLoopSettings settings_;
   Supervisor supervisor_;
   std::vector<FlightMission> missions_;
