@@ -16,11 +16,16 @@ TimePoint next_keepalive(SessionTickCause cause, TimePoint due, TimePoint now, D
 }
 
 std::uint32_t SessionDriver::request(FlightRequest request) {
+  if (request == FlightRequest::kNone) return 0;
+  latch(request, ++counter_);
+  return counter_;
+}
+
+void SessionDriver::latch(FlightRequest request, std::uint32_t id) {
   const auto kind = static_cast<std::size_t>(request);
-  if (request == FlightRequest::kNone || kind >= kRequestKinds) return 0;
-  ids_[kind] = ++counter_;
+  if (request == FlightRequest::kNone || kind >= kRequestKinds) return;
+  ids_[kind] = id;
   pending_ |= 1u << kind;
-  return ids_[kind];
 }
 
 void SessionDriver::start(TimePoint t, SessionOutput& out) {

@@ -10,10 +10,9 @@
 //   SessionStatus s = session.status();   // link, request state, error, navdata
 //
 // Flight requests cross threads as a set of pending bits (one per kind, with
-// the id of the latest of each kind), taken by the io thread every tick in
-// the order session_driver.hpp gives (kRequestOrder: emergency first; of
-// take-off and land in one tick, land wins), the order the daemon's flight
-// core uses too.
+// the id of the latest of each kind), handed by the io thread every tick to
+// its SessionDriver, which takes them in kRequestOrder (emergency first; of
+// take-off and land in one tick, land wins), as the daemon's flight core does.
 #pragma once
 
 #include <array>
@@ -67,7 +66,7 @@ class Session {
 
   std::uint16_t local_at_port() const { return sockets_.local_at_port(); }
   std::uint16_t local_navdata_port() const { return sockets_.local_navdata_port(); }
-  const SessionSettings& settings() const { return core_.settings(); }
+  const SessionSettings& settings() const { return driver_.settings(); }
 
  private:
   struct CommandSlot {
@@ -77,15 +76,13 @@ class Session {
   };
 
   void schedule();
-  TimePoint tick();  // returns when its last AT datagram left (TimePoint{}: none)
-  void take_requests(TimePoint now);
+  TimePoint tick(SessionTickCause cause);  // returns when its last AT datagram left ({}: none)
   void publish(double compute_time_s);
 
-  SessionCore core_;
+  SessionDriver driver_;  // the core, driven as the daemon's flight core drives it
   SessionSockets sockets_;
   asio::steady_timer timer_;
   SessionOutput output_;
-  TimePoint next_tick_{};
   bool running_ = false;
 
   LatestValue<CommandSlot> command_;

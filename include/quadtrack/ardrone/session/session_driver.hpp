@@ -62,6 +62,8 @@ class SessionDriver {
   }
   // Latched for the next tick; returns its id (0 for kNone, which latches nothing).
   std::uint32_t request(FlightRequest request);
+  // The same with the caller's id (Session numbers its requests as they come).
+  void latch(FlightRequest request, std::uint32_t id);
 
   // SessionCore::start and its first tick, at once.
   void start(TimePoint t, SessionOutput& out);
