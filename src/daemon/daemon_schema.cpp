@@ -4,17 +4,19 @@
 
 #include "quadtrack/control/nmpc/nmpc_schema.hpp"
 #include "quadtrack/control/tpc_schema.hpp"
+#include "quadtrack/daemon/frame_check_schema.hpp"
 #include "quadtrack/daemon/io/control_socket_schema.hpp"
+#include "quadtrack/daemon/supervisor_schema.hpp"
 #include "quadtrack/model/model_schema.hpp"
 
 namespace quadtrack::daemon {
 
 std::vector<config::Mount> daemon_schema() {
   return {
-      {"model", &model::kModelSchema},
-      {"control.nmpc", &control::kNmpcSchema},
-      {"control.tpc", &control::kTpcSchema},
-      {"daemon", &kControlSocketSchema},
+      {"model", &model::kModelSchema},       {"control.nmpc", &control::kNmpcSchema},
+      {"control.tpc", &control::kTpcSchema}, {"daemon", &kControlSocketSchema},
+      {"supervisor", &kSupervisorSchema},    {"supervisor.frame_check", &kFrameCheckSchema},
+      {"failsafe", &kFailsafeSchema},        {"geofence", &kGeofenceSchema},
   };
 }
 

@@ -6,6 +6,8 @@
 
 #include <numbers>
 
+#include "quadtrack/daemon/frame_check_schema.hpp"
+
 namespace quadtrack::config {
 class Config;
 }
@@ -15,29 +17,32 @@ namespace quadtrack::daemon {
 struct FrameCheckSettings {
   static constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
+  // Defaults and ranges: daemon/frame_check_schema.hpp.
+  static constexpr const config::Schema& k = kFrameCheckSchema;
+
   // Ground: refuse take-off when the mocap pose disagrees with the drone on the floor.
-  bool ground = true;
-  double floor_max_m = 0.2;        // |mocap z| on the floor at most this
-  double tilt_max_rad = 5 * kRadPerDeg;       // mocap roll / pitch vs navdata's
-  double up_axis_tilt_rad = 60 * kRadPerDeg;  // a tilt beyond this: an up-axis mix-up
-  double still_speed_m_s = 0.1;    // "moving" above this, "still" below half of it
+  bool ground = k.flag("ground");
+  double floor_max_m = k.number("floor_max_m");                         // |mocap z| on the floor
+  double tilt_max_rad = kRadPerDeg * k.number("tilt_max_deg");          // mocap vs navdata tilt
+  double up_axis_tilt_rad = kRadPerDeg * k.number("up_axis_tilt_deg");  // an up-axis mix-up
+  double still_speed_m_s = k.number("still_speed_m_s");  // "moving" above, "still" below half
 
   // Probe: after the take-off, climb check, then a small forward and sideways move.
-  bool probe = true;
-  double climb_tolerance_m = 0.2;  // mocap climb vs navdata's altitude change
-  double probe_command = 0.15;     // normalised PCMD pitch / roll of each leg
-  double settle_s = 0.3;           // hover before the first leg
-  double leg_s = 0.8;              // each leg's command
-  double brake_s = 0.8;            // hover after each leg (the drone stops)
-  double min_move_m = 0.02;        // navdata's displacement of a leg at least this
-  double angle_max_rad = 30 * kRadPerDeg;  // mocap vs navdata direction of a leg
-  double scale_max = 2.0;          // |mocap| / |navdata| displacement within [1/x, x]
+  bool probe = k.flag("probe");
+  double climb_tolerance_m = k.number("climb_tolerance_m");       // mocap climb vs navdata's
+  double probe_command = k.number("probe_command");               // PCMD pitch / roll of each leg
+  double settle_s = 1e-3 * k.number("settle_ms");                 // hover before the first leg
+  double leg_s = 1e-3 * k.number("leg_ms");                       // each leg's command
+  double brake_s = 1e-3 * k.number("brake_ms");                   // hover after each leg
+  double min_move_m = k.number("min_move_m");                     // navdata's displacement of a leg
+  double angle_max_rad = kRadPerDeg * k.number("angle_max_deg");  // direction of a leg
+  double scale_max = k.number("scale_max");  // |mocap| / |navdata| displacement within [1/x, x]
 
   // Monitor: navdata body velocity vs mocap velocity in the body frame, in flight.
-  bool monitor = true;
-  double window_s = 0.3;           // the innovation is averaged over this
-  double velocity_max_m_s = 0.15;  // mean |innovation| above this...
-  double sustain_s = 0.3;          // ...this long: frame_mismatch
+  bool monitor = k.flag("monitor");
+  double window_s = 1e-3 * k.number("window_ms");          // the innovation is averaged over this
+  double velocity_max_m_s = k.number("velocity_max_m_s");  // mean |innovation| above this...
+  double sustain_s = 1e-3 * k.number("sustain_ms");        // ...this long: frame_mismatch
 
   // Reads `supervisor.frame_check.*`; throws config::ConfigError naming the key.
   static FrameCheckSettings from_config(const config::Config& config);
