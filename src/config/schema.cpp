@@ -85,6 +85,13 @@ int SchemaReader::integer(std::string_view name) const {
                          static_cast<int>(k.max));
 }
 
+int SchemaReader::integer(std::string_view name, int min, int max) const {
+  const Key& k = entry(name, KeyType::kInt);
+  return config_.get_int(key(name), static_cast<int>(k.number),
+                         std::max(min, static_cast<int>(k.min)),
+                         std::min(max, static_cast<int>(k.max)));
+}
+
 double SchemaReader::number(std::string_view name) const {
   const Key& k = entry(name, KeyType::kNumber);
   return config_.get_double(key(name), k.number, k.min, k.max);

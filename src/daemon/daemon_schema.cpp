@@ -2,22 +2,33 @@
 
 #include <nlohmann/json.hpp>
 
+#include "quadtrack/ardrone/session/session_schema.hpp"
 #include "quadtrack/control/nmpc/nmpc_schema.hpp"
 #include "quadtrack/control/tpc_schema.hpp"
 #include "quadtrack/daemon/frame_check_schema.hpp"
 #include "quadtrack/daemon/io/control_socket_schema.hpp"
+#include "quadtrack/daemon/process_schema.hpp"
 #include "quadtrack/daemon/supervisor_schema.hpp"
 #include "quadtrack/model/model_schema.hpp"
 
 namespace quadtrack::daemon {
 
 std::vector<config::Mount> daemon_schema() {
+  // clang-format off
   return {
-      {"model", &model::kModelSchema},       {"control.nmpc", &control::kNmpcSchema},
-      {"control.tpc", &control::kTpcSchema}, {"daemon", &kControlSocketSchema},
-      {"supervisor", &kSupervisorSchema},    {"supervisor.frame_check", &kFrameCheckSchema},
-      {"failsafe", &kFailsafeSchema},        {"geofence", &kGeofenceSchema},
+      {"model", &model::kModelSchema},
+      {"control.nmpc", &control::kNmpcSchema},
+      {"control.tpc", &control::kTpcSchema},
+      {"drone", &ardrone::kSessionSchema},
+      {"drone.limits", &ardrone::kFlightLimitsSchema},
+      {"daemon", &kControlSocketSchema},
+      {"daemon", &kProcessSchema},
+      {"supervisor", &kSupervisorSchema},
+      {"supervisor.frame_check", &kFrameCheckSchema},
+      {"failsafe", &kFailsafeSchema},
+      {"geofence", &kGeofenceSchema},
   };
+  // clang-format on
 }
 
 namespace {
@@ -58,6 +69,7 @@ std::string schema_json(const std::vector<config::Mount>& mounts) {
         row["min"] = key.min;
         row["max"] = key.max;
       }
+      if (!key.bounds.empty()) row["bounds"] = std::string(key.bounds);
       if (key.type == KeyType::kEnum) {
         nlohmann::json choices = nlohmann::json::array();
         for (const auto choice : config::choices_of(key)) choices.push_back(std::string(choice));

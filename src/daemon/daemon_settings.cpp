@@ -1,6 +1,6 @@
 #include "quadtrack/daemon/daemon_settings.hpp"
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 
 namespace quadtrack::daemon {
 
@@ -28,17 +28,16 @@ DaemonSettings DaemonSettings::from_config(const config::Config& c) {
   DaemonSettings s;
   s.control = ControlSocketSettings::from_config(c);
   s.flight_log = FlightLogSettings::from_config(c);
-  s.autostart = c.get_bool("daemon.autostart", s.autostart);
-  s.exit_when_landed = c.get_bool("daemon.exit_when_landed", s.exit_when_landed);
-  s.shutdown_timeout_s =
-      1e-3 * c.get_double("daemon.shutdown_timeout_ms", s.shutdown_timeout_s * 1e3, 100, 600000);
-  s.deadline_factor = c.get_double("daemon.deadline_factor", s.deadline_factor, 1.05, 10);
-  s.realtime.sched_fifo_priority =
-      c.get_int("daemon.realtime.sched_fifo_priority", s.realtime.sched_fifo_priority, 0, 99);
-  s.realtime.mlockall = c.get_bool("daemon.realtime.mlockall", s.realtime.mlockall);
-  s.realtime.cpu = c.get_int("daemon.realtime.cpu", s.realtime.cpu, -1, 1023);
+  const config::SchemaReader r(c, kProcessSchema, "daemon");
+  s.autostart = r.flag("autostart");
+  s.exit_when_landed = r.flag("exit_when_landed");
+  s.shutdown_timeout_s = 1e-3 * r.number("shutdown_timeout_ms");
+  s.deadline_factor = r.number("deadline_factor");
+  s.realtime.sched_fifo_priority = r.integer("realtime.sched_fifo_priority");
+  s.realtime.mlockall = r.flag("realtime.mlockall");
+  s.realtime.cpu = r.integer("realtime.cpu");
   s.telemetry = TelemetrySettings::from_config(c);
-  s.warn_mocap_attempts = c.get_int("daemon.warn_mocap_attempts", s.warn_mocap_attempts, 1, 100000);
+  s.warn_mocap_attempts = r.integer("warn_mocap_attempts");
 
   s.controller = control::ControllerSettings::from_config(c, "control");
   const auto main_mission = control::MissionSettings::from_config(c, "mission");

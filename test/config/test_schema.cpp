@@ -113,3 +113,14 @@ TEST_CASE("schema reader: a key not in the table or read as another type is a de
   CHECK(defect);
   CHECK_FALSE(config_error);
 }
+
+TEST_CASE("schema reader: an integer's run-time range stays within the table's") {
+  auto cfg = config::Config::from_string("a: {count: 40}");
+  const config::SchemaReader r(cfg, kSchema, "a");
+  CHECK(error_of([&] { (void)r.integer("count", 0, 30); }) ==
+        "a.count: 40 is out of range [1, 30]");
+  CHECK(r.integer("count", 0, 5000) == 40);
+  cfg.set("a.count", "2000");
+  CHECK(error_of([&] { (void)r.integer("count", 0, 5000); }) ==
+        "a.count: 2000 is out of range [1, 1024]");
+}

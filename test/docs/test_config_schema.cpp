@@ -196,8 +196,11 @@ TEST_CASE("config schema: default.yaml gives each schema key its default unit ra
       CHECK(states_unit(comment, key.unit));
       if (key.type == config::KeyType::kInt || key.type == config::KeyType::kNumber ||
           key.type == config::KeyType::kNumbers) {
-        INFO("the schema's range is [" << key.min << ", " << key.max << "]");
-        CHECK(states_range(comment, key.min, key.max));
+        INFO("the schema's range is [" << key.min << ", " << key.max << "] " << key.bounds);
+        if (key.bounds.empty())
+          CHECK(states_range(comment, key.min, key.max));
+        else
+          CHECK(comment.find(key.bounds) != std::string::npos);
       }
       if (key.type == config::KeyType::kEnum) CHECK(states_choices(comment, key.choices));
     }

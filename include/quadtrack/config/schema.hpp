@@ -41,7 +41,10 @@ struct Key {
   double min = 0;                              // kInt, kNumber, kNumbers (each element)
   double max = 0;
   std::string_view choices;  // kEnum: "a|b|c"
-  std::string_view unit;     // "" for none (or a type without one)
+  // A bound that is another key, as the docs write it ("[0, period_ms]"):
+  // min and max are then the outer range, the reader narrows it at run time.
+  std::string_view bounds;
+  std::string_view unit;  // "" for none (or a type without one)
   std::string_view doc;
 };
 
@@ -102,6 +105,12 @@ constexpr Key choice(std::string_view name, std::string_view value, std::string_
   k.type = KeyType::kEnum;
   k.choices = choices;
   return k;
+}
+
+// `key` with a range that depends on another key (Key::bounds).
+constexpr Key within(Key key, std::string_view bounds) {
+  key.bounds = bounds;
+  return key;
 }
 
 struct Schema {
@@ -168,6 +177,7 @@ class SchemaReader {
   // A range narrower than the table's, known only at run time (a limit that
   // depends on another key): the table's range is the outer one.
   double number(std::string_view name, double min, double max) const;
+  int integer(std::string_view name, int min, int max) const;
   std::vector<double> numbers(std::string_view name) const;
   template <std::size_t n>
   std::array<double, n> list(std::string_view name) const {

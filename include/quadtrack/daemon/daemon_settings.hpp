@@ -18,6 +18,7 @@
 #include "quadtrack/daemon/io/control_socket.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack/daemon/io/telemetry.hpp"
+#include "quadtrack/daemon/process_schema.hpp"
 #include "quadtrack/daemon/supervisor_settings.hpp"
 #include "quadtrack/mocap/client/client_settings.hpp"
 
@@ -28,9 +29,10 @@ class Config;
 namespace quadtrack::daemon {
 
 struct RealtimeSettings {
-  int sched_fifo_priority = 0;  // 0: normal scheduling; 1..99: SCHED_FIFO for the flight thread
-  bool mlockall = false;        // lock all pages (no page faults in flight)
-  int cpu = -1;                 // pin the flight thread to this CPU (-1: any)
+  // Defaults and ranges: daemon/process_schema.hpp.
+  int sched_fifo_priority = kProcessSchema.integer("realtime.sched_fifo_priority");  // 0: normal
+  bool mlockall = kProcessSchema.flag("realtime.mlockall");  // no page faults in flight
+  int cpu = kProcessSchema.integer("realtime.cpu");          // pin the flight thread (-1: any)
 };
 
 struct NamedMission {
@@ -45,13 +47,14 @@ struct NamedMission {
 struct DaemonSettings {
   ControlSocketSettings control;  // daemon.socket, daemon.control.*
   FlightLogSettings flight_log;   // logging.*
-  bool autostart = false;
-  bool exit_when_landed = false;
-  double shutdown_timeout_s = 20.0;  // SIGTERM in flight: wait this long for landed
-  double deadline_factor = 1.5;      // no pose for this many periods: tick anyway
+  // Defaults and ranges: daemon/process_schema.hpp.
+  bool autostart = kProcessSchema.flag("autostart");
+  bool exit_when_landed = kProcessSchema.flag("exit_when_landed");
+  double shutdown_timeout_s = 1e-3 * kProcessSchema.number("shutdown_timeout_ms");
+  double deadline_factor = kProcessSchema.number("deadline_factor");
   RealtimeSettings realtime;
   TelemetrySettings telemetry;  // telemetry.*
-  int warn_mocap_attempts = 5;  // daemon.warn_mocap_attempts
+  int warn_mocap_attempts = kProcessSchema.integer("warn_mocap_attempts");
 
   control::ControllerSettings controller;
   std::vector<NamedMission> missions;  // [0] is `mission` (named after its type)

@@ -89,6 +89,14 @@ TEST_CASE("drone config errors name the key - the value and the limit") {
   std::tie(key, what) = error_for("drone.link_lost_ms=100", false);  // below link_degraded_ms
   CHECK(key == "drone.link_lost_ms");
 
+  // Ranges bounded by another key (session_schema.hpp: within the table's own range).
+  std::tie(key, what) = error_for("drone.min_at_interval_ms=40", false);  // above period_ms 30
+  CHECK(key == "drone.min_at_interval_ms");
+  CHECK(what.find("[0, 30]") != std::string::npos);
+  std::tie(key, what) = error_for("drone.takeoff_timeout_ms=1000", false);  // below 1500
+  CHECK(key == "drone.takeoff_timeout_ms");
+  CHECK(what.find("[1500, 60000]") != std::string::npos);
+
   std::tie(key, what) = error_for("drone.limits.outdoor=maybe", false);
   CHECK(key == "drone.limits.outdoor");
 
