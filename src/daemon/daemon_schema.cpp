@@ -7,6 +7,7 @@
 #include "quadtrack/control/tpc_schema.hpp"
 #include "quadtrack/daemon/frame_check_schema.hpp"
 #include "quadtrack/daemon/io/control_socket_schema.hpp"
+#include "quadtrack/daemon/io/daemon_io_schema.hpp"
 #include "quadtrack/daemon/process_schema.hpp"
 #include "quadtrack/daemon/supervisor_schema.hpp"
 #include "quadtrack/model/model_schema.hpp"
@@ -27,6 +28,8 @@ std::vector<config::Mount> daemon_schema() {
       {"supervisor.frame_check", &kFrameCheckSchema},
       {"failsafe", &kFailsafeSchema},
       {"geofence", &kGeofenceSchema},
+      {"logging", &kFlightLogSchema},
+      {"telemetry", &kTelemetrySchema},
   };
   // clang-format on
 }

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string_view>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 #include "quadtrack/control/flight_record.hpp"
 #include "quadtrack/daemon/io/daemon_status.hpp"
 #include "quadtrack/daemon/io/spsc_ring.hpp"
@@ -16,11 +16,11 @@
 namespace quadtrack::daemon {
 
 FlightLogSettings FlightLogSettings::from_config(const config::Config& config) {
+  const config::SchemaReader r(config, kFlightLogSchema, "logging");
   FlightLogSettings s;
-  s.flight_dir = config.get_string("logging.flight_dir", s.flight_dir);
-  s.max_flight_log_mb =
-      config.get_double("logging.max_flight_log_mb", s.max_flight_log_mb, 0.001, 1e6);
-  s.ring_rows = config.get_int("logging.flight_log_ring_rows", s.ring_rows, 16, 1 << 20);
+  s.flight_dir = r.text("flight_dir");
+  s.max_flight_log_mb = r.number("max_flight_log_mb");
+  s.ring_rows = r.integer("flight_log_ring_rows");
   return s;
 }
 

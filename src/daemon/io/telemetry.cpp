@@ -6,20 +6,21 @@
 #include <cstdio>
 #include <cstring>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 
 namespace quadtrack::daemon {
 
 TelemetrySettings TelemetrySettings::from_config(const config::Config& config) {
+  const config::SchemaReader r(config, kTelemetrySchema, "telemetry");
   TelemetrySettings s;
-  s.enabled = config.get_bool("telemetry.enabled", s.enabled);
-  s.address = config.get_string("telemetry.address", s.address);
+  s.enabled = r.flag("enabled");
+  s.address = r.text("address");
   asio::error_code error;
   asio::ip::make_address_v4(s.address, error);
   if (error)
-    throw config::ConfigError("telemetry.address", "'" + s.address + "' is not an IPv4 address");
-  s.port = config.get_int("telemetry.port", s.port, 1, 65535);
-  s.rate_hz = config.get_double("telemetry.rate_hz", s.rate_hz, 0.1, 1000.0);
+    throw config::ConfigError(r.key("address"), "'" + s.address + "' is not an IPv4 address");
+  s.port = r.integer("port");
+  s.rate_hz = r.number("rate_hz");
   return s;
 }
 
@@ -54,9 +55,18 @@ std::size_t format_telemetry(const DaemonStatus& s, double timestamp_s, char* bu
   char state[2 * sizeof s.state + 1];
   char mission[2 * sizeof s.mission + 1];
   // Unknown figures (NaN: no pose yet, no navdata) are null, never 0.
-  const double figures[] = {s.d_m,           s.battery_pct,    s.pose_age_ms,    s.navdata_age_ms,
-                            s.latency_us_p50, s.latency_us_p99, s.latency_us_max, s.jitter_us_p50,
-                            s.jitter_us_p99,  s.jitter_us_max,  s.compute_us_p50, s.compute_us_p99,
+  const double figures[] = {s.d_m,
+                            s.battery_pct,
+                            s.pose_age_ms,
+                            s.navdata_age_ms,
+                            s.latency_us_p50,
+                            s.latency_us_p99,
+                            s.latency_us_max,
+                            s.jitter_us_p50,
+                            s.jitter_us_p99,
+                            s.jitter_us_max,
+                            s.compute_us_p50,
+                            s.compute_us_p99,
                             s.compute_us_max};
   constexpr int kPrecision[] = {6, 4, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6};
   char f[13][32];
@@ -70,8 +80,8 @@ std::size_t format_telemetry(const DaemonStatus& s, double timestamp_s, char* bu
       "\"compute_us_p50\":%s,\"compute_us_p99\":%s,\"compute_us_max\":%s,"
       "\"deadline_misses\":%llu,\"ticks\":%llu,\"poses\":%llu,\"commands_sent\":%llu,"
       "\"flight_log_dropped\":%llu}}",
-      timestamp_s, json_text(s.state, state), json_text(s.mission, mission), f[0], f[1], f[2],
-      f[3], f[4], f[5], f[6], f[7], f[8], f[9], f[10], f[11], f[12],
+      timestamp_s, json_text(s.state, state), json_text(s.mission, mission), f[0], f[1], f[2], f[3],
+      f[4], f[5], f[6], f[7], f[8], f[9], f[10], f[11], f[12],
       static_cast<unsigned long long>(s.deadline_misses), static_cast<unsigned long long>(s.ticks),
       static_cast<unsigned long long>(s.poses), static_cast<unsigned long long>(s.commands_sent),
       static_cast<unsigned long long>(s.flight_log_dropped));

@@ -23,6 +23,7 @@
 #include "quadtrack/common/clock.hpp"
 #include "quadtrack/common/latest_value.hpp"
 #include "quadtrack/control/controller.hpp"
+#include "quadtrack/daemon/io/daemon_io_schema.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -31,9 +32,10 @@ class Config;
 namespace quadtrack::daemon {
 
 struct FlightLogSettings {
-  std::string flight_dir;          // logging.flight_dir; "" = no flight log
-  double max_flight_log_mb = 200;  // logging.max_flight_log_mb, [0.001, 1e6]; per flight file
-  int ring_rows = 4096;            // logging.flight_log_ring_rows, [16, 1048576]; rows in flight
+  // Defaults and ranges: daemon/io/daemon_io_schema.hpp.
+  std::string flight_dir{kFlightLogSchema.text("flight_dir")};              // "" = no flight log
+  double max_flight_log_mb = kFlightLogSchema.number("max_flight_log_mb");  // per flight file
+  int ring_rows = kFlightLogSchema.integer("flight_log_ring_rows");         // rows in flight
 
   // Reads and validates logging.flight_dir, logging.max_flight_log_mb and
   // logging.flight_log_ring_rows; throws config::ConfigError naming the key.

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "quadtrack/common/clock.hpp"
+#include "quadtrack/daemon/io/daemon_io_schema.hpp"
 #include "quadtrack/daemon/io/daemon_status.hpp"
 
 namespace quadtrack::config {
@@ -28,10 +29,10 @@ class Config;
 namespace quadtrack::daemon {
 
 struct TelemetrySettings {
-  bool enabled = false;               // telemetry.enabled
-  std::string address = "127.0.0.1";  // telemetry.address, IPv4 (loopback or LAN)
-  int port = 9870;                    // telemetry.port, [1, 65535]
-  double rate_hz = 20;                // telemetry.rate_hz, [0.1, 1000]
+  bool enabled = kTelemetrySchema.flag("enabled");  // defaults: daemon/io/daemon_io_schema.hpp
+  std::string address{kTelemetrySchema.text("address")};  // IPv4 (loopback or LAN)
+  int port = kTelemetrySchema.integer("port");
+  double rate_hz = kTelemetrySchema.number("rate_hz");
 
   // Throws config::ConfigError naming the key.
   static TelemetrySettings from_config(const config::Config& config);
