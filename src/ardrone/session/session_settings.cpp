@@ -1,16 +1,10 @@
 #include "quadtrack/ardrone/session/session_settings.hpp"
 
 #include <cctype>
-<<<<<<< HEAD
-
-#include "quadtrack/config/config.hpp"
-#include "quadtrack/config/ipv4_literal.hpp"
-=======
 #include <string_view>
-#include <system_error>
 
+#include "quadtrack/config/ipv4_literal.hpp"
 #include "quadtrack/config/schema.hpp"
->>>>>>> main
 
 namespace quadtrack::ardrone {
 namespace {
@@ -25,19 +19,11 @@ std::string read_hex_id(const config::SchemaReader& r, std::string_view name) {
 
 // An IPv4 literal: the link must never resolve names (and so never reach an
 // address nobody wrote down).
-<<<<<<< HEAD
-std::string read_address(const config::Config& config, const std::string& key,
-                         const std::string& default_value) {
-  std::string value = config.get_string(key, default_value);
-  if (!config::is_ipv4_literal(value))
-    throw config::ConfigError(key, "'" + value + "' is not an IPv4 address");
-=======
 std::string read_address(const config::SchemaReader& r, std::string_view name) {
   std::string value = r.text(name);
-  std::error_code error;
-  (void)asio::ip::make_address_v4(value, error);
-  if (error) throw config::ConfigError(r.key(name), "'" + value + "' is not an IPv4 address");
->>>>>>> main
+  if (!config::is_ipv4_literal(value)) {
+    throw config::ConfigError(r.key(name), "'" + value + "' is not an IPv4 address");
+  }
   return value;
 }
 
