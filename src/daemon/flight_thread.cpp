@@ -149,9 +149,13 @@ void FlightThread::tick(TickCause cause, const mocap::TrackedPose* pose) {
   in.shutdown = shared_.shutdown.load(std::memory_order_relaxed);
   core_.tick(in);
   // The one place a command leaves: at once, if the drone flies under command.
+  // Whether it may (the send-rate ceiling) is judged at the tick's time, which
+  // the capture holds, not at this handler's clock, which it does not: so a
+  // replay decides the same under any load. The tick's time is at or before
+  // now, so this can only hold a send back that the clock would have let go.
   const TimePoint now = Clock::now();
   TimePoint sent{};
-  if (core_.hand_over(now)) {
+  if (core_.hand_over(core_.output().now)) {
     core_.send_now(now, session_out_);
     sent = send_session();
     arm_keepalive_timer();

@@ -211,7 +211,7 @@ class VirtualDaemon {
     ++(pose != nullptr ? result_.pose_ticks : result_.deadline_ticks);
     if (out.control.mode == control::ControlMode::kMission) ++result_.mission_ticks;
     if (out.airborne) flew_ = true;
-    const bool at_once = core_.hand_over(send);
+    const bool at_once = core_.hand_over(out.now);  // as the daemon: at the tick's time
     end_work(now);
     if (at_once) {
       session_tick(send,
