@@ -123,8 +123,11 @@ struct Schema {
     return nullptr;
   }
   // The defaults, for the Settings structs' member initialisers. At compile
-  // time: a name not in the table, or of another type, is a build error.
-  consteval const Key& at(std::string_view name, KeyType type) const {
+  // time: a name not in the table, or of another type, is a build error (the
+  // throw in a constant evaluation). `at` is constexpr, called only from the
+  // consteval readers below: clang 14 refuses a consteval member called
+  // through `this` from a consteval member template.
+  constexpr const Key& at(std::string_view name, KeyType type) const {
     const Key* key = find(name);
     if (key == nullptr) throw "no such key in the schema";
     if (key->type != type && !(type == KeyType::kString && key->type == KeyType::kPath))
