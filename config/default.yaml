@@ -96,7 +96,7 @@ mission:
     side_m: 1.5            # m, [0.01, 100]; default 1.5
     speed_mps: 0.2         # m/s, [0.001, 10]; default 0.2
     altitude_m: 1.5        # m, [-1000, 100]; default 1.5
-    origin: [0, 0]         # m, the first corner (x, y); default [0, 0]
+    origin: [0, 0]         # m, each [-1000, 1000]; the first corner (x, y); default [0, 0]
     yaw_rad: 0             # rad, [-pi, pi]; default 0
     direction: ccw         # ccw | cw (first leg along +x either way); default ccw
     laps: 1                # [0, 1000]; 0 = without end; default 1

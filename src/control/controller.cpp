@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 
 namespace quadtrack::control {
 
@@ -43,37 +43,32 @@ const char* to_string(ControlResult result) {
 
 ControllerSettings ControllerSettings::from_config(const config::Config& c,
                                                    const std::string& prefix) {
-  ControllerSettings s;  // starts at the defaults
-  s.rate_hz = c.get_double(prefix + ".rate_hz", s.rate_hz, 1, 1000);
-  s.feedforward_velocity =
-      c.get_bool(prefix + ".nmpc.feedforward_velocity", s.feedforward_velocity);
-  s.feedforward_input = c.get_bool(prefix + ".nmpc.feedforward_input", s.feedforward_input);
-  s.feedforward_target_motion =
-      c.get_bool(prefix + ".nmpc.feedforward_target_motion", s.feedforward_target_motion);
-  s.preview = c.get_bool(prefix + ".nmpc.preview", s.preview);
+  const config::SchemaReader r(c, kControllerSchema, prefix);
+  ControllerSettings s;
+  s.rate_hz = r.number("rate_hz");
+  s.feedforward_velocity = r.flag("nmpc.feedforward_velocity");
+  s.feedforward_input = r.flag("nmpc.feedforward_input");
+  s.feedforward_target_motion = r.flag("nmpc.feedforward_target_motion");
+  s.preview = r.flag("nmpc.preview");
   s.estimator = estimation::EstimatorSettings::from_config(c, prefix + ".estimator");
   s.tpc = TpcSettings::from_config(c, prefix + ".tpc");
   s.nmpc = NmpcSettings::from_config(c, prefix + ".nmpc");
-  const std::string conv = prefix + ".nmpc.convergence.";
-  const ConvergenceSettings dc;
-  s.convergence.enabled = c.get_bool(conv + "enabled", dc.enabled);
-  s.convergence.residual_limit =
-      c.get_double(conv + "residual_limit", dc.residual_limit, 1e-9, 1e6);
-  s.convergence.hold_s = c.get_double(conv + "hold_s", dc.hold_s, 0, 10);
-  s.convergence.clear_limit =
-      c.get_double(conv + "clear_limit", dc.clear_limit, 0, s.convergence.residual_limit);
-  s.convergence.clear_s = c.get_double(conv + "clear_s", dc.clear_s, 0, 60);
-  const std::string mm = prefix + ".mismatch.";
-  const MismatchSettings dm;
-  s.mismatch.enabled = c.get_bool(mm + "enabled", dm.enabled);
-  s.mismatch.ratio_limit = c.get_double(mm + "ratio_limit", dm.ratio_limit, 1.05, 100);
-  s.mismatch.hold_s = c.get_double(mm + "hold_s", dm.hold_s, 0.5, 600);
-  s.mismatch.repeat_s = c.get_double(mm + "repeat_s", dm.repeat_s, 1, 86400);
+  ConvergenceSettings& conv = s.convergence;
+  conv.enabled = r.flag("nmpc.convergence.enabled");
+  conv.residual_limit = r.number("nmpc.convergence.residual_limit");
+  conv.hold_s = r.number("nmpc.convergence.hold_s");
+  conv.clear_limit = r.number("nmpc.convergence.clear_limit", 0, conv.residual_limit);
+  conv.clear_s = r.number("nmpc.convergence.clear_s");
+  MismatchSettings& mm = s.mismatch;
+  mm.enabled = r.flag("mismatch.enabled");
+  mm.ratio_limit = r.number("mismatch.ratio_limit");
+  mm.hold_s = r.number("mismatch.hold_s");
+  mm.repeat_s = r.number("mismatch.repeat_s");
   s.estimator.model = s.nmpc.model;  // one prediction model for the estimator and the NMPC
   // The command ring must reach back over the compensated latency plus a tick.
   const double ring_s = static_cast<double>(estimation::CommandHistory::kCapacity - 2) / s.rate_hz;
   if (s.estimator.latency_compensation_s > ring_s) {
-    throw config::ConfigError(prefix + ".estimator.latency_compensation_s",
+    throw config::ConfigError(r.key("estimator.latency_compensation_s"),
                               "must be at most " + std::to_string(ring_s) +
                                   " s at this rate_hz (the command history holds " +
                                   std::to_string(estimation::CommandHistory::kCapacity) +

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
+#include "quadtrack/control/mission_schema.hpp"
 
 namespace quadtrack::control {
 namespace {
@@ -23,23 +24,23 @@ const char* const kAxisNames[3] = {"x", "y", "z"};
 
 IdentifySettings IdentifySettings::from_config(const config::Config& c, const std::string& prefix,
                                                bool validate_fence) {
-  const IdentifySettings d;
+  const config::SchemaReader r(c, kIdentifySchema, prefix);
   IdentifySettings s;
-  const auto p = c.get_doubles(prefix + ".start", {d.start(0), d.start(1), d.start(2)}, -1000, 1000);
-  s.start = Target(p[0], p[1], p[2], c.get_double(prefix + ".yaw_rad", d.start(3), -kPi, kPi));
-  s.step_m = c.get_double(prefix + ".step_m", d.step_m, 0.05, 2.0);
-  s.step_z_m = c.get_double(prefix + ".step_z_m", d.step_z_m, 0.05, 1.0);
-  s.step_yaw_rad = c.get_double(prefix + ".step_yaw_rad", d.step_yaw_rad, 0.05, 1.5);
-  s.hold_s = c.get_double(prefix + ".hold_s", d.hold_s, 0.5, 10);
-  s.chirp_s = c.get_double(prefix + ".chirp_s", d.chirp_s, 1.0, 30);
-  const auto f = c.get_doubles(prefix + ".chirp_hz", {d.chirp_start_hz, d.chirp_end_hz}, 0.05, 5.0);
-  if (f.size() != 2 || !(f[1] > f[0]))
-    throw config::ConfigError(prefix + ".chirp_hz",
+  const auto p = r.list<3>("start");
+  s.start = Target(p[0], p[1], p[2], r.number("yaw_rad"));
+  s.step_m = r.number("step_m");
+  s.step_z_m = r.number("step_z_m");
+  s.step_yaw_rad = r.number("step_yaw_rad");
+  s.hold_s = r.number("hold_s");
+  s.chirp_s = r.number("chirp_s");
+  const auto f = r.list<2>("chirp_hz");
+  if (!(f[1] > f[0]))
+    throw config::ConfigError(r.key("chirp_hz"),
                               "expected [start, end] with end above start (Hz, each [0.05, 5])");
   s.chirp_start_hz = f[0];
   s.chirp_end_hz = f[1];
-  s.chirp_accel_mps2 = c.get_double(prefix + ".chirp_accel_mps2", d.chirp_accel_mps2, 0.05, 2.0);
-  s.fence_margin_m = c.get_double(prefix + ".fence_margin_m", d.fence_margin_m, 0, 10);
+  s.chirp_accel_mps2 = r.number("chirp_accel_mps2");
+  s.fence_margin_m = r.number("fence_margin_m");
 
   s.fence = FenceBox::from_config(c);
   if (validate_fence && s.fence.enabled) {
@@ -49,7 +50,7 @@ IdentifySettings IdentifySettings::from_config(const config::Config& c, const st
       const double a = s.start(i) - amplitude[i], b = s.start(i) + amplitude[i];
       if (a < box.min(i) || b > box.max(i)) {
         throw config::ConfigError(
-            prefix + (i < 2 ? ".step_m" : ".step_z_m"),
+            r.key(i < 2 ? "step_m" : "step_z_m"),
             "the flight reaches " + std::string(kAxisNames[i]) + " in [" + std::to_string(a) +
                 ", " + std::to_string(b) + "] m (start " + std::to_string(s.start(i)) + " +- " +
                 std::to_string(amplitude[i]) + "), outside the geofence minus fence_margin_m [" +

@@ -1,25 +1,19 @@
 #include "quadtrack/control/mission.hpp"
 
+#include <array>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 #include "quadtrack/control/constant_velocity_reference.hpp"
 #include "quadtrack/control/csv_reference.hpp"
+#include "quadtrack/control/mission_schema.hpp"
 #include "quadtrack/control/path_reference.hpp"
 
 namespace quadtrack::control {
 namespace {
 
-constexpr double kMaxCoordinate = 1000.0;  // m
-constexpr double kMaxSpeed = 10.0;         // m/s
-constexpr double kPi = std::numbers::pi;
-
-Target read_point(const config::Config& c, const std::string& key, const Target& d) {
-  const auto v = c.get_doubles(key, {d(0), d(1), d(2)}, -kMaxCoordinate, kMaxCoordinate);
-  return {v[0], v[1], v[2], 0.0};
-}
+constexpr double kMaxCoordinate = kMaxCoordinateM;
 
 std::vector<Target> read_waypoints(const config::Config& c, const std::string& key,
                                    const std::vector<Target>& d) {
@@ -74,49 +68,40 @@ const char* to_string(MissionType type) {
 }
 
 MissionSettings MissionSettings::from_config(const config::Config& c, const std::string& prefix) {
-  const MissionSettings d;
+  const config::SchemaReader r(c, kMissionSchema, prefix);
   MissionSettings s;
-  const std::string type = c.get_enum(prefix + ".type", to_string(d.type),
-                                      {"hover", "ramp", "square", "waypoints", "csv", "follow", "identify"});
-  for (auto t : {MissionType::kHover, MissionType::kRamp, MissionType::kSquare,
-                 MissionType::kWaypoints, MissionType::kCsv, MissionType::kFollow,
-                 MissionType::kIdentify}) {
+  const std::string type = r.choice("type");
+  for (auto t :
+       {MissionType::kHover, MissionType::kRamp, MissionType::kSquare, MissionType::kWaypoints,
+        MissionType::kCsv, MissionType::kFollow, MissionType::kIdentify}) {
     if (type == to_string(t)) s.type = t;
   }
-  s.duration_s = c.get_double(prefix + ".duration_s", d.duration_s, 0.01, 86400);
+  s.duration_s = r.number("duration_s");
 
-  s.hover = read_point(c, prefix + ".hover.position", d.hover);
-  s.hover(3) = c.get_double(prefix + ".hover.yaw_rad", d.hover(3), -kPi, kPi);
+  // In the order of the keys (the first bad one is the one named).
+  const auto hover = r.list<3>("hover.position");
+  s.hover = point(hover, r.number("hover.yaw_rad"));
+  const auto ramp_start = r.list<3>("ramp.start");
+  s.ramp_start = point(ramp_start, r.number("ramp.yaw_rad"));
+  s.ramp_velocity = point(r.list<3>("ramp.velocity"), 0.0);
 
-  s.ramp_start = read_point(c, prefix + ".ramp.start", d.ramp_start);
-  s.ramp_start(3) = c.get_double(prefix + ".ramp.yaw_rad", d.ramp_start(3), -kPi, kPi);
-  const auto v = c.get_doubles(prefix + ".ramp.velocity",
-                               {d.ramp_velocity(0), d.ramp_velocity(1), d.ramp_velocity(2)},
-                               -kMaxSpeed, kMaxSpeed);
-  s.ramp_velocity = Target(v[0], v[1], v[2], 0.0);
-
-  s.square_side_m = c.get_double(prefix + ".square.side_m", d.square_side_m, 0.01, 100);
-  s.square_speed_mps =
-      c.get_double(prefix + ".square.speed_mps", d.square_speed_mps, 0.001, kMaxSpeed);
-  s.square_altitude_m =
-      c.get_double(prefix + ".square.altitude_m", d.square_altitude_m, -kMaxCoordinate, 100);
-  const auto corner = c.get_doubles(prefix + ".square.origin", {d.square_x0, d.square_y0},
-                                    -kMaxCoordinate, kMaxCoordinate);
+  s.square_side_m = r.number("square.side_m");
+  s.square_speed_mps = r.number("square.speed_mps");
+  s.square_altitude_m = r.number("square.altitude_m");
+  const auto corner = r.list<2>("square.origin");
   s.square_x0 = corner[0];
   s.square_y0 = corner[1];
-  s.square_yaw_rad = c.get_double(prefix + ".square.yaw_rad", d.square_yaw_rad, -kPi, kPi);
-  s.square_clockwise =
-      c.get_enum(prefix + ".square.direction", "ccw", {"ccw", "cw"}) == std::string("cw");
-  s.square_laps = c.get_int(prefix + ".square.laps", d.square_laps, 0, 1000);
+  s.square_yaw_rad = r.number("square.yaw_rad");
+  s.square_clockwise = r.choice("square.direction") == "cw";
+  s.square_laps = r.integer("square.laps");
 
-  s.waypoints = read_waypoints(c, prefix + ".waypoints.points", d.waypoints);
-  s.waypoints_speed_mps =
-      c.get_double(prefix + ".waypoints.speed_mps", d.waypoints_speed_mps, 0.001, kMaxSpeed);
-  s.waypoints_loop = c.get_bool(prefix + ".waypoints.loop", d.waypoints_loop);
+  s.waypoints = read_waypoints(c, prefix + ".waypoints.points", s.waypoints);
+  s.waypoints_speed_mps = r.number("waypoints.speed_mps");
+  s.waypoints_loop = r.flag("waypoints.loop");
 
-  s.csv_file = c.get_path(prefix + ".csv.file", d.csv_file);
+  s.csv_file = r.path("csv.file");
   if (s.type == MissionType::kCsv && s.csv_file.empty())
-    throw config::ConfigError(prefix + ".csv.file", "required when " + prefix + ".type is csv");
+    throw config::ConfigError(r.key("csv.file"), "required when " + r.key("type") + " is csv");
   s.follow = FollowSettings::from_config(c, prefix + ".follow", s.type == MissionType::kFollow);
   s.identify =
       IdentifySettings::from_config(c, prefix + ".identify", s.type == MissionType::kIdentify);

@@ -3,22 +3,23 @@
 #include <algorithm>
 #include <cmath>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 #include "quadtrack/estimation/angle.hpp"
+#include "quadtrack/estimation/estimator_schema.hpp"
 
 namespace quadtrack::estimation {
 
 JumpGateSettings JumpGateSettings::from_config(const config::Config& config,
                                                const std::string& prefix) {
-  const JumpGateSettings d;
+  const config::SchemaReader r(config, kJumpGateSchema, prefix);
   JumpGateSettings s;
-  s.enabled = config.get_bool(prefix + ".enabled", d.enabled);
-  s.position_m = config.get_double(prefix + ".position_m", d.position_m, 0.001, 100);
-  s.speed_mps = config.get_double(prefix + ".speed_mps", d.speed_mps, 0.1, 100);
-  s.yaw_rad = config.get_double(prefix + ".yaw_rad", d.yaw_rad, 0.001, 3.2);
-  s.yaw_rate_rad_s = config.get_double(prefix + ".yaw_rate_rad_s", d.yaw_rate_rad_s, 0.1, 100);
-  s.horizon_s = config.get_double(prefix + ".horizon_s", d.horizon_s, 0.001, 60);
-  s.relocate_s = config.get_double(prefix + ".relocate_s", d.relocate_s, 0.01, 60);
+  s.enabled = r.flag("enabled");
+  s.position_m = r.number("position_m");
+  s.speed_mps = r.number("speed_mps");
+  s.yaw_rad = r.number("yaw_rad");
+  s.yaw_rate_rad_s = r.number("yaw_rate_rad_s");
+  s.horizon_s = r.number("horizon_s");
+  s.relocate_s = r.number("relocate_s");
   return s;
 }
 

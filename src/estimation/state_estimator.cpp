@@ -4,8 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 #include "quadtrack/estimation/angle.hpp"
+#include "quadtrack/estimation/estimator_schema.hpp"
 
 namespace quadtrack::estimation {
 
@@ -63,43 +64,30 @@ const char* to_string(EstimateStatus status) {
 
 EstimatorSettings EstimatorSettings::from_config(const config::Config& config,
                                                  const std::string& prefix) {
-  const EstimatorSettings d;
+  const config::SchemaReader r(config, kEstimatorSchema, prefix);
   EstimatorSettings s;
-  s.type = config.get_enum(prefix + ".type", to_string(d.type), {"kalman", "differencing"}) ==
-                   std::string("kalman")
-               ? EstimatorType::kKalman
-               : EstimatorType::kDifferencing;
-  const std::string source = config.get_enum(
-      prefix + ".velocity_source", to_string(d.velocity_source), {"mocap", "navdata", "auto"});
+  s.type = r.choice("type") == "kalman" ? EstimatorType::kKalman : EstimatorType::kDifferencing;
+  const std::string source = r.choice("velocity_source");
   s.velocity_source = source == "mocap"     ? VelocitySource::kMocap
                       : source == "navdata" ? VelocitySource::kNavdata
                                             : VelocitySource::kAuto;
-  s.velocity_cutoff_hz =
-      config.get_double(prefix + ".velocity_cutoff_hz", d.velocity_cutoff_hz, 0.1, 1000);
-  s.min_dt_s = config.get_double(prefix + ".min_dt_s", d.min_dt_s, 0, 1);
-  s.max_dt_s = config.get_double(prefix + ".max_dt_s", d.max_dt_s, 1e-3, 10);
+  s.velocity_cutoff_hz = r.number("velocity_cutoff_hz");
+  s.min_dt_s = r.number("min_dt_s");
+  s.max_dt_s = r.number("max_dt_s");
   if (s.max_dt_s <= s.min_dt_s) {
-    throw config::ConfigError(prefix + ".max_dt_s", "must be greater than " + prefix + ".min_dt_s");
+    throw config::ConfigError(r.key("max_dt_s"), "must be greater than " + r.key("min_dt_s"));
   }
-  s.pose_timeout_s = config.get_double(prefix + ".pose_timeout_s", d.pose_timeout_s, 1e-3, 10);
-  s.velocity_timeout_s =
-      config.get_double(prefix + ".velocity_timeout_s", d.velocity_timeout_s, 1e-3, 10);
-  s.latency_compensation_s =
-      config.get_double(prefix + ".latency_compensation_s", d.latency_compensation_s, 0, 1);
-  const std::string k = prefix + ".kalman.";
-  const KalmanSettings& dk = d.kalman;
+  s.pose_timeout_s = r.number("pose_timeout_s");
+  s.velocity_timeout_s = r.number("velocity_timeout_s");
+  s.latency_compensation_s = r.number("latency_compensation_s");
   KalmanSettings& sk = s.kalman;
-  sk.position_noise_m = config.get_double(k + "position_noise_m", dk.position_noise_m, 1e-6, 1);
-  sk.yaw_noise_rad = config.get_double(k + "yaw_noise_rad", dk.yaw_noise_rad, 1e-6, 1);
-  sk.velocity_noise_mps =
-      config.get_double(k + "velocity_noise_mps", dk.velocity_noise_mps, 1e-6, 10);
-  sk.position_process_noise =
-      config.get_double(k + "position_process_noise", dk.position_process_noise, 0, 100);
-  sk.yaw_process_noise = config.get_double(k + "yaw_process_noise", dk.yaw_process_noise, 0, 100);
-  sk.velocity_process_noise =
-      config.get_double(k + "velocity_process_noise", dk.velocity_process_noise, 0, 100);
-  sk.initial_velocity_std_mps =
-      config.get_double(k + "initial_velocity_std_mps", dk.initial_velocity_std_mps, 1e-3, 100);
+  sk.position_noise_m = r.number("kalman.position_noise_m");
+  sk.yaw_noise_rad = r.number("kalman.yaw_noise_rad");
+  sk.velocity_noise_mps = r.number("kalman.velocity_noise_mps");
+  sk.position_process_noise = r.number("kalman.position_process_noise");
+  sk.yaw_process_noise = r.number("kalman.yaw_process_noise");
+  sk.velocity_process_noise = r.number("kalman.velocity_process_noise");
+  sk.initial_velocity_std_mps = r.number("kalman.initial_velocity_std_mps");
   s.jump_gate = JumpGateSettings::from_config(config, prefix + ".jump_gate");
   return s;
 }

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "quadtrack/control/controller_schema.hpp"
 #include "quadtrack/control/mismatch_monitor.hpp"
 #include "quadtrack/control/nmpc/nmpc_solver.hpp"
 #include "quadtrack/control/preview.hpp"
@@ -29,31 +30,36 @@ namespace quadtrack::control {
 // residual has stayed at or below clear_limit (< residual_limit: hysteresis in
 // level) for clear_s (in time). Keys `control.nmpc.convergence.*`.
 struct ConvergenceSettings {
-  bool enabled = true;
-  double residual_limit = 0.5;  // ||F||; clean flights stay below 0.03 (p99), noisy ones 0.6
-  double hold_s = 0.1;          // s above the limit before the fault
-  double clear_limit = 0.25;    // ||F|| at or below which the fault may clear
-  double clear_s = 0.5;         // s at or below clear_limit before it clears
+  bool enabled = kControllerSchema.flag("nmpc.convergence.enabled");
+  // ||F||; clean flights stay below 0.03 (p99), noisy ones 0.6
+  double residual_limit = kControllerSchema.number("nmpc.convergence.residual_limit");
+  // s above the limit before the fault
+  double hold_s = kControllerSchema.number("nmpc.convergence.hold_s");
+  // ||F|| at or below which the fault may clear
+  double clear_limit = kControllerSchema.number("nmpc.convergence.clear_limit");
+  // s at or below clear_limit before it clears
+  double clear_s = kControllerSchema.number("nmpc.convergence.clear_s");
 };
 
 struct ControllerSettings {
-  double rate_hz = 100.0;  // control loop rate; also the first tick's dt
+  // control loop rate; also the first tick's dt
+  double rate_hz = kControllerSchema.number("rate_hz");
   // Beyond the paper: the NMPC's velocity targets are the reference's
   // derivative (in the vehicle frame) instead of 0.
-  bool feedforward_velocity = false;
+  bool feedforward_velocity = kControllerSchema.flag("nmpc.feedforward_velocity");
   // Beyond the paper: the NMPC's input reference u_ref is the model's steady
   // input for the reference velocity (instead of 0), so the cost u' R u no
   // longer fights the input that holds the speed. Usually with the above.
-  bool feedforward_input = false;
+  bool feedforward_input = kControllerSchema.flag("nmpc.feedforward_input");
   // Beyond the paper: the NMPC's position target moves along the horizon at
   // the reference's velocity (target(tau) = x_des + tau dw/dt) instead of
   // standing still; with both feed-forwards a ramp is feasible at zero cost.
-  bool feedforward_target_motion = false;
+  bool feedforward_target_motion = kControllerSchema.flag("nmpc.feedforward_target_motion");
   // Beyond the paper: mission preview (control/preview.hpp). Where the mission is
   // known in advance, the NMPC's target at tau along the horizon is the mission's
   // reference at t + tau (with the feed-forwards above at that point); overrides
   // feedforward_target_motion there. Hold keeps the single target.
-  bool preview = false;
+  bool preview = kControllerSchema.flag("nmpc.preview");
   estimation::EstimatorSettings estimator;
   TpcSettings tpc;
   NmpcSettings nmpc;

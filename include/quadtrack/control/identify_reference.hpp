@@ -12,6 +12,7 @@
 #include <string>
 
 #include "quadtrack/control/follow/fence_box.hpp"
+#include "quadtrack/control/mission_schema.hpp"
 #include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::config {
@@ -20,17 +21,23 @@ class Config;
 
 namespace quadtrack::control {
 
-struct IdentifySettings {
-  Target start{0.0, 0.0, 1.5, 0.0};  // x, y, z (m), yaw (rad): the start and return point
-  double step_m = 0.4;               // x and y step amplitude A
-  double step_z_m = 0.25;            // z step amplitude
-  double step_yaw_rad = 0.5;         // yaw step amplitude
-  double hold_s = 1.0;               // each step is held this long (and the start point between)
-  double chirp_s = 3.0;              // chirp length per axis
-  double chirp_start_hz = 0.2, chirp_end_hz = 1.0;
-  double chirp_accel_mps2 = 0.5;  // x, y chirp amplitude: at most this peak acceleration
-  FenceBox fence;                 // the geofence (geofence.*)
-  double fence_margin_m = 0.3;    // the reference stays this far inside the fence
+struct IdentifySettings {  // defaults and ranges: control/mission_schema.hpp
+  // x, y, z (m), yaw (rad): the start and return point
+  Target start{kIdentifySchema.list<3>("start")[0], kIdentifySchema.list<3>("start")[1],
+               kIdentifySchema.list<3>("start")[2], kIdentifySchema.number("yaw_rad")};
+  double step_m = kIdentifySchema.number("step_m");              // x and y step amplitude A
+  double step_z_m = kIdentifySchema.number("step_z_m");          // z step amplitude
+  double step_yaw_rad = kIdentifySchema.number("step_yaw_rad");  // yaw step amplitude
+  // each step is held this long (and the start point between)
+  double hold_s = kIdentifySchema.number("hold_s");
+  double chirp_s = kIdentifySchema.number("chirp_s");  // chirp length per axis
+  double chirp_start_hz = kIdentifySchema.list<2>("chirp_hz")[0];
+  double chirp_end_hz = kIdentifySchema.list<2>("chirp_hz")[1];
+  // x, y chirp amplitude: at most this peak acceleration
+  double chirp_accel_mps2 = kIdentifySchema.number("chirp_accel_mps2");
+  FenceBox fence;  // the geofence (geofence.*)
+  // the reference stays this far inside the fence
+  double fence_margin_m = kIdentifySchema.number("fence_margin_m");
 
   // Reads `<prefix>.*` (e.g. "mission.identify") and the top-level
   // `geofence.*`. `validate_fence`: the flight (start +- the step amplitudes)

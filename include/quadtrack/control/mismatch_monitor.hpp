@@ -22,18 +22,21 @@
 
 #include <Eigen/Core>
 
+#include "quadtrack/control/controller_schema.hpp"
 #include "quadtrack/estimation/measurement.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
 namespace quadtrack::control {
 
 struct MismatchSettings {
-  bool enabled = true;
-  double ratio_limit = 1.5;  // warn when measured / model gain > this or < 1 / this
-  double hold_s = 3.0;       // ... continuously for this long
-  double repeat_s = 60.0;    // at most one warning per this long (a reminder while it stays off)
-  double window_s = 4.0;     // forgetting time of the ratio estimate
-  double block_s = 0.25;     // one block (two make one comparison)
+  bool enabled = kControllerSchema.flag("mismatch.enabled");
+  // warn when measured / model gain > this or < 1 / this
+  double ratio_limit = kControllerSchema.number("mismatch.ratio_limit");
+  double hold_s = kControllerSchema.number("mismatch.hold_s");  // ... continuously for this long
+  // at most one warning per this long (a reminder while it stays off)
+  double repeat_s = kControllerSchema.number("mismatch.repeat_s");
+  double window_s = 4.0;  // forgetting time of the ratio estimate
+  double block_s = 0.25;  // one block (two make one comparison)
   // Excitation needed to judge: the model's velocity changes, squared and
   // summed over the window, at least those of 8 comparisons of this size.
   double min_excitation_mps = 0.02;
@@ -41,18 +44,18 @@ struct MismatchSettings {
 
 struct MismatchInput {
   double t_s = 0;
-  bool active = false;  // the controller flew this tick (result ok): u acts as eq. (3) says
+  bool active = false;    // the controller flew this tick (result ok): u acts as eq. (3) says
   bool has_pose = false;  // a new accepted mocap pose this tick
   estimation::PoseMeasurement pose;
   model::Control u = model::Control::Zero();  // the command sent this tick (acts from t_s)
 };
 
 struct MismatchStatus {
-  bool valid = false;      // enough excitation to judge: ratio means something
-  double gain_ratio = 0;   // measured / model horizontal gain (valid only)
-  bool off = false;        // valid and outside [1 / ratio_limit, ratio_limit]
-  double off_s = 0;        // how long it has been off
-  bool warn = false;       // this tick: warn now (off for hold_s; at most once per repeat_s)
+  bool valid = false;     // enough excitation to judge: ratio means something
+  double gain_ratio = 0;  // measured / model horizontal gain (valid only)
+  bool off = false;       // valid and outside [1 / ratio_limit, ratio_limit]
+  double off_s = 0;       // how long it has been off
+  bool warn = false;      // this tick: warn now (off for hold_s; at most once per repeat_s)
 };
 
 class MismatchMonitor {

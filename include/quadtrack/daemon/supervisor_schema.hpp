@@ -1,10 +1,12 @@
-// The keys of the flight supervisor: its failsafe thresholds (failsafe.*),
-// take-off and mission rules (supervisor.*, but supervisor.frame_check.*) and
-// the geofence box (geofence.*): the one place their defaults, ranges and
-// units are written (config/schema.hpp). Times are ms here, s in the settings.
+// The keys of the flight supervisor: its failsafe thresholds (failsafe.*) and
+// take-off and mission rules (supervisor.*, but supervisor.frame_check.*): the
+// one place their defaults, ranges and units are written (config/schema.hpp).
+// The geofence box (geofence.*) has its table in control/follow/geofence_schema.hpp.
+// Times are ms here, s in the settings.
 #pragma once
 
 #include "quadtrack/config/schema.hpp"
+#include "quadtrack/control/follow/geofence_schema.hpp"
 
 namespace quadtrack::daemon {
 
@@ -42,13 +44,7 @@ inline constexpr config::Key kSupervisorKeys[] = {
 };
 inline constexpr config::Schema kSupervisorSchema{"take-off and mission rules", kSupervisorKeys};
 
-inline constexpr config::Key kGeofenceKeys[] = {
-    config::flag("enabled", true, "keep the drone in the box"),
-    config::numbers("min_m", {-3, -3, -0.5}, -1000, 1000, "m", "x, y, z lower corner"),
-    config::numbers("max_m", {3, 3, 3}, -1000, 1000, "m", "upper corner, above min_m"),
-    config::number("braking_time_ms", 500, 0, 10000, "ms",
-                   "the fence acts on position + mocap velocity x this"),
-};
-inline constexpr config::Schema kGeofenceSchema{"geofence box (world frame)", kGeofenceKeys};
+// The geofence box: its table is control's (the follow missions read it too).
+using control::kGeofenceSchema;
 
 }  // namespace quadtrack::daemon

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <string>
 
+#include "quadtrack/estimation/estimator_schema.hpp"
 #include "quadtrack/estimation/measurement.hpp"
 
 namespace quadtrack::config {
@@ -34,14 +35,18 @@ class Config;
 namespace quadtrack::estimation {
 
 struct JumpGateSettings {
-  bool enabled = true;
-  double position_m = 0.1;      // allowed beyond the speed bound (noise, a tick's jitter), m
-  double speed_mps = 5.0;       // the fastest the vehicle moves (AR.Drone 2.0 at 12 deg tilt)
-  double yaw_rad = 0.3;         // allowed beyond the yaw-rate bound, rad
-  double yaw_rate_rad_s = 6.0;  // the fastest it turns (the drone's limit: 350 deg/s)
-  double horizon_s =
-      0.25;  // the speed terms count the time since the last accepted pose up to this
-  double relocate_s = 2.0;  // consistent refused poses this long: start again there
+  bool enabled = kJumpGateSchema.flag("enabled");
+  // allowed beyond the speed bound (noise, a tick's jitter), m
+  double position_m = kJumpGateSchema.number("position_m");
+  // the fastest the vehicle moves (AR.Drone 2.0 at 12 deg tilt)
+  double speed_mps = kJumpGateSchema.number("speed_mps");
+  double yaw_rad = kJumpGateSchema.number("yaw_rad");  // allowed beyond the yaw-rate bound, rad
+  // the fastest it turns (the drone's limit: 350 deg/s)
+  double yaw_rate_rad_s = kJumpGateSchema.number("yaw_rate_rad_s");
+  // the speed terms count the time since the last accepted pose up to this
+  double horizon_s = kJumpGateSchema.number("horizon_s");
+  // consistent refused poses this long: start again there
+  double relocate_s = kJumpGateSchema.number("relocate_s");
 
   // Reads `<prefix>.enabled`, `<prefix>.position_m`, ...; throws config::ConfigError.
   static JumpGateSettings from_config(const config::Config& config, const std::string& prefix);

@@ -7,20 +7,26 @@
 #pragma once
 
 #include "quadtrack/estimation/command_history.hpp"
+#include "quadtrack/estimation/estimator_schema.hpp"
 #include "quadtrack/model/quadrotor_model.hpp"
 
 namespace quadtrack::estimation {
 
 struct KalmanSettings {
   // Measurement noise (standard deviations).
-  double position_noise_m = 0.002;   // mocap position
-  double yaw_noise_rad = 0.005;      // mocap yaw
-  double velocity_noise_mps = 0.05;  // navdata velocity
+  double position_noise_m = kEstimatorSchema.number("kalman.position_noise_m");  // mocap position
+  double yaw_noise_rad = kEstimatorSchema.number("kalman.yaw_noise_rad");        // mocap yaw
+  // navdata velocity
+  double velocity_noise_mps = kEstimatorSchema.number("kalman.velocity_noise_mps");
   // Process noise (white-noise densities): what eq. (3) does not model.
-  double position_process_noise = 0.002;  // m/s/sqrt(Hz) on x, y, z (unmodelled velocity)
-  double yaw_process_noise = 0.05;        // rad/s/sqrt(Hz) on psi
-  double velocity_process_noise = 0.01;   // m/s^2/sqrt(Hz) on vx_V, vy_V (unmodelled force)
-  double initial_velocity_std_mps = 1.0;  // velocity uncertainty at the first pose
+  // m/s/sqrt(Hz) on x, y, z (unmodelled velocity)
+  double position_process_noise = kEstimatorSchema.number("kalman.position_process_noise");
+  // rad/s/sqrt(Hz) on psi
+  double yaw_process_noise = kEstimatorSchema.number("kalman.yaw_process_noise");
+  // m/s^2/sqrt(Hz) on vx_V, vy_V (unmodelled force)
+  double velocity_process_noise = kEstimatorSchema.number("kalman.velocity_process_noise");
+  // velocity uncertainty at the first pose
+  double initial_velocity_std_mps = kEstimatorSchema.number("kalman.initial_velocity_std_mps");
 };
 
 using Covariance = Eigen::Matrix<double, model::kStateDim, model::kStateDim>;

@@ -77,15 +77,18 @@ const char* to_string(EstimateStatus status);
 struct EstimatorSettings {
   EstimatorType type = EstimatorType::kKalman;
   VelocitySource velocity_source = VelocitySource::kAuto;
-  double velocity_cutoff_hz = 10.0;  // first-order low-pass on differenced velocity
+  // first-order low-pass on differenced velocity
+  double velocity_cutoff_hz = kEstimatorSchema.number("velocity_cutoff_hz");
   // Poses closer than min_dt_s are taken for position but not differenced
   // (jitter would amplify noise); a gap above max_dt_s restarts differencing.
-  double min_dt_s = 0.002;
-  double max_dt_s = 0.2;
-  double pose_timeout_s = 0.25;      // older pose: estimate is stale
-  double velocity_timeout_s = 0.25;  // older navdata velocity: not used
+  double min_dt_s = kEstimatorSchema.number("min_dt_s");
+  double max_dt_s = kEstimatorSchema.number("max_dt_s");
+  // older pose: estimate is stale
+  double pose_timeout_s = kEstimatorSchema.number("pose_timeout_s");
+  // older navdata velocity: not used
+  double velocity_timeout_s = kEstimatorSchema.number("velocity_timeout_s");
   // The estimate is predicted this far ahead of its time (0: none), s.
-  double latency_compensation_s = 0.0;
+  double latency_compensation_s = kEstimatorSchema.number("latency_compensation_s");
   KalmanSettings kalman;
   JumpGateSettings jump_gate;
   model::ModelParameters model;  // the prediction model (the controller sets the top-level model.*)

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <numbers>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
+#include "quadtrack/control/follow/follow_schema.hpp"
 #include "quadtrack/estimation/angle.hpp"
 
 namespace quadtrack::control {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 // Facing a target closer than this (horizontally) is undefined: keep the yaw.
 constexpr double kFaceMinDistanceM = 0.3;
 }  // namespace
@@ -77,48 +77,38 @@ const char* to_string(FollowReason reason) {
 
 FollowSettings FollowSettings::from_config(const config::Config& c, const std::string& prefix,
                                            bool validate_fence) {
-  const FollowSettings d;
+  const config::SchemaReader r(c, kFollowSchema, prefix);
   FollowSettings s;
-  s.tracker = c.get_string(prefix + ".tracker", d.tracker);
-  if (s.tracker.empty()) throw config::ConfigError(prefix + ".tracker", "must not be empty");
-  const auto off =
-      c.get_doubles(prefix + ".offset_m", {d.offset_m(0), d.offset_m(1), d.offset_m(2)}, -100, 100);
-  s.offset_m = Eigen::Vector3d(off[0], off[1], off[2]);
-  s.offset_frame = c.get_enum(prefix + ".offset_frame", "world", {"world", "target"}) == "target"
-                       ? OffsetFrame::kTarget
-                       : OffsetFrame::kWorld;
-  const std::string yaw = c.get_enum(prefix + ".yaw", "fixed", {"fixed", "face", "target"});
+  s.tracker = r.text("tracker");
+  if (s.tracker.empty()) throw config::ConfigError(r.key("tracker"), "must not be empty");
+  s.offset_m = FenceBox::corner(r.list<3>("offset_m"));
+  s.offset_frame =
+      r.choice("offset_frame") == "target" ? OffsetFrame::kTarget : OffsetFrame::kWorld;
+  const std::string yaw = r.choice("yaw");
   s.yaw = yaw == "face"     ? FollowYaw::kFace
           : yaw == "target" ? FollowYaw::kTarget
                             : FollowYaw::kFixed;
-  s.yaw_rad = c.get_double(prefix + ".yaw_rad", d.yaw_rad, -kPi, kPi);
-  s.limits.max_speed_mps =
-      c.get_double(prefix + ".max_speed_mps", d.limits.max_speed_mps, 0.01, 10);
-  s.limits.max_accel_mps2 =
-      c.get_double(prefix + ".max_accel_mps2", d.limits.max_accel_mps2, 0.01, 20);
-  s.limits.gain_per_s = c.get_double(prefix + ".gain_per_s", d.limits.gain_per_s, 0.01, 100);
-  s.max_yaw_rate_rad_s =
-      c.get_double(prefix + ".max_yaw_rate_rad_s", d.max_yaw_rate_rad_s, 0.01, 10);
-  s.predict_s = c.get_double(prefix + ".predict_s", d.predict_s, 0, 1);
-  s.stale_s = c.get_double(prefix + ".stale_s", d.stale_s, 0.005, 10);
-  s.lost_grace_s = c.get_double(prefix + ".lost_grace_s", d.lost_grace_s, 0, 600);
-  const std::string f = prefix + ".filter.";
-  s.filter.position_noise_m =
-      c.get_double(f + "position_noise_m", d.filter.position_noise_m, 1e-6, 1);
-  s.filter.yaw_noise_rad = c.get_double(f + "yaw_noise_rad", d.filter.yaw_noise_rad, 1e-6, 1);
-  s.filter.accel_noise = c.get_double(f + "accel_noise", d.filter.accel_noise, 1e-6, 1000);
-  s.filter.yaw_accel_noise =
-      c.get_double(f + "yaw_accel_noise", d.filter.yaw_accel_noise, 1e-6, 1000);
-  s.filter.reset_jump_m = c.get_double(f + "reset_jump_m", d.filter.reset_jump_m, 0.01, 100);
-  s.filter.reset_gap_s = c.get_double(f + "reset_gap_s", d.filter.reset_gap_s, 0.01, 60);
-  s.filter.initial_velocity_std_mps = d.filter.initial_velocity_std_mps;
-  s.fence_margin_m = c.get_double(prefix + ".fence_margin_m", d.fence_margin_m, 0, 10);
+  s.yaw_rad = r.number("yaw_rad");
+  s.limits.max_speed_mps = r.number("max_speed_mps");
+  s.limits.max_accel_mps2 = r.number("max_accel_mps2");
+  s.limits.gain_per_s = r.number("gain_per_s");
+  s.max_yaw_rate_rad_s = r.number("max_yaw_rate_rad_s");
+  s.predict_s = r.number("predict_s");
+  s.stale_s = r.number("stale_s");
+  s.lost_grace_s = r.number("lost_grace_s");
+  s.filter.position_noise_m = r.number("filter.position_noise_m");
+  s.filter.yaw_noise_rad = r.number("filter.yaw_noise_rad");
+  s.filter.accel_noise = r.number("filter.accel_noise");
+  s.filter.yaw_accel_noise = r.number("filter.yaw_accel_noise");
+  s.filter.reset_jump_m = r.number("filter.reset_jump_m");
+  s.filter.reset_gap_s = r.number("filter.reset_gap_s");
+  s.fence_margin_m = r.number("fence_margin_m");
 
   s.fence = FenceBox::from_config(c);
   for (int i = 0; i < 3; ++i) {
     if (validate_fence && s.fence.enabled &&
         !(s.fence.max(i) - s.fence.min(i) > 2.0 * s.fence_margin_m))
-      throw config::ConfigError(prefix + ".fence_margin_m",
+      throw config::ConfigError(r.key("fence_margin_m"),
                                 std::to_string(s.fence_margin_m) +
                                     " leaves nothing of the geofence on axis " + std::to_string(i) +
                                     " (it must be under half the fence's extent)");

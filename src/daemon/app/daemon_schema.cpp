@@ -3,6 +3,10 @@
 #include <nlohmann/json.hpp>
 
 #include "quadtrack/ardrone/session/session_schema.hpp"
+#include "quadtrack/control/controller_schema.hpp"
+#include "quadtrack/control/follow/follow_schema.hpp"
+#include "quadtrack/control/follow/geofence_schema.hpp"
+#include "quadtrack/control/mission_schema.hpp"
 #include "quadtrack/control/nmpc/nmpc_schema.hpp"
 #include "quadtrack/control/tpc_schema.hpp"
 #include "quadtrack/daemon/frame_check_schema.hpp"
@@ -10,6 +14,7 @@
 #include "quadtrack/daemon/io/daemon_io_schema.hpp"
 #include "quadtrack/daemon/process_schema.hpp"
 #include "quadtrack/daemon/supervisor_schema.hpp"
+#include "quadtrack/estimation/estimator_schema.hpp"
 #include "quadtrack/model/model_schema.hpp"
 
 namespace quadtrack::daemon {
@@ -18,6 +23,9 @@ std::vector<config::Mount> daemon_schema() {
   // clang-format off
   return {
       {"model", &model::kModelSchema},
+      {"control", &control::kControllerSchema},
+      {"control.estimator", &estimation::kEstimatorSchema},
+      {"control.estimator.jump_gate", &estimation::kJumpGateSchema},
       {"control.nmpc", &control::kNmpcSchema},
       {"control.tpc", &control::kTpcSchema},
       {"drone", &ardrone::kSessionSchema},
@@ -27,7 +35,10 @@ std::vector<config::Mount> daemon_schema() {
       {"supervisor", &kSupervisorSchema},
       {"supervisor.frame_check", &kFrameCheckSchema},
       {"failsafe", &kFailsafeSchema},
-      {"geofence", &kGeofenceSchema},
+      {"geofence", &control::kGeofenceSchema},
+      {"mission", &control::kMissionSchema},
+      {"mission.follow", &control::kFollowSchema},
+      {"mission.identify", &control::kIdentifySchema},
       {"logging", &kFlightLogSchema},
       {"telemetry", &kTelemetrySchema},
   };

@@ -4,6 +4,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+
+#include "quadtrack/control/follow/geofence_schema.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -12,9 +15,11 @@ class Config;
 namespace quadtrack::control {
 
 struct FenceBox {
-  bool enabled = true;
-  Eigen::Vector3d min{-3.0, -3.0, -0.5};  // m
-  Eigen::Vector3d max{3.0, 3.0, 3.0};     // m
+  static Eigen::Vector3d corner(const std::array<double, 3>& p) { return {p[0], p[1], p[2]}; }
+
+  bool enabled = kGeofenceSchema.flag("enabled");
+  Eigen::Vector3d min = corner(kGeofenceSchema.list<3>("min_m"));  // m
+  Eigen::Vector3d max = corner(kGeofenceSchema.list<3>("max_m"));  // m
 
   // The geofence, read with the supervisor's keys and limits (`geofence.*`):
   // one truth for every mission that keeps inside it.

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "quadtrack/control/follow/fence_box.hpp"
+#include "quadtrack/control/follow/follow_schema.hpp"
 #include "quadtrack/control/follow/reference_limiter.hpp"
 #include "quadtrack/control/follow/target_filter.hpp"
 #include "quadtrack/control/reference/reference.hpp"
@@ -44,21 +45,23 @@ const char* to_string(OffsetFrame frame);
 const char* to_string(FollowYaw yaw);
 
 struct FollowSettings {
-  std::string tracker = "target";  // the name in mocap.extra_trackers (the daemon resolves it)
-  Eigen::Vector3d offset_m{0.0, 0.0, 1.5};
+  // the name in mocap.extra_trackers (the daemon resolves it)
+  std::string tracker{kFollowSchema.text("tracker")};
+  Eigen::Vector3d offset_m = FenceBox::corner(kFollowSchema.list<3>("offset_m"));
   OffsetFrame offset_frame = OffsetFrame::kWorld;
   FollowYaw yaw = FollowYaw::kFixed;
-  double yaw_rad = 0;
+  double yaw_rad = kFollowSchema.number("yaw_rad");
   LimiterSettings limits;  // max_speed_mps, max_accel_mps2, gain_per_s
-  double max_yaw_rate_rad_s = 0.5;
-  double predict_s = 0;       // predict the target this far ahead (the known latency)
-  double stale_s = 0.2;       // no target pose for this long: hold
-  double lost_grace_s = 2.0;  // held this long: abort (land)
+  double max_yaw_rate_rad_s = kFollowSchema.number("max_yaw_rate_rad_s");
+  // predict the target this far ahead (the known latency)
+  double predict_s = kFollowSchema.number("predict_s");
+  double stale_s = kFollowSchema.number("stale_s");            // no target pose for this long: hold
+  double lost_grace_s = kFollowSchema.number("lost_grace_s");  // held this long: abort (land)
   TargetFilterSettings filter;
   FenceBox fence;  // the geofence (geofence.*); the reference stays fence_margin_m inside it
   // Room to stop: the geofence acts on position + velocity x geofence.braking_time_ms
   // (0.5 s), so at the follow's 0.5 m/s the drone needs 0.25 m, plus its overshoot.
-  double fence_margin_m = 0.5;
+  double fence_margin_m = kFollowSchema.number("fence_margin_m");
 
   // Reads `<prefix>.*` (prefix e.g. "mission.follow") and the top-level
   // `geofence.*`; throws config::ConfigError naming the key. `validate_fence`:

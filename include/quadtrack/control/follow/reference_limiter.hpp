@@ -17,13 +17,15 @@
 #include <Eigen/Core>
 
 #include "quadtrack/control/follow/fence_box.hpp"
+#include "quadtrack/control/follow/follow_schema.hpp"
 
 namespace quadtrack::control {
 
 struct LimiterSettings {
-  double max_speed_mps = 0.5;
-  double max_accel_mps2 = 0.5;
-  double gain_per_s = 2.0;  // 1/s: how fast a gap to the desired point closes
+  double max_speed_mps = kFollowSchema.number("max_speed_mps");
+  double max_accel_mps2 = kFollowSchema.number("max_accel_mps2");
+  // 1/s: how fast a gap to the desired point closes
+  double gain_per_s = kFollowSchema.number("gain_per_s");
 };
 
 struct LimiterStep {

@@ -11,20 +11,25 @@
 #include <array>
 #include <cstdint>
 
+#include "quadtrack/control/follow/follow_schema.hpp"
 #include "quadtrack/control/reference/reference.hpp"
 
 namespace quadtrack::control {
 
 struct TargetFilterSettings {
-  double position_noise_m = 0.003;  // mocap position noise (std. dev.)
-  double yaw_noise_rad = 0.01;      // mocap yaw noise (std. dev.)
+  // mocap position noise (std. dev.)
+  double position_noise_m = kFollowSchema.number("filter.position_noise_m");
+  // mocap yaw noise (std. dev.)
+  double yaw_noise_rad = kFollowSchema.number("filter.yaw_noise_rad");
   // White-noise densities of the unmodelled acceleration: how fast the target
   // may change its velocity (larger: a quicker, noisier velocity estimate).
-  double accel_noise = 0.3;               // m/s^2/sqrt(Hz)
-  double yaw_accel_noise = 2.0;           // rad/s^2/sqrt(Hz)
+  double accel_noise = kFollowSchema.number("filter.accel_noise");          // m/s^2/sqrt(Hz)
+  double yaw_accel_noise = kFollowSchema.number("filter.yaw_accel_noise");  // rad/s^2/sqrt(Hz)
   double initial_velocity_std_mps = 0.5;  // at a (re)start; the yaw rate's is this in rad/s
-  double reset_jump_m = 0.5;  // a position innovation larger than this restarts the filter there
-  double reset_gap_s = 0.5;   // so does a pose this long after the previous one
+  // a position innovation larger than this restarts the filter there
+  double reset_jump_m = kFollowSchema.number("filter.reset_jump_m");
+  // so does a pose this long after the previous one
+  double reset_gap_s = kFollowSchema.number("filter.reset_gap_s");
 };
 
 enum class TargetFilterResult : std::uint8_t {
