@@ -198,7 +198,8 @@ if(QUADTRACK_PYTHON3)
                    --cycle-minutes 0.6 --sample-s 2 --warmup-s 30
                    --sim $<TARGET_FILE:quadtrack-sim> --daemon $<TARGET_FILE:quadtrackd>
                    --ctl $<TARGET_FILE:quadtrackctl>)
-  set_tests_properties(soak-short PROPERTIES TIMEOUT 300)
+  # COST: the longest entry starts first, so that it does not end the run alone.
+  set_tests_properties(soak-short PROPERTIES TIMEOUT 300 COST 1000)
 endif()
 
 # Fuzz targets: the replay of their kept corpus and crashes (fuzz-regress.*), and with

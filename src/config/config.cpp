@@ -8,6 +8,9 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include "quadtrack/config/bounded_file.hpp"
 
 namespace quadtrack::config {
@@ -96,19 +99,51 @@ void check_name(const std::string& name, const std::string& where, const std::st
   }
 }
 
+// Records where each YAML document starts; the nodes are built by YAML::Load.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  YAML::Mark last;
+  void OnDocumentStart(const YAML::Mark& mark) override { last = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 // The first YAML document of `text` (null if there is none). A second one
 // (after `---`), which yaml-cpp's Load would silently drop, is described in
 // `second` (else it is left empty) for the caller to refuse. Throws YAML::Exception.
+// Not YAML::LoadAll: yaml-cpp 0.7 (Debian 12) loops forever, allocating, on a
+// token no node starts with (a leading ','; jbeder/yaml-cpp#1040, fixed upstream
+// by #1319): its parser then returns an empty document without consuming it.
+// Here a document that starts where the previous one did is that token, refused.
 YAML::Node load_one_document(const std::string& text, std::string& second) {
-  std::vector<YAML::Node> documents = YAML::LoadAll(text);
   second.clear();
-  if (documents.size() > 1) {
-    const YAML::Mark mark = documents[1].Mark();
-    second = "a second YAML document";
-    if (!mark.is_null()) second += " at line " + std::to_string(mark.line + 1);
-    second += " ('---' starts one): a config is one document";
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentStarts starts;
+  std::vector<YAML::Mark> marks;
+  // Three at most: a stuck parser shows by the second or the third.
+  while (marks.size() < 3 && parser.HandleNextDocument(starts)) {
+    if (!marks.empty() && starts.last.pos == marks.back().pos) {
+      const auto pos = static_cast<std::size_t>(std::max(starts.last.pos, 0));
+      std::string token = pos < text.size() ? quoted(text.substr(pos, 1)) : "end of text";
+      throw YAML::ParserException(starts.last, "no YAML node starts with " + token);
+    }
+    marks.push_back(starts.last);
   }
-  return documents.empty() ? YAML::Node(YAML::NodeType::Null) : documents.front();
+  if (marks.size() > 1) {
+    second = "a second YAML document at line " + std::to_string(marks[1].line + 1) +
+             " ('---' starts one): a config is one document";
+  }
+  return marks.empty() ? YAML::Node(YAML::NodeType::Null) : YAML::Load(text);
 }
 
 // Checks a parsed document so that every other function here can walk it

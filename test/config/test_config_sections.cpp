@@ -98,13 +98,29 @@ TEST_CASE("sections: a second YAML document is refused in a file and in an overr
   const std::string two = write_file(dir + "/two.yaml", "control: {rate_hz: 50}\n---\ngeofence: {}\n");
   CHECK(config_error_of([&] { (void)Config::from_file(two); }) ==
         "config: " + two +
-            ": a second YAML document at line 3 ('---' starts one): a config is one document");
+            ": a second YAML document at line 2 ('---' starts one): a config is one document");
   // One document with its start and end markers is one document.
   const std::string one = write_file(dir + "/one.yaml", "---\ncontrol: {rate_hz: 50}\n...\n");
   CHECK(Config::from_file(one).get_double("control.rate_hz", 100, 1, 1000) == 50);
   Config config;
   CHECK_THAT(config_error_of([&] { config.set("control.rate_hz", "50\n---\n60"); }),
              Catch::StartsWith("control.rate_hz: override value holds a second YAML document"));
+}
+
+// yaml-cpp 0.7's LoadAll loops forever, allocating, on these (jbeder/yaml-cpp#1040):
+// the fuzzer found ",.=2" hanging the loader. Without the guard this test hangs
+// until ctest's timeout.
+TEST_CASE("sections: a token no YAML node starts with fails with its line - never hangs") {
+  CHECK(config_error_of([] { (void)Config::from_string(",.=2\n", "f.yaml"); }) ==
+        "config: f.yaml: YAML error at line 1: no YAML node starts with ','");
+  // After a whole first document, and in a second one.
+  CHECK(config_error_of([] { (void)Config::from_string("[1]\n, x\n", "f.yaml"); }) ==
+        "config: f.yaml: YAML error at line 2: no YAML node starts with ','");
+  CHECK_THAT(config_error_of([] { (void)Config::from_string("--- 1\n--- ,\n", "f.yaml"); }),
+             Catch::StartsWith("config: f.yaml: a second YAML document at line 2"));
+  Config config;
+  CHECK(config_error_of([&] { config.set("control.rate_hz", ","); }) ==
+        "control.rate_hz: cannot parse override value ',': no YAML node starts with ','");
 }
 
 TEST_CASE("sections: extends names a regular file by a name without NUL and only in a file") {
