@@ -260,10 +260,11 @@ supervisor:
     min_move_m: 0.02       # m, [0.001, 1]; navdata's displacement of a leg at least this, else inconclusive (lands)
     angle_max_deg: 30      # deg, [5, 80]; mocap vs navdata direction of each leg
     scale_max: 2.0         # [1.1, 10]; mocap / navdata displacement of a leg within [1/x, x]
-    monitor: true          # true | false; in flight: navdata body velocity vs mocap velocity in the body frame
+    monitor: true          # true | false; in flight: navdata body velocity and tilt vs the mocap's velocity (in the body frame) and tilt
     window_ms: 300         # ms, [50, 5000]; the innovation is averaged over this
     velocity_max_m_s: 0.15 # m/s, [0.02, 5]; mean innovation above this...
     sustain_ms: 300        # ms, [0, 10000]; ...this long: failsafe frame_mismatch (hover, then land)
+    monitor_tilt_max_deg: 5 # deg, [1, 45]; in flight: mean navdata vs mocap tilt above this, as long: frame_mismatch
 
 # --- failsafe: what the supervisor does when an input fails -----------------
 failsafe:

@@ -1,9 +1,17 @@
 #include "quadtrack/daemon/frame_check.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace quadtrack::daemon {
 
+namespace {
+// Weight of each navdata sample in the floor offset's average (about 1 s at 20 Hz).
+constexpr double kOffsetWeight = 0.05;
+}  // namespace
+
 FrameCheck::FrameCheck(const FrameCheckSettings& settings)
-    : settings_(settings), probe_(settings), monitor_(settings) {
+    : settings_(settings), probe_(settings), monitor_(settings), tilt_monitor_(settings) {
   ground_message_[0] = '\0';
 }
 
@@ -22,6 +30,12 @@ void FrameCheck::update(const FrameCheckInput& in, FrameCheckOutput& out) {
   const Eigen::Vector3d position =
       pose != nullptr ? Eigen::Vector3d(pose->position[0], pose->position[1], pose->position[2])
                       : Eigen::Vector3d::Zero();
+  const Eigen::Quaterniond orientation =
+      pose != nullptr ? Eigen::Quaterniond(pose->orientation[3], pose->orientation[0],
+                                           pose->orientation[1], pose->orientation[2])
+                      : Eigen::Quaterniond::Identity();
+  const Tilt mocap_tilt = tilt_of(orientation);
+  const Tilt drone_tilt = navdata ? navdata_tilt(in.demo->theta_rad(), in.demo->phi_rad()) : Tilt{};
 
   // Ground: judged while landed, refused by the supervisor at a take-off request.
   const bool on_ground = in.state == SupervisorState::kLanded || in.state == SupervisorState::kInit;
@@ -30,8 +44,7 @@ void FrameCheck::update(const FrameCheckInput& in, FrameCheckOutput& out) {
     g.has_pose = pose_fresh;
     if (pose != nullptr) {
       g.position = position;
-      const auto& q = pose->orientation;
-      g.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
+      g.orientation = orientation;
     }
     g.has_velocity = out.has_velocity;
     g.velocity = v;
@@ -86,25 +99,49 @@ void FrameCheck::update(const FrameCheckInput& in, FrameCheckOutput& out) {
   out.u = po.u;
   if (po.finished) out.event = probe_.message();
 
-  // Monitor: while the controller flies the drone.
+  // Monitors: while the controller flies the drone. On the floor, the rigid
+  // body's tilt offset is measured for the tilt monitor to take off.
   if (on_ground) {
     monitor_.reset();
+    tilt_monitor_.reset();
     mismatch_reported_ = false;
+    if (pose_fresh && p.new_navdata) {
+      const Tilt d{std::remainder(mocap_tilt.roll - drone_tilt.roll, 2 * std::numbers::pi),
+                   mocap_tilt.pitch - drone_tilt.pitch};
+      if (std::isfinite(d.roll) && std::isfinite(d.pitch)) {
+        const double w = has_ground_offset_ ? kOffsetWeight : 1.0;
+        ground_offset_.roll += w * (d.roll - ground_offset_.roll);
+        ground_offset_.pitch += w * (d.pitch - ground_offset_.pitch);
+        has_ground_offset_ = true;
+      }
+    }
+    tilt_monitor_.set_offset(ground_offset_);
+  } else {
+    has_ground_offset_ = false;  // measured afresh at the next landing
   }
   if (settings_.monitor) {
+    const bool active = in.state == SupervisorState::kFlying && pose_fresh && navdata;
     MonitorInput m;
     m.t_s = in.t_s;
-    m.active = in.state == SupervisorState::kFlying && pose_fresh && navdata;
+    m.active = active;
     m.new_navdata = p.new_navdata;
     m.vx_m_s = body.x();
     m.vy_m_s = body.y();
     m.has_mocap_velocity = out.has_velocity;
     m.mocap_velocity = v;
     m.yaw_rad = p.yaw_rad;
-    out.mismatch = monitor_.update(m);
+    const bool velocity_mismatch = monitor_.update(m);
+    TiltMonitorInput t;
+    t.t_s = in.t_s;
+    t.active = active;
+    t.new_navdata = p.new_navdata;
+    t.navdata = drone_tilt;
+    t.mocap = mocap_tilt;
+    const bool tilt_mismatch = tilt_monitor_.update(t);
+    out.mismatch = velocity_mismatch || tilt_mismatch;
     if (out.mismatch && !mismatch_reported_) {
       mismatch_reported_ = true;
-      out.event = monitor_.message();
+      out.event = velocity_mismatch ? monitor_.message() : tilt_monitor_.message();
     }
   }
 }

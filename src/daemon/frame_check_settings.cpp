@@ -29,6 +29,7 @@ FrameCheckSettings FrameCheckSettings::from_config(const config::Config& c) {
   s.window_s = ms("window_ms");
   s.velocity_max_m_s = r.number("velocity_max_m_s");
   s.sustain_s = ms("sustain_ms");
+  s.monitor_tilt_max_rad = deg("monitor_tilt_max_deg");
   return s;
 }
 

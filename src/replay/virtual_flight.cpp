@@ -167,8 +167,10 @@ class VirtualDaemon {
     ++pose_index_;
     if (vs_.pose_gap_every > 0 && pose_index_ % vs_.pose_gap_every == 0)
       next_pose_ += vs_.pose_gap * pose_period_;  // lost on the way
-    const auto& x = drone_.vehicle().truth().state;
-    const mocap::WorldPose world = sim::level_pose(x.head<3>(), x(model::kPsi));
+    const auto& truth = drone_.vehicle().truth();
+    const auto& x = truth.state;
+    const mocap::WorldPose world = sim::vehicle_pose(
+        x.head<3>(), x(model::kPsi), truth.navdata.tilt_forward_rad, truth.navdata.tilt_left_rad);
     const vrpn::PosQuat report =
         to_mocap_.convert(world, settings_.mocap.subscriptions.front().sensor);
     vrpn::MessageWriter w(buffer_);
@@ -180,6 +182,8 @@ class VirtualDaemon {
     from_mocap_.to_world(report, back);
     mocap::TrackedPose pose;
     pose.position = {back.position.x(), back.position.y(), back.position.z()};
+    pose.orientation = {back.orientation.x(), back.orientation.y(), back.orientation.z(),
+                        back.orientation.w()};
     pose.yaw = back.yaw;
     pose.receive_time = r;
     ++pose_ticks_;

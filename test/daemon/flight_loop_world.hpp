@@ -16,6 +16,7 @@
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/daemon/flight_loop.hpp"
 #include "quadtrack/sim/drone/fake_drone.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_frame.hpp"
 
 namespace quadtrack::test::flight_world {
 
@@ -106,10 +107,16 @@ struct World {
     in.shutdown = shutdown;
     in.cause = mocap_on ? TickCause::kPose : TickCause::kDeadline;
     if (mocap_on) {
-      const auto& x = drone.vehicle().truth().state;
+      const auto& truth = drone.vehicle().truth();
+      const auto& x = truth.state;
+      // As a mocap sees it: leaning as the drone does (navdata's tilt agrees).
+      const auto seen = sim::vehicle_pose(x.head<3>(), x(model::kPsi),
+                                          truth.navdata.tilt_forward_rad, truth.navdata.tilt_left_rad);
       in.has_pose = true;
       in.pose.position = {x(model::kX), x(model::kY), x(model::kZ)};
-      in.pose.yaw = x(model::kPsi);
+      in.pose.orientation = {seen.orientation.x(), seen.orientation.y(), seen.orientation.z(),
+                             seen.orientation.w()};
+      in.pose.yaw = seen.yaw;
       in.pose.receive_time = now;
       in.pose.sequence = ++sequence;
       if (tamper) tamper(in.pose);

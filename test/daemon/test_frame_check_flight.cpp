@@ -9,6 +9,7 @@
 // the clock is virtual).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <algorithm>
 #include <deque>
@@ -46,6 +47,8 @@ struct Flight {
   double noise_m = 0.002;
   double placed_yaw = 0;  // added to the true heading before the error (the drone turned)
   double latency_s = 0, jitter_s = 0;
+  // The rigid body's axes against the drone's (a small offset when defined).
+  Eigen::Quaterniond rigid = Eigen::Quaterniond::Identity();
   std::deque<std::pair<double, mocap::WorldPose>> history;  // truth, for latency
   double takeoff_t = -1;                                    // world seconds of the take-off request
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
@@ -73,8 +76,13 @@ struct Flight {
   }
   void tamper(mocap::TrackedPose& p) {
     const double t = world.seconds();
-    const auto truth = sim::level_pose(Eigen::Vector3d(p.position[0], p.position[1],
-                                                       p.position[2]), p.yaw + placed_yaw);
+    // The world's pose leans with the drone (flight_loop_world.hpp); turned by placed_yaw.
+    mocap::WorldPose truth;
+    truth.position = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
+    truth.orientation =
+        Eigen::AngleAxisd(placed_yaw, Eigen::Vector3d::UnitZ()) *
+        Eigen::Quaterniond(p.orientation[3], p.orientation[0], p.orientation[1], p.orientation[2]);
+    truth.yaw = mocap::yaw_from_quaternion(truth.orientation);
     history.emplace_back(t, truth);
     // Latency: the pose of (t - latency +- jitter), the newest no older than that.
     const double delay = latency_s + (jitter_s > 0 ? std::uniform_real_distribution<double>(
@@ -82,6 +90,7 @@ struct Flight {
                                                    : 0.0);
     while (history.size() > 1 && history[1].first <= t - delay) history.pop_front();
     mocap::WorldPose seen = history.front().second;
+    seen.orientation = seen.orientation * rigid;
     seen = error.apply(seen, takeoff_t < 0 ? -1.0 : t - takeoff_t);
     std::normal_distribution<double> n(0.0, noise_m);
     p.position = {seen.position.x() + n(rng), seen.position.y() + n(rng),
@@ -238,22 +247,54 @@ TEST_CASE("frame check flight: the monitor catches a body swap mid-mission") {
               after.caught_t - swap_t, max_from_swap, after.message.c_str());
 }
 
+// The tilt channel on its own: the probe off and the velocity channel blinded
+// (its limit at the top of its range), a rigid body 90 deg off the nose. It can
+// judge only once the drone leans (3.5 deg of lean, 5 deg apart through the
+// offset) for window + sustain: 0.33 m from the take-off point here, against
+// the probe's 0.13 m, which is what meets the issue's 0.3 m for this class.
+// The bound is the in-flight backstop's: well inside a 3 m fence.
+TEST_CASE("frame check flight: the tilt monitor alone catches a 90 deg frame once the drone leans") {
+  SupervisorSettings sup = checks(true);
+  sup.frame_check.probe = false;
+  sup.frame_check.velocity_max_m_s = 5.0;
+  Flight after(FrameError::kYaw90, sup);
+  after.fly(40s);
+  INFO(after.message);
+  REQUIRE(after.caught == TransitionReason::kFrameMismatch);
+  CHECK_THAT(after.message, Catch::Contains("navdata tilt"));
+  CHECK(after.landed_after_flight());
+  CHECK(after.max_distance < 0.5);
+  Flight before(FrameError::kYaw90, false);
+  before.fly(25s);
+  std::printf("frame_check yaw_90 tilt monitor alone: caught %.2f s after the take-off request, "
+              "%.3f m from the take-off point | before: %s at %.2f s, %.3f m\n  %s\n",
+              after.caught_t - after.takeoff_t, after.max_distance,
+              before.caught == TransitionReason::kNone ? "nothing" : to_string(before.caught),
+              before.caught_t >= 0 ? before.caught_t - before.takeoff_t : 25.0,
+              before.max_distance, after.message.c_str());
+}
+
 TEST_CASE("frame check flight: no false alarm under noise - wind - latency - twice the gain") {
   struct Case {
     const char* what;
     double noise_m, latency_s, jitter_s, wind;
     double gain;
+    double rigid_deg = 0;  // the rigid body off in roll and in pitch
   };
   for (const Case& k : {Case{"2 mm mocap noise", 0.002, 0, 0, 0, 1},
                         Case{"1 m/s wind", 0.002, 0, 0, 1.0, 1},
                         Case{"50 +- 20 ms mocap latency", 0.002, 0.05, 0.02, 0, 1},
-                        Case{"2x the model's gain", 0.002, 0, 0, 0, 2}}) {
+                        Case{"2x the model's gain", 0.002, 0, 0, 0, 2},
+                        // Passes the ground check (5 deg per axis); 5.7 deg in all.
+                        Case{"a rigid body 4 deg off in roll and pitch", 0.002, 0, 0, 0, 1, 4}}) {
     auto c = noisy_config();
     c.set("plant.model.velocity_gain", std::to_string(1.458 * k.gain));
     Flight f(FrameError::kNone, true, true, c);
     f.noise_m = k.noise_m;
     f.latency_s = k.latency_s;
     f.jitter_s = k.jitter_s;
+    const double r = k.rigid_deg * std::numbers::pi / 180;
+    f.rigid = Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(r, Eigen::Vector3d::UnitY());
     if (k.wind > 0) f.world.drone.set_wind(k.wind, 0);
     bool completed = false;
     auto inner = f.world.observe;
@@ -268,10 +309,13 @@ TEST_CASE("frame check flight: no false alarm under noise - wind - latency - twi
     // Under 1 m/s wind the paper's TPC holds short of the start point: the
     // autostart flight gives up on the mission (mission_start_timeout) and lands.
     if (k.wind == 0) CHECK(completed);
-    std::printf("frame_check no false alarm, %s: probe passed, monitor's largest mean innovation "
-                "%.3f m/s (limit %.2f)\n",
-                k.what, f.world.loop->frame_check().monitor().largest_m_s(),
-                f.world.loop->frame_check().settings().velocity_max_m_s);
+    const auto& fc = f.world.loop->frame_check();
+    CHECK(fc.tilt_monitor().largest_rad() < fc.settings().monitor_tilt_max_rad);
+    std::printf("frame_check no false alarm, %s: probe passed, largest mean innovation %.3f m/s "
+                "(limit %.2f), tilt %.2f deg (limit %.1f)\n",
+                k.what, fc.monitor().largest_m_s(), fc.settings().velocity_max_m_s,
+                fc.tilt_monitor().largest_rad() * 180 / std::numbers::pi,
+                fc.settings().monitor_tilt_max_rad * 180 / std::numbers::pi);
   }
 }
 

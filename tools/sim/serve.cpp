@@ -286,7 +286,8 @@ int serve_command(const std::vector<std::string>& args) {
   vrpn->set_pose_source([&](std::int32_t) -> std::optional<mocap::WorldPose> {
     if (mocap_dark) return std::nullopt;
     const auto pose = frame_error.apply(
-        sim::level_pose(truth.state.head<3>(), truth.state(model::kPsi)),
+        sim::vehicle_pose(truth.state.head<3>(), truth.state(model::kPsi),
+                          truth.navdata.tilt_forward_rad, truth.navdata.tilt_left_rad),
         faults.took_off() ? faults.since_takeoff_s() : -1.0);
     if (frame_error.swapped() && !swap_logged) {
       swap_logged = true;

@@ -1,6 +1,6 @@
 // The mocap-frame cross-checks of one flight loop, together: the mocap's own
 // velocity, the ground check (before take-off), the probe (right after it)
-// and the monitor (in flight). The flight loop runs it every tick before the
+// and the monitors of velocity and tilt (in flight). The flight loop runs it every tick before the
 // supervisor, hands the supervisor its verdicts and, while the probe moves the
 // drone, flies the probe's command instead of the controller's. No I/O, no
 // clock, no allocation.
@@ -13,6 +13,7 @@
 #include "quadtrack/daemon/frame_ground_check.hpp"
 #include "quadtrack/daemon/frame_monitor.hpp"
 #include "quadtrack/daemon/frame_probe.hpp"
+#include "quadtrack/daemon/frame_tilt_monitor.hpp"
 #include "quadtrack/daemon/mocap_velocity.hpp"
 #include "quadtrack/daemon/supervisor.hpp"
 #include "quadtrack/mocap/tracked_pose.hpp"
@@ -60,6 +61,7 @@ class FrameCheck {
   const char* ground_message() const { return ground_message_.data(); }
   const FrameProbe& probe() const { return probe_; }
   const FrameMonitor& monitor() const { return monitor_; }
+  const TiltMonitor& tilt_monitor() const { return tilt_monitor_; }
   const FrameCheckSettings& settings() const { return settings_; }
 
  private:
@@ -67,6 +69,10 @@ class FrameCheck {
   MocapVelocity velocity_;
   FrameProbe probe_;
   FrameMonitor monitor_;
+  TiltMonitor tilt_monitor_;
+  // The rigid body's tilt offset on the floor (mocap - navdata), averaged.
+  Tilt ground_offset_;
+  bool has_ground_offset_ = false;
   bool probing_flight_ = false;  // this flight's take-off was ours: it is probed
   GroundFinding last_ground_ = GroundFinding::kUnknown;
   bool mismatch_reported_ = false;

@@ -29,10 +29,13 @@ inline constexpr config::Key kFrameCheckKeys[] = {
     config::number("angle_max_deg", 30, 5, 80, "deg", "mocap vs navdata direction of each leg"),
     config::number("scale_max", 2.0, 1.1, 10, "",
                    "mocap / navdata displacement of a leg within [1/x, x]"),
-    config::flag("monitor", true, "in flight: navdata body velocity vs mocap velocity"),
+    config::flag("monitor", true,
+                 "in flight: navdata body velocity and tilt vs the mocap's velocity and tilt"),
     config::number("window_ms", 300, 50, 5000, "ms", "the innovation is averaged over this"),
     config::number("velocity_max_m_s", 0.15, 0.02, 5, "m/s", "mean innovation above this..."),
     config::number("sustain_ms", 300, 0, 10000, "ms", "...this long: failsafe frame_mismatch"),
+    config::number("monitor_tilt_max_deg", 5, 1, 45, "deg",
+                   "in flight: mean navdata vs mocap tilt above this, as long: frame_mismatch"),
 };
 inline constexpr config::Schema kFrameCheckSchema{"mocap frame checks", kFrameCheckKeys};
 

@@ -38,11 +38,13 @@ struct FrameCheckSettings {
   double angle_max_rad = kRadPerDeg * k.number("angle_max_deg");  // direction of a leg
   double scale_max = k.number("scale_max");  // |mocap| / |navdata| displacement within [1/x, x]
 
-  // Monitor: navdata body velocity vs mocap velocity in the body frame, in flight.
+  // Monitor, in flight: navdata body velocity vs mocap velocity in the body frame...
   bool monitor = k.flag("monitor");
   double window_s = 1e-3 * k.number("window_ms");          // the innovation is averaged over this
   double velocity_max_m_s = k.number("velocity_max_m_s");  // mean |innovation| above this...
   double sustain_s = 1e-3 * k.number("sustain_ms");        // ...this long: frame_mismatch
+  // and navdata tilt vs the mocap orientation's, over the same window and time.
+  double monitor_tilt_max_rad = kRadPerDeg * k.number("monitor_tilt_max_deg");
 
   // Reads `supervisor.frame_check.*`; throws config::ConfigError naming the key.
   static FrameCheckSettings from_config(const config::Config& config);

@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 #include <array>
-#include <cstddef>
 
 #include "quadtrack/daemon/frame_check_settings.hpp"
+#include "quadtrack/daemon/sustained_mean.hpp"
 
 namespace quadtrack::daemon {
 
@@ -26,38 +26,20 @@ struct MonitorInput {
 
 class FrameMonitor {
  public:
-  static constexpr std::size_t kCapacity = 512;  // innovations in one window
-
-  explicit FrameMonitor(const FrameCheckSettings& settings = {}) : settings_(settings) {}
+  explicit FrameMonitor(const FrameCheckSettings& settings = {});
 
   // Returns true while a mismatch is latched.
   bool update(const MonitorInput& in);
   void reset();
 
-  bool mismatch() const { return mismatch_; }
+  bool mismatch() const { return mean_.latched(); }
   // The averaged innovation (navdata - mocap, body frame) and its norm, m/s.
-  const Eigen::Vector2d& innovation() const { return mean_; }
-  double largest_m_s() const { return largest_; }  // the largest mean |innovation| seen
+  const Eigen::Vector2d& innovation() const { return mean_.mean(); }
+  double largest_m_s() const { return mean_.largest(); }  // the largest mean |innovation| seen
   const char* message() const { return message_.data(); }
 
  private:
-  struct Sample {
-    double t_s = 0;
-    Eigen::Vector2d e = Eigen::Vector2d::Zero();
-    Eigen::Vector2d navdata = Eigen::Vector2d::Zero();
-  };
-  void clear_window();
-
-  FrameCheckSettings settings_;
-  std::array<Sample, kCapacity> window_{};
-  std::size_t head_ = 0, count_ = 0;
-  Eigen::Vector2d sum_ = Eigen::Vector2d::Zero();
-  Eigen::Vector2d sum_navdata_ = Eigen::Vector2d::Zero();
-  Eigen::Vector2d mean_ = Eigen::Vector2d::Zero();
-  bool above_ = false;
-  double above_since_s_ = 0;
-  bool mismatch_ = false;
-  double largest_ = 0;
+  SustainedMean mean_;
   std::array<char, 320> message_{};
 };
 

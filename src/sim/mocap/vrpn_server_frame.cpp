@@ -21,6 +21,18 @@ mocap::WorldPose level_pose(const Eigen::Vector3d& position, double yaw) {
   return pose;
 }
 
+mocap::WorldPose vehicle_pose(const Eigen::Vector3d& position, double yaw, double tilt_forward_rad,
+                              double tilt_left_rad) {
+  mocap::WorldPose pose;
+  pose.position = position;
+  pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                        Eigen::AngleAxisd(tilt_forward_rad, Eigen::Vector3d::UnitY()) *
+                                        Eigen::AngleAxisd(-tilt_left_rad, Eigen::Vector3d::UnitX()));
+  if (pose.orientation.w() < 0) pose.orientation.coeffs() *= -1.0;
+  pose.yaw = mocap::yaw_from_quaternion(pose.orientation);
+  return pose;
+}
+
 WorldToMocap::WorldToMocap(const mocap::FrameSettings& settings)
     : inverse_rotation_(mocap::FrameConverter(settings).rotation().conjugate()),
       up_(up_rotation(settings.up_axis)),

@@ -14,6 +14,11 @@ namespace quadtrack::sim {
 // A level body (no roll, no pitch: the model of eq. (3)) at `position`,
 // heading `yaw`: the pose source of a simulated vehicle.
 mocap::WorldPose level_pose(const Eigen::Vector3d& position, double yaw);
+// The vehicle as a mocap sees it: heading `yaw`, leaning forward (nose down)
+// by `tilt_forward_rad` and to its left by `tilt_left_rad` (the drone's tilt,
+// as plant::NavdataReading gives it): R = Rz(yaw) Ry(forward) Rx(-left).
+mocap::WorldPose vehicle_pose(const Eigen::Vector3d& position, double yaw, double tilt_forward_rad,
+                              double tilt_left_rad);
 
 class WorldToMocap {
  public:
