@@ -52,9 +52,6 @@ quadtrack_add_tests(daemon/io quadtrack_daemon_io quadtrack_inspect quadtrack_mo
 if(TARGET quadtrack-test-daemon-io)  # runs quadtrackctl and quadtrack-inspect as processes
   add_dependencies(quadtrack-test-daemon-io quadtrackctl quadtrack-inspect)
 endif()
-if(QUADTRACK_BUILD_INTEROP)
-  include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry)
-endif()
 
 # The config reference: config/default.yaml against what the programs read.
 quadtrack_add_tests(docs quadtrack_daemon_app quadtrack_daemon_io quadtrack_sim_flight quadtrack_sim_drone
@@ -92,6 +89,17 @@ endif()
 if(QUADTRACK_PYTHON3)
   execute_process(COMMAND ${QUADTRACK_PYTHON3} -c "import numpy" RESULT_VARIABLE numpy_missing
                   OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(QUADTRACK_BUILD_INTEROP)
+  include(interop/interop.cmake)  # node-ar-drone vs quadtrack-sim serve (a ctest entry; Python)
+endif()
+# tools/lib/quadtrack_process.py, the child processes of the Python tools and tests (bounded
+# waits, every child reaped, no line lost), on small children of its own.
+if(QUADTRACK_PYTHON3)
+  add_test(NAME tools.quadtrack_process
+           COMMAND ${QUADTRACK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_quadtrack_process.py
+                   --lib ${PROJECT_SOURCE_DIR}/tools/lib --work ${CMAKE_CURRENT_BINARY_DIR}/tools)
+  set_tests_properties(tools.quadtrack_process PROPERTIES TIMEOUT 120)
 endif()
 if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
   foreach(case synthetic bad-input sim-kinematic sim-paper)

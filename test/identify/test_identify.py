@@ -22,28 +22,16 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+from checks import check, failures, finish, run_tool, sim_run  # noqa: E402
+
 HEADER = ("t,mission_t,mode,result,segment,w_x,w_y,w_z,w_psi,x,y,z,psi,vx,vy,"
           "u_f,u_s,u_z,u_psi,d")
 POSE = ",pose_t,pose_x,pose_y,pose_z,pose_psi"
-
-failures = []
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        failures.append(what)
-
-
-def run_tool(tool, *args):
-    p = subprocess.run([sys.executable, tool, *args], capture_output=True, text=True, timeout=600)
-    return p.returncode, p.stdout, p.stderr
-
 
 def identify(tool, *args):
     rc, out, err = run_tool(tool, *args)
@@ -160,13 +148,7 @@ PLANTS = (
 
 def fly(args, name, config, sets):
     out = os.path.join(args.work, name + ".csv")
-    cmd = [args.sim, "run", "--config", config, "--out", out]
-    for s in sets:
-        cmd += ["--set", s]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    if p.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed: {p.stderr}")
-    return out, json.loads(p.stdout.strip().splitlines()[-1])
+    return out, sim_run(args.sim, config, out, sets)
 
 
 def case_sim_paper(args):
@@ -249,10 +231,7 @@ def main():
     os.makedirs(args.work, exist_ok=True)
     {"synthetic": case_synthetic, "sim-paper": case_sim_paper,
      "bad-input": case_bad_input}[args.case](args)
-    if failures:
-        print(f"{len(failures)} check(s) failed")
-        return 1
-    return 0
+    return finish()
 
 
 if __name__ == "__main__":

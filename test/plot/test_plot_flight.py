@@ -14,36 +14,18 @@ CASE:
 Exits 77 (skipped) when matplotlib is missing.
 """
 import argparse
-import json
 import os
 import shutil
 import signal
-import subprocess
 import sys
 import time
 
-failures = []
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+from checks import check, failures, run, run_tool as plot, sim_run  # noqa: E402
+from quadtrack_process import Process, assignments as sets  # noqa: E402
 
 SQUARE = ["mission.type=square", "mission.square.side_m=0.5", "mission.square.speed_mps=0.25",
           "mission.square.altitude_m=1.3"]
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        failures.append(what)
-
-
-def sets(pairs):
-    out = []
-    for p in pairs:
-        out += ["--set", p]
-    return out
-
-
-def plot(tool, *args):
-    p = subprocess.run([sys.executable, tool, *args], capture_output=True, text=True, timeout=600)
-    return p.returncode, p.stdout, p.stderr
 
 
 def check_report(tool, csvs, work, name, labels=None, expect_rows=None):
@@ -73,14 +55,6 @@ def check_report(tool, csvs, work, name, labels=None, expect_rows=None):
     return rows
 
 
-def sim_run(sim, config, out, extra=()):
-    p = subprocess.run([sim, "run", "--config", config, "--out", out, *sets(extra)],
-                       capture_output=True, text=True, timeout=600)
-    if p.returncode != 0:
-        raise SystemExit(f"quadtrack-sim run failed: {p.stderr}")
-    return json.loads(p.stdout.strip().splitlines()[-1])
-
-
 def case_sim_overlay(args):
     a = os.path.join(args.work, "square.csv")
     b = os.path.join(args.work, "square-tpc.csv")
@@ -98,12 +72,13 @@ def case_sim_overlay(args):
 
 def case_daemon(args):
     config = os.path.join(args.config_dir, "sim.yaml")
-    serve = subprocess.Popen([args.sim, "serve", "--config", config, "--duration", "90",
-                              *sets(["drone.at_port=0", "drone.navdata_port=0", "sim.vrpn.port=0",
-                                     "sim.drone.takeoff_s=1.0"])],
-                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    try:
-        first = serve.stdout.readline()
+    with Process([args.sim, "serve", "--config", config, "--duration", "90",
+                  *sets(["drone.at_port=0", "drone.navdata_port=0", "sim.vrpn.port=0",
+                         "sim.drone.takeoff_s=1.0"])]) as serve:
+        first = serve.wait_line(r"at_port=\d+ navdata_port=\d+ vrpn_port=\d+", timeout=20)
+        if first is None:
+            raise SystemExit("quadtrack-sim serve did not report its ports within 20 s: "
+                             + serve.text("stderr")[-500:])
         ports = dict(kv.split("=") for kv in first.split() if "=" in kv)
         client = [f"drone.at_port={ports['at_port']}",
                   f"drone.navdata_port={ports['navdata_port']}",
@@ -111,29 +86,21 @@ def case_daemon(args):
         pcap = os.path.join(args.work, "flight.pcap")
         flights = os.path.join(args.work, "flights")
         os.makedirs(flights, exist_ok=True)
-        daemon = subprocess.run(
-            [args.daemon, "--config", config, "--record", pcap,
-             *sets(client + SQUARE + ["daemon.autostart=true", "daemon.exit_when_landed=true",
-                                      f"daemon.socket={args.work}/ctl.sock",
-                                      f"logging.flight_dir={flights}"])],
-            capture_output=True, text=True, timeout=120)
-        check(daemon.returncode == 0, f"quadtrackd flew and landed (rc {daemon.returncode})")
-    finally:
-        serve.send_signal(signal.SIGTERM)
-        try:
-            serve.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            serve.kill()
-            serve.wait()
+        rc, _, _ = run([args.daemon, "--config", config, "--record", pcap,
+                        *sets(client + SQUARE + ["daemon.autostart=true",
+                                                 "daemon.exit_when_landed=true",
+                                                 f"daemon.socket={args.work}/ctl.sock",
+                                                 f"logging.flight_dir={flights}"])], timeout=120)
+        check(rc == 0, f"quadtrackd flew and landed (rc {rc})")
+        serve.stop(signal.SIGTERM, timeout=10)
     logs = [os.path.join(flights, f) for f in os.listdir(flights) if f.endswith(".csv")]
     check(len(logs) == 1, f"one flight log ({len(logs)})")
     if not logs:
         return
     replayed = os.path.join(args.work, "replay.csv")
-    r = subprocess.run([args.replay, "--config", config, "--pcap", pcap, "--out", replayed,
-                        *sets(client + SQUARE + ["daemon.autostart=true"])],
-                       capture_output=True, text=True, timeout=120)
-    check(r.returncode == 0, f"quadtrack-replay (rc {r.returncode}) {r.stderr.strip()}")
+    rc, _, err = run([args.replay, "--config", config, "--pcap", pcap, "--out", replayed,
+                      *sets(client + SQUARE + ["daemon.autostart=true"])], timeout=120)
+    check(rc == 0, f"quadtrack-replay (rc {rc}) {err.strip()}")
     sim = os.path.join(args.work, "sim.csv")
     sim_run(args.sim, config, sim, SQUARE + ["mission.duration_s=8",
                                              "sim.flight.initial_state=[0, 0, 1.3, 0, 0, 0]"])

@@ -27,32 +27,23 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+from checks import check, finish, run_tool as run_python, sim_run  # noqa: E402
+
 HEADER = ("t,mission_t,mode,fault,segment,w_x,w_y,w_z,w_psi,x_des_x,x_des_y,x_des_z,x_des_psi,"
           "x_des_vx,x_des_vy,x,y,z,psi,vx,vy,u_f,u_s,u_z,u_psi,d,solve_us,residual,iterations,"
           "nmpc_status,estimate_status,pose_age_s,tpc_shift_x,tpc_shift_y,tpc_clamped")
-
-failures = []
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        failures.append(what)
-
 
 QUADTRACKD = None  # --quadtrackd: the schema the tool takes its gain bound from
 
 
 def run_tool(tool, *args):
     extra = ["--quadtrackd", QUADTRACKD] if QUADTRACKD and "--quadtrackd" not in args else []
-    p = subprocess.run([sys.executable, tool, *args, *extra], capture_output=True, text=True,
-                       timeout=600)
-    return p.returncode, p.stdout, p.stderr
+    return run_python(tool, *args, *extra)
 
 
 def tune(tool, *args):
@@ -167,12 +158,7 @@ def ramp_time_constant(a, b, q, qv, r, horizon_s, steps):
 
 def fly(args, name, config, sets):
     out = os.path.join(args.work, name + ".csv")
-    cmd = [args.sim, "run", "--config", os.path.join(args.config_dir, config), "--out", out]
-    for s in sets:
-        cmd += ["--set", s]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    if p.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed: {p.stderr}")
+    sim_run(args.sim, os.path.join(args.config_dir, config), out, sets)
     return out
 
 
@@ -278,10 +264,7 @@ def main():
     os.makedirs(args.work, exist_ok=True)
     {"synthetic": case_synthetic, "sim-kinematic": case_sim_kinematic,
      "sim-paper": case_sim_paper, "bad-input": case_bad_input}[args.case](args)
-    if failures:
-        print(f"{len(failures)} check(s) failed")
-        return 1
-    return 0
+    return finish()
 
 
 if __name__ == "__main__":
