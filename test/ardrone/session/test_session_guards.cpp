@@ -1,8 +1,9 @@
-// Tests that kill seeded faults (tools/mutants.txt) the rest of the session
-// suite let through (issue 11): motion during take-off, the take-off bit after
-// an emergency the drone entered by itself, an emergency request across a
-// reconnect, take-off when the drone is not landed, navdata from a sender
-// that is not the drone, and the emergency-timeout and link-lost errors.
+// The session's guards, through its sockets: no motion during take-off, the
+// take-off bit cleared after an emergency the drone entered by itself, an
+// emergency request across a reconnect, take-off refused when the drone is not
+// landed, navdata from a sender that is not the drone, and the emergency-timeout
+// and link-lost errors. Seeded faults of tools/mutants.txt (session-*) are
+// killed here (issue 11 found them surviving the rest of the suite).
 #include <asio/io_context.hpp>
 #include <asio/ip/udp.hpp>
 #include <catch2/catch.hpp>

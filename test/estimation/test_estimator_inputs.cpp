@@ -1,6 +1,7 @@
-// Tests that kill seeded faults (tools/mutants.txt) the rest of the suite let
-// through: every field of a measurement is checked for non-finite values; the
-// Kalman filter's source selection, command history and overflow handling.
+// What the state estimator takes in and how its Kalman filter recovers: every
+// field of a measurement is checked for non-finite values; the velocity source
+// selection, the command history and overflow handling. Seeded faults of
+// tools/mutants.txt (estimator-*, kalman-*) are killed here.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>

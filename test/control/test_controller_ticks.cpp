@@ -1,5 +1,7 @@
-// Tests that kill seeded faults (tools/mutants.txt) the rest of the suite let
-// through: the controller's dt handling and reset(), the TPC's yaw limit.
+// The controller's tick: the dt it integrates (first, stalled, short, backwards),
+// what reset() forgets, the TPC's shift limits and its integral on the ground,
+// and how a solver or convergence fault latches and clears. Seeded faults of
+// tools/mutants.txt (controller-*, tpc-*, convergence-*) are killed here.
 #include <catch2/catch.hpp>
 #include <memory>
 
