@@ -14,6 +14,7 @@
 
 #include "flight_thread.hpp"
 #include "quadtrack/common/process_signals.hpp"
+#include "quadtrack/common/thread_name.hpp"
 #include "quadtrack/daemon/io/systemd_notify.hpp"
 #include "request_relay.hpp"
 #include "service_thread.hpp"
@@ -128,8 +129,12 @@ int Daemon::run() {
     return kExitUnavailable;
   }
   d.flight.publish_status();
-  std::thread service([&d] { d.service.run(); });
+  std::thread service([&d] {
+    name_this_thread("qt-service");
+    d.service.run();
+  });
   std::thread flight([&d] {
+    name_this_thread("qt-flight");
     const std::string granted = apply_realtime(d.settings.realtime);
     spdlog::info("flight thread real-time: {}", granted);
     d.flight.run(granted);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string_view>
 
+#include "quadtrack/common/thread_name.hpp"
 #include "quadtrack/config/schema.hpp"
 #include "quadtrack/control/flight_record.hpp"
 #include "quadtrack/daemon/io/daemon_status.hpp"
@@ -99,7 +100,10 @@ class FlightLog::Writer {
         max_bytes_(static_cast<std::uint64_t>(settings.max_flight_log_mb * 1024.0 * 1024.0)),
         ring_(static_cast<std::size_t>(settings.ring_rows) + kControlReserve) {
     path_.store(PathText{});
-    thread_ = std::thread([this] { run(); });
+    thread_ = std::thread([this] {
+      name_this_thread("qt-flight-log");
+      run();
+    });
   }
   ~Writer() {
     stop_.store(true, std::memory_order_release);

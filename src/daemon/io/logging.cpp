@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdlib>
 
+#include "quadtrack/common/thread_name.hpp"
+
 namespace quadtrack::daemon {
 namespace {
 
@@ -64,7 +66,7 @@ std::unique_ptr<spdlog::formatter> make_log_formatter(bool journal) {
 }
 
 void setup_logging(const LoggingOptions& options) {
-  spdlog::init_thread_pool(options.queue_messages, 1);
+  spdlog::init_thread_pool(options.queue_messages, 1, [] { name_this_thread("qt-log"); });
   auto sink = std::make_shared<spdlog::sinks::stderr_sink_mt>();
   auto logger = std::make_shared<spdlog::async_logger>(
       "quadtrackd", sink, spdlog::thread_pool(), spdlog::async_overflow_policy::overrun_oldest);

@@ -9,6 +9,7 @@
 #include <thread>
 #include <tuple>
 
+#include "quadtrack/common/thread_name.hpp"
 #include "quadtrack/daemon/io/spsc_ring.hpp"
 
 namespace quadtrack::daemon {
@@ -92,7 +93,10 @@ struct PcapRecorder::Impl {
     // Steady receive times become wall-clock timestamps through one offset taken now.
     wall_origin = std::chrono::system_clock::now();
     steady_origin = Clock::now();
-    writer = std::thread([this] { run(); });
+    writer = std::thread([this] {
+      name_this_thread("qt-pcap");
+      run();
+    });
   }
 
   ~Impl() {
