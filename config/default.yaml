@@ -144,10 +144,10 @@ plant:
   type: paper             # paper | attitude; paper: eq. (3), the controller's own model; attitude: the AR.Drone through its attitude loop (tum_ardrone's identification, docs/controller.md)
   rate_hz: 500            # Hz, [10, 100000]; RK4 integration rate
   model:                  # the paper plant's own coefficients; defaults are the paper's (no mismatch)
-    velocity_damping: -0.5092
-    velocity_gain: 1.458
-    climb_gain: 1.0
-    yaw_rate_gain: 1.6
+    velocity_damping: -0.5092  # 1/s, [-50, 0]; as model.*
+    velocity_gain: 1.458       # m/s^2 per unit u_f/u_s, [0.001, 100]
+    climb_gain: 1.0            # m/s per unit u_z, [0.001, 100]
+    yaw_rate_gain: 1.6         # rad/s per unit u_psi, [0.001, 100]
   attitude:               # the attitude plant (Engel, Sturm, Cremers 2012); a PCMD is scaled by drone.limits.* (run) or the CONFIG the session sent (serve)
     c1: 0.58              # 1/s, [0.01, 100]; dv/dt = c1 (c2 F - v): horizontal velocity response
     c2: 17.8              # m/s, [0.01, 1000]; velocity per unit horizontal thrust component F = sin(tilt)

@@ -102,6 +102,11 @@ double SchemaReader::number(std::string_view name, double min, double max) const
   return config_.get_double(key(name), k.number, std::max(min, k.min), std::min(max, k.max));
 }
 
+double SchemaReader::number_defaulting(std::string_view name, double default_value) const {
+  const Key& k = entry(name, KeyType::kNumber);
+  return config_.get_double(key(name), default_value, k.min, k.max);
+}
+
 std::vector<double> SchemaReader::numbers(std::string_view name) const {
   const Key& k = entry(name, KeyType::kNumbers);
   return config_.get_doubles(

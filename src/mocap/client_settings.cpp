@@ -1,7 +1,7 @@
 #include "quadtrack/mocap/client_settings.hpp"
 
-#include "quadtrack/config/config.hpp"
 #include "quadtrack/config/ipv4_literal.hpp"
+#include "quadtrack/config/schema.hpp"
 
 namespace quadtrack::mocap {
 
@@ -59,44 +59,35 @@ void read_extra_trackers(const config::Config& config, const std::string& key,
   }
 }
 
-std::uint16_t get_port(const config::Config& config, const std::string& key) {
-  return static_cast<std::uint16_t>(config.get_int(key, 0, 0, 65535));
-}
-
 }  // namespace
 
 ClientSettings ClientSettings::from_config(const config::Config& config,
                                            const std::string& prefix) {
+  const config::SchemaReader r(config, kClientSchema, prefix);
   ClientSettings s;
-  const std::string tracker_key = prefix + ".tracker";
-  const std::string text = config.get_string(tracker_key, s.server.to_string());
-  const TrackerAddressResult parsed = parse_tracker_address(text);
-  if (!parsed.ok()) throw config::ConfigError(tracker_key, parsed.error);
+  const TrackerAddressResult parsed = parse_tracker_address(r.text("tracker"));
+  if (!parsed.ok()) throw config::ConfigError(r.key("tracker"), parsed.error);
   s.server = parsed.address;
-  s.subscriptions = {{s.server.name, config.get_int(prefix + ".sensor", 0, 0, kMaxSensor)}};
+  s.subscriptions = {{s.server.name, r.integer("sensor")}};
   read_extra_trackers(config, prefix + ".extra_trackers", s.subscriptions);
   s.frame = FrameSettings::from_config(config, prefix + ".frame");
 
-  const std::string local_key = prefix + ".local_address";
-  s.local_address = config.get_string(local_key, s.local_address);
+  s.local_address = r.text("local_address");
   if (!s.local_address.empty()) {
     if (!config::is_ipv4_literal(s.local_address)) {
-      throw config::ConfigError(local_key, "'" + s.local_address + "' is not an IPv4 address");
+      throw config::ConfigError(r.key("local_address"),
+                                "'" + s.local_address + "' is not an IPv4 address");
     }
   }
-  s.local_tcp_port = get_port(config, prefix + ".local_tcp_port");
-  s.local_udp_port = get_port(config, prefix + ".local_udp_port");
-  s.request_interval_ms =
-      config.get_int(prefix + ".request_interval_ms", s.request_interval_ms, 10, 10000);
-  s.reconnect_initial_ms =
-      config.get_int(prefix + ".reconnect_initial_ms", s.reconnect_initial_ms, 1, 60000);
-  s.reconnect_max_ms = config.get_int(prefix + ".reconnect_max_ms", s.reconnect_max_ms,
-                                      s.reconnect_initial_ms, 60000);
-  s.handshake_timeout_ms =
-      config.get_int(prefix + ".handshake_timeout_ms", s.handshake_timeout_ms, 10, 60000);
-  s.link_timeout_ms = config.get_int(prefix + ".link_timeout_ms", s.link_timeout_ms, 0, 60000);
-  s.ping_interval_ms = config.get_int(prefix + ".ping_interval_ms", s.ping_interval_ms, 0, 60000);
-  s.stale_ms = config.get_int(prefix + ".stale_ms", s.stale_ms, 1, 10000);
+  s.local_tcp_port = static_cast<std::uint16_t>(r.integer("local_tcp_port"));
+  s.local_udp_port = static_cast<std::uint16_t>(r.integer("local_udp_port"));
+  s.request_interval_ms = r.integer("request_interval_ms");
+  s.reconnect_initial_ms = r.integer("reconnect_initial_ms");
+  s.reconnect_max_ms = r.integer("reconnect_max_ms", s.reconnect_initial_ms, 60000);
+  s.handshake_timeout_ms = r.integer("handshake_timeout_ms");
+  s.link_timeout_ms = r.integer("link_timeout_ms");
+  s.ping_interval_ms = r.integer("ping_interval_ms");
+  s.stale_ms = r.integer("stale_ms");
   return s;
 }
 

@@ -3,7 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
+#include "quadtrack/mocap/mocap_schema.hpp"
 
 namespace quadtrack::mocap {
 namespace {
@@ -25,11 +26,11 @@ Eigen::Vector3d to_eigen(const vrpn::Vector3& v) { return {v[0], v[1], v[2]}; }
 }  // namespace
 
 FrameSettings FrameSettings::from_config(const config::Config& config, const std::string& prefix) {
+  const config::SchemaReader r(config, kFrameSchema, prefix);
   FrameSettings settings;
-  const std::string up = config.get_enum(prefix + ".up_axis", "z", {"z", "y"});
-  settings.up_axis = up == "y" ? UpAxis::kY : UpAxis::kZ;
-  const auto rpy_deg = config.get_doubles(prefix + ".rotation_rpy_deg", {0, 0, 0}, -360, 360);
-  const auto offset = config.get_doubles(prefix + ".offset_m", {0, 0, 0}, -1000, 1000);
+  settings.up_axis = r.choice("up_axis") == "y" ? UpAxis::kY : UpAxis::kZ;
+  const auto rpy_deg = r.list<3>("rotation_rpy_deg");
+  const auto offset = r.list<3>("offset_m");
   constexpr double kDegToRad = std::numbers::pi / 180;
   settings.rotation_rpy_rad = Eigen::Vector3d(rpy_deg[0], rpy_deg[1], rpy_deg[2]) * kDegToRad;
   settings.offset_m = Eigen::Vector3d(offset[0], offset[1], offset[2]);

@@ -1,6 +1,7 @@
 #include "quadtrack/plant/plant_settings.hpp"
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
+#include "quadtrack/model/flight_limits_schema.hpp"
 
 namespace quadtrack::plant {
 
@@ -15,43 +16,36 @@ const char* to_string(PlantType type) {
 }
 
 PlantLimits PlantLimits::from_config(const config::Config& config, const std::string& prefix) {
-  const PlantLimits d;
+  const config::SchemaReader r(config, model::kFlightLimitsSchema, prefix);
   PlantLimits l;
-  l.euler_angle_max = config.get_double(prefix + ".euler_angle_max", d.euler_angle_max, 0.0, 0.52);
-  l.control_vz_max = config.get_double(prefix + ".control_vz_max", d.control_vz_max, 0.2, 2.0);
-  l.control_yaw = config.get_double(prefix + ".control_yaw", d.control_yaw, 0.7, 6.11);
+  l.euler_angle_max = r.number("euler_angle_max");
+  l.control_vz_max = r.number("control_vz_max");
+  l.control_yaw = r.number("control_yaw");
   return l;
 }
 
 PlantSettings PlantSettings::from_config(const config::Config& config, const std::string& prefix) {
-  const PlantSettings d;
+  const config::SchemaReader r(config, kPlantSchema, prefix);
   PlantSettings s;
-  const std::string type =
-      config.get_enum(prefix + ".type", to_string(d.type), {"paper", "attitude"});
-  s.type = type == "attitude" ? PlantType::kAttitude : PlantType::kPaper;
-  s.rate_hz = config.get_double(prefix + ".rate_hz", d.rate_hz, 10, 100000);
+  s.type = r.choice("type") == "attitude" ? PlantType::kAttitude : PlantType::kPaper;
+  s.rate_hz = r.number("rate_hz");
   s.model = model::ModelParameters::from_config(config, prefix + ".model");
-  const std::string a = prefix + ".attitude.";
-  const AttitudeCoefficients da;
-  s.attitude.c1 = config.get_double(a + "c1", da.c1, 0.01, 100);
-  s.attitude.c2 = config.get_double(a + "c2", da.c2, 0.01, 1000);
-  s.attitude.c3 = config.get_double(a + "c3", da.c3, 0.1, 1000);
-  s.attitude.c5 = config.get_double(a + "c5", da.c5, 0.1, 1000);
-  s.attitude.c7 = config.get_double(a + "c7", da.c7, 0.1, 1000);
-  s.attitude.mocap_latency_s = config.get_double(a + "mocap_latency_s", da.mocap_latency_s, 0, 1);
-  s.attitude.velocity_noise_m_s =
-      config.get_double(a + "velocity_noise_m_s", da.velocity_noise_m_s, 0, 1);
-  s.attitude.angle_noise_rad = config.get_double(a + "angle_noise_rad", da.angle_noise_rad, 0, 0.5);
-  s.velocity_gain_scale =
-      config.get_double(prefix + ".velocity_gain_scale", d.velocity_gain_scale, 0.01, 100);
-  s.input_lag_s = config.get_double(prefix + ".input_lag_s", d.input_lag_s, 0, 10);
-  // tum_ardrone's filter assumes 100 ms from command to effect on the real drone.
-  const double delay_default = s.type == PlantType::kAttitude ? 0.1 : d.actuation_delay_s;
-  s.actuation_delay_s = config.get_double(prefix + ".actuation_delay_s", delay_default, 0, 2);
-  s.position_noise_m = config.get_double(prefix + ".position_noise_m", d.position_noise_m, 0, 1);
-  s.yaw_noise_rad = config.get_double(prefix + ".yaw_noise_rad", d.yaw_noise_rad, 0, 1);
-  s.noise_seed = static_cast<std::uint64_t>(
-      config.get_int(prefix + ".noise_seed", static_cast<int>(d.noise_seed), 0, 1 << 30));
+  s.attitude.c1 = r.number("attitude.c1");
+  s.attitude.c2 = r.number("attitude.c2");
+  s.attitude.c3 = r.number("attitude.c3");
+  s.attitude.c5 = r.number("attitude.c5");
+  s.attitude.c7 = r.number("attitude.c7");
+  s.attitude.mocap_latency_s = r.number("attitude.mocap_latency_s");
+  s.attitude.velocity_noise_m_s = r.number("attitude.velocity_noise_m_s");
+  s.attitude.angle_noise_rad = r.number("attitude.angle_noise_rad");
+  s.velocity_gain_scale = r.number("velocity_gain_scale");
+  s.input_lag_s = r.number("input_lag_s");
+  s.actuation_delay_s = s.type == PlantType::kAttitude
+                            ? r.number_defaulting("actuation_delay_s", kAttitudeActuationDelayS)
+                            : r.number("actuation_delay_s");
+  s.position_noise_m = r.number("position_noise_m");
+  s.yaw_noise_rad = r.number("yaw_noise_rad");
+  s.noise_seed = static_cast<std::uint64_t>(r.integer("noise_seed"));
   return s;
 }
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "quadtrack/config/schema_json.hpp"
 #include "quadtrack/daemon/app/daemon_schema.hpp"
 #include "support/process.hpp"
 
@@ -152,7 +153,7 @@ TEST_CASE("quadtrackd --print-schema: the schemas as JSON on stdout and exit 0")
   CHECK(result.status.exited);
   CHECK(result.status.code == 0);
   CHECK(result.err.empty());
-  CHECK(result.out == quadtrack::daemon::schema_json(quadtrack::daemon::daemon_schema()));
+  CHECK(result.out == quadtrack::config::schema_json(quadtrack::daemon::daemon_schema()));
   const auto json = nlohmann::json::parse(result.out);
   bool kp = false;
   for (const auto& key : json.at("keys"))

@@ -16,10 +16,17 @@
 #include <vector>
 
 #include "quadtrack/config/schema.hpp"
+#include "quadtrack/config/schema_json.hpp"
 #include "quadtrack/daemon/app/daemon_schema.hpp"
 #include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/daemon/io/telemetry.hpp"
+#include "quadtrack/sim/drone/fake_drone_settings.hpp"
+#include "quadtrack/sim/flight/flight.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_settings.hpp"
 #include "support/yaml_values.hpp"
+// quadtrack-sim's mounts (header-only, in the tool's folder: no library sees all four sim
+// libraries)
+#include "../../tools/sim/sim_schema.hpp"
 
 using namespace quadtrack;
 using test::at;
@@ -36,6 +43,29 @@ std::map<std::string, YAML::Node> daemon_defaults() {
   (void)daemon::DaemonSettings::from_config(empty);
   (void)daemon::TelemetrySettings::from_config(empty);
   return empty.defaults_asked();
+}
+
+// What quadtrack-sim reads (run, then serve), from an empty config.
+std::map<std::string, YAML::Node> sim_defaults() {
+  const config::Config empty;
+  (void)sim::FlightSimulator::from_config(empty);
+  (void)sim::FakeDroneEndpointSettings::from_config(empty);
+  (void)sim::VrpnServerSettings::from_config(empty, "sim.vrpn");
+  return empty.defaults_asked();
+}
+
+// Both programs' mounts, each prefix once: quadtrackd's, then the simulator's
+// others. default.yaml documents quadtrackd's keys, so the fake drone's own
+// table of drone.host and the ports (another default, port 0 allowed) is not
+// held to it.
+std::vector<config::Mount> all_mounts() {
+  std::vector<config::Mount> out = daemon::daemon_schema();
+  for (const auto& mount : sim_tool::sim_schema()) {
+    bool seen = false;
+    for (const auto& m : out) seen = seen || m.prefix == mount.prefix;
+    if (!seen) out.push_back(mount);
+  }
+  return out;
 }
 
 struct Line {
@@ -119,6 +149,7 @@ double bound(std::string word) {
     word.erase(0, 1);
   }
   if (word == "pi") return sign * M_PI;
+  if (word.rfind("2^", 0) == 0) return sign * std::ldexp(1.0, std::stoi(word.substr(2)));
   try {
     std::size_t used = 0;
     const double value = std::stod(word, &used);
@@ -162,12 +193,11 @@ bool states_choices(const std::string& comment, std::string_view choices) {
   return true;
 }
 
-}  // namespace
-
-TEST_CASE("config schema: quadtrackd reads every key of its schemas with the schema's default") {
-  const auto asked = daemon_defaults();
+// Each key of `mounts` is in `asked`, read with the schema's default; how many.
+int check_read_with_defaults(const std::map<std::string, YAML::Node>& asked,
+                             const std::vector<config::Mount>& mounts) {
   int keys = 0;
-  for (const auto& mount : daemon::daemon_schema()) {
+  for (const auto& mount : mounts) {
     for (const auto& key : mount.schema->keys) {
       const std::string name = mount.prefix + "." + std::string(key.name);
       INFO(name);
@@ -179,13 +209,25 @@ TEST_CASE("config schema: quadtrackd reads every key of its schemas with the sch
       ++keys;
     }
   }
-  CHECK(keys >= 17);  // control.tpc and the control socket at least
+  return keys;
+}
+
+}  // namespace
+
+TEST_CASE("config schema: quadtrackd reads every key of its schemas with the schema's default") {
+  // control.tpc and the control socket at least
+  CHECK(check_read_with_defaults(daemon_defaults(), daemon::daemon_schema()) >= 17);
+}
+
+TEST_CASE("config schema: quadtrack-sim reads every key of its schemas with the schema's default") {
+  // the flight's, the plant's, the fake drone's, the VRPN server's
+  CHECK(check_read_with_defaults(sim_defaults(), sim_tool::sim_schema()) >= 100);
 }
 
 TEST_CASE("config schema: default.yaml gives each schema key its default unit range and choices") {
   const YAML::Node documented = YAML::LoadFile(kDefaultYaml);
   const auto comments = yaml_comments(kDefaultYaml);
-  for (const auto& mount : daemon::daemon_schema()) {
+  for (const auto& mount : all_mounts()) {
     for (const auto& key : mount.schema->keys) {
       const std::string name = mount.prefix + "." + std::string(key.name);
       const std::string comment = comment_of(comments, name);
@@ -212,6 +254,8 @@ TEST_CASE("config schema: the reference checks find a wrong range unit or choice
   CHECK(states_range("K_P [0, 100], K_I [0, 100]; the paper's", 0, 100));
   CHECK(states_range("rad, [-pi, pi]; default 0", -M_PI, M_PI));
   CHECK(states_range("each [1e-6, 1e6]; diag(R)", 1e-6, 1e6));
+  CHECK(states_range("[0, 2^30]; seed", 0, 1 << 30));
+  CHECK_FALSE(states_range("[0, 2^31]; seed", 0, 1 << 30));
   CHECK_FALSE(states_range("K_P [0, 100], K_I [0, 100]", 0, 50));
   CHECK_FALSE(states_range("s, [0.01, 30]", 0.1, 30));
   CHECK_FALSE(states_range("no range here", 0, 1));
@@ -226,7 +270,7 @@ TEST_CASE("config schema: the reference checks find a wrong range unit or choice
 }
 
 TEST_CASE("config schema: --print-schema's JSON names each key once with its facts") {
-  const auto json = nlohmann::json::parse(daemon::schema_json(daemon::daemon_schema()));
+  const auto json = nlohmann::json::parse(config::schema_json(daemon::daemon_schema()));
   std::set<std::string> names;
   for (const auto& key : json.at("keys")) {
     INFO(key.dump());
@@ -251,17 +295,60 @@ TEST_CASE("config schema: --print-schema's JSON names each key once with its fac
         nlohmann::json::parse(R"(["continuous", "per_sample"])"));
   CHECK(find("control.tpc.enabled").at("default") == true);
   CHECK_FALSE(find("control.tpc.enabled").contains("min"));
+  // A range that depends on another key, and the escapes of the hand-written JSON.
+  CHECK(find("mocap.reconnect_max_ms").at("bounds") == "[reconnect_initial_ms, 60000]");
+  CHECK(find("mocap.local_address").at("doc").get<std::string>().find("\"\" = auto") !=
+        std::string::npos);
+  CHECK(find("model.velocity_damping").at("default").is_number_float());
+}
+
+TEST_CASE("config schema: quadtrack-sim --print-schema's JSON names each key once") {
+  const auto json = nlohmann::json::parse(config::schema_json(sim_tool::sim_schema()));
+  std::set<std::string> names;
+  for (const auto& key : json.at("keys")) {
+    INFO(key.dump());
+    CHECK(names.insert(key.at("key").get<std::string>()).second);
+  }
+  CHECK(names.count("sim.drone.watchdog_ms") == 1);
+  CHECK(names.count("plant.attitude.c1") == 1);
+  CHECK(names.count("sim.vrpn.frame.up_axis") == 1);
+  CHECK(names.count("control.tpc.x.kp") == 1);
+  CHECK(names.count("daemon.socket") == 0);  // quadtrackd's, not the simulator's
+}
+
+// The keys of `asked` that no mount of `mounts` has, printing how many have one.
+std::set<std::string> outside(const std::map<std::string, YAML::Node>& asked,
+                              const std::vector<config::Mount>& mounts, const char* program) {
+  std::set<std::string> in_schema;
+  for (const auto& mount : mounts)
+    for (const auto& key : mount.schema->keys)
+      in_schema.insert(mount.prefix + "." + std::string(key.name));
+  std::set<std::string> out;
+  for (const auto& [name, _] : asked)
+    if (in_schema.count(name) == 0) out.insert(name);
+  std::cout << "config schema: " << asked.size() - out.size() << " of the " << asked.size()
+            << " keys " << program << " reads are in a schema\n";
+  return out;
 }
 
 TEST_CASE("config schema: how many of quadtrackd's keys have a schema (printed)") {
-  const auto asked = daemon_defaults();
-  std::set<std::string> in_schema;
-  for (const auto& mount : daemon::daemon_schema())
-    for (const auto& key : mount.schema->keys)
-      in_schema.insert(mount.prefix + "." + std::string(key.name));
-  std::size_t covered = 0;
-  for (const auto& [name, _] : asked) covered += in_schema.count(name);
-  std::cout << "config schema: " << covered << " of the " << asked.size()
-            << " keys quadtrackd reads are in a schema\n";
-  CHECK(covered == in_schema.size());
+  // The lists of points and of maps, read by hand (no schema type holds them).
+  const std::set<std::string> by_hand = {"mission.waypoints.points", "mocap.extra_trackers"};
+  CHECK(outside(daemon_defaults(), daemon::daemon_schema(), "quadtrackd") == by_hand);
+}
+
+TEST_CASE("config schema: how many of quadtrack-sim's keys have a schema (printed)") {
+  std::set<std::string> out = outside(sim_defaults(), sim_tool::sim_schema(), "quadtrack-sim");
+  // Not yet in a schema: the fault injection and the target path (sim.faults.*,
+  // sim.target.*); quadtrackd's tables hold drone.limits.* and geofence.*, of
+  // which run reads three keys each; the lists read by hand.
+  std::set<std::string> rest;
+  for (const auto& name : out) {
+    if (name.rfind("sim.faults.", 0) == 0 || name.rfind("sim.target.", 0) == 0) continue;
+    rest.insert(name);
+  }
+  CHECK(rest == std::set<std::string>{"drone.limits.control_vz_max", "drone.limits.control_yaw",
+                                      "drone.limits.euler_angle_max", "geofence.enabled",
+                                      "geofence.max_m", "geofence.min_m",
+                                      "mission.waypoints.points", "sim.vrpn.trackers"});
 }

@@ -11,6 +11,7 @@
 #include "quadtrack/common/process_signals.hpp"
 #include "quadtrack/config/config.hpp"
 #include "quadtrack/daemon/app/daemon.hpp"
+#include "quadtrack/config/schema_json.hpp"
 #include "quadtrack/daemon/app/daemon_schema.hpp"
 #include "quadtrack/daemon/io/flight_log.hpp"
 #include "quadtrack/daemon/io/logging.hpp"
@@ -151,7 +152,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (args.print_schema) {
-    std::cout << daemon::schema_json(daemon::daemon_schema());
+    std::cout << config::schema_json(daemon::daemon_schema());
     return 0;
   }
   // Before the logger's thread starts: no thread may take a signal with its

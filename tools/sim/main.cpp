@@ -6,12 +6,16 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "quadtrack/config/schema_json.hpp"
+#include "sim_schema.hpp"
 
 namespace {
 constexpr const char* kUsage =
     "usage: quadtrack-sim run --config FILE [--set key=value ...] [--duration S] [--out "
     "flight.csv]\n"
-    "       quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n";
+    "       quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n"
+    "       quadtrack-sim --print-schema   (its config keys: type, default, range, unit, doc; "
+    "JSON)\n";
 }
 
 int main(int argc, char** argv) {
@@ -25,6 +29,10 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "run") return quadtrack::sim_tool::run_command(args);
   if (command == "serve") return quadtrack::sim_tool::serve_command(args);
+  if (command == "--print-schema") {
+    std::cout << quadtrack::config::schema_json(quadtrack::sim_tool::sim_schema());
+    return 0;
+  }
   if (command == "--help" || command == "-h") {
     std::cout << kUsage;
     return 0;

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "quadtrack/config/config.hpp"
+#include "quadtrack/control/mission_schema.hpp"
 #include "quadtrack/sim/flight/flight.hpp"
 
 namespace quadtrack::sim_tool {
@@ -84,7 +85,8 @@ int run_command(const std::vector<std::string>& args) {
   try {
     const config::Config config = config::load_layered(parsed.config, parsed.sets);
     sim::FlightSimulator simulator = sim::FlightSimulator::from_config(config);
-    const std::string mission = config.get_string("mission.type", "hover");
+    const std::string mission =
+        config.get_string("mission.type", std::string(control::kMissionSchema.choice("type")));
     config.reject_unknown({"control", "mission", "model", "plant", "sim.flight", "sim.target"});
 
     const sim::FlightResult result = simulator.run();

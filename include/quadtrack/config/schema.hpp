@@ -181,6 +181,9 @@ class SchemaReader {
   // depends on another key): the table's range is the outer one.
   double number(std::string_view name, double min, double max) const;
   int integer(std::string_view name, int min, int max) const;
+  // A default that depends on another key (the table's is the usual one, as
+  // the docs say): the range is the table's.
+  double number_defaulting(std::string_view name, double default_value) const;
   std::vector<double> numbers(std::string_view name) const;
   template <std::size_t n>
   std::array<double, n> list(std::string_view name) const {

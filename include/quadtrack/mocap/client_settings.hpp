@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quadtrack/mocap/frames.hpp"
+#include "quadtrack/mocap/mocap_schema.hpp"
 #include "quadtrack/mocap/tracker_address.hpp"
 
 namespace quadtrack::config {
@@ -27,23 +28,29 @@ struct Subscription {
 };
 
 struct ClientSettings {
+  // Defaults and ranges: mocap/mocap_schema.hpp.
   // Server, mode and the primary tracker name (`mocap.tracker`).
-  TrackerAddress server{"drone1", "127.0.0.1", kVrpnDefaultPort, ConnectionMode::kCallback};
+  TrackerAddress server = parse_tracker_address(kClientSchema.text("tracker")).address;
   // What to read; index 0 is the primary tracker. from_config fills it from
   // `mocap.tracker` + `mocap.sensor`, then `mocap.extra_trackers`.
-  std::vector<Subscription> subscriptions{{"drone1", 0}};
+  std::vector<Subscription> subscriptions{{server.name, kClientSchema.integer("sensor")}};
   FrameSettings frame;  // `mocap.frame.*`: mocap frame -> world frame
 
-  std::string local_address;         // call-back: IPv4 to listen on and announce ("" = auto)
-  std::uint16_t local_tcp_port = 0;  // call-back listen port (0 = ephemeral)
-  std::uint16_t local_udp_port = 0;  // UDP report port (0 = ephemeral)
-  int request_interval_ms = 1000;    // call-back requests repeat this often until called back
-  int reconnect_initial_ms = 100;    // back-off after a lost link, doubling...
-  int reconnect_max_ms = 2000;       // ...up to this
-  int handshake_timeout_ms = 2000;   // TCP connect + cookie exchange
-  int link_timeout_ms = 3000;        // nothing received for this long: reconnect (0 = never)
-  int ping_interval_ms = 1000;       // liveness ping (0 = none)
-  int stale_ms = 100;                // a pose older than this is stale
+  std::string local_address;  // call-back: IPv4 to listen on and announce ("" = auto)
+  // call-back listen port and UDP report port (0 = ephemeral)
+  std::uint16_t local_tcp_port = kClientSchema.integer("local_tcp_port");
+  std::uint16_t local_udp_port = kClientSchema.integer("local_udp_port");
+  // call-back requests repeat this often until called back
+  int request_interval_ms = kClientSchema.integer("request_interval_ms");
+  // back-off after a lost link, doubling...
+  int reconnect_initial_ms = kClientSchema.integer("reconnect_initial_ms");
+  int reconnect_max_ms = kClientSchema.integer("reconnect_max_ms");  // ...up to this
+  // TCP connect + cookie exchange
+  int handshake_timeout_ms = kClientSchema.integer("handshake_timeout_ms");
+  // nothing received for this long: reconnect (0 = never)
+  int link_timeout_ms = kClientSchema.integer("link_timeout_ms");
+  int ping_interval_ms = kClientSchema.integer("ping_interval_ms");  // liveness ping (0 = none)
+  int stale_ms = kClientSchema.integer("stale_ms");  // a pose older than this is stale
 
   // Reads `<prefix>.tracker`, `.sensor`, `.extra_trackers`, `.frame.*` and the
   // keys above; throws config::ConfigError naming the key, value and limit.

@@ -5,7 +5,7 @@
 #include <cctype>
 #include <system_error>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 
 namespace quadtrack::sim {
 
@@ -18,24 +18,18 @@ bool detail::is_config_id(std::string_view text) {
 FakeVehicleSettings FakeVehicleSettings::from_config(const config::Config& config,
                                                      const std::string& prefix,
                                                      const std::string& plant_prefix) {
-  const FakeVehicleSettings d;
+  const config::SchemaReader r(config, kFakeDroneSchema, prefix);
   FakeVehicleSettings s;
-  const auto key = [&](const char* name) { return prefix + "." + name; };
-  s.takeoff_s = config.get_double(key("takeoff_s"), d.takeoff_s, 0.1, 30.0);
-  s.takeoff_altitude_m =
-      config.get_double(key("takeoff_altitude_m"), d.takeoff_altitude_m, 0.1, 5.0);
-  s.landing_speed_m_s = config.get_double(key("landing_speed_m_s"), d.landing_speed_m_s, 0.05, 5.0);
-  s.hover_brake_per_s =
-      config.get_double(key("hover_brake_per_s"), d.hover_brake_per_s, 0.1, 100.0);
-  s.battery_pct = config.get_double(key("battery_pct"), d.battery_pct, 0.0, 100.0);
-  s.battery_drain_pct_per_min =
-      config.get_double(key("battery_drain_pct_per_min"), d.battery_drain_pct_per_min, 0.0, 6000.0);
-  s.battery_low_pct = config.get_double(key("battery_low_pct"), d.battery_low_pct, 0.0, 100.0);
-  s.model_euler_angle_max =
-      config.get_double(key("model_euler_angle_max"), d.model_euler_angle_max, 0.01, 0.52);
-  s.model_control_vz_max =
-      config.get_double(key("model_control_vz_max"), d.model_control_vz_max, 0.05, 2.0);
-  s.model_control_yaw = config.get_double(key("model_control_yaw"), d.model_control_yaw, 0.1, 6.11);
+  s.takeoff_s = r.number("takeoff_s");
+  s.takeoff_altitude_m = r.number("takeoff_altitude_m");
+  s.landing_speed_m_s = r.number("landing_speed_m_s");
+  s.hover_brake_per_s = r.number("hover_brake_per_s");
+  s.battery_pct = r.number("battery_pct");
+  s.battery_drain_pct_per_min = r.number("battery_drain_pct_per_min");
+  s.battery_low_pct = r.number("battery_low_pct");
+  s.model_euler_angle_max = r.number("model_euler_angle_max");
+  s.model_control_vz_max = r.number("model_control_vz_max");
+  s.model_control_yaw = r.number("model_control_yaw");
   s.plant = plant::PlantSettings::from_config(config, plant_prefix);
   return s;
 }
@@ -43,39 +37,38 @@ FakeVehicleSettings FakeVehicleSettings::from_config(const config::Config& confi
 FakeDroneSettings FakeDroneSettings::from_config(const config::Config& config,
                                                  const std::string& prefix,
                                                  const std::string& plant_prefix) {
-  const FakeDroneSettings d;
+  const config::SchemaReader r(config, kFakeDroneSchema, prefix);
   FakeDroneSettings s;
-  const auto key = [&](const char* name) { return prefix + "." + name; };
-  s.watchdog_ms = config.get_int(key("watchdog_ms"), d.watchdog_ms, 1, 10000);
-  s.command_hold_ms = config.get_int(key("command_hold_ms"), d.command_hold_ms, 1, 10000);
-  s.drop_after_ms = config.get_int(key("drop_after_ms"), d.drop_after_ms, 10, 60000);
-  s.demo_rate_hz = config.get_double(key("demo_rate_hz"), d.demo_rate_hz, 1.0, 1000.0);
-  s.full_rate_hz = config.get_double(key("full_rate_hz"), d.full_rate_hz, 1.0, 1000.0);
-  s.bootstrap_after_drop = config.get_bool(key("bootstrap_after_drop"), d.bootstrap_after_drop);
-  s.initial_session_id = config.get_string(key("initial_session_id"), d.initial_session_id);
+  s.watchdog_ms = r.integer("watchdog_ms");
+  s.command_hold_ms = r.integer("command_hold_ms");
+  s.drop_after_ms = r.integer("drop_after_ms");
+  s.demo_rate_hz = r.number("demo_rate_hz");
+  s.full_rate_hz = r.number("full_rate_hz");
+  s.bootstrap_after_drop = r.flag("bootstrap_after_drop");
+  s.initial_session_id = r.text("initial_session_id");
   if (!detail::is_config_id(s.initial_session_id))
-    throw config::ConfigError(key("initial_session_id"),
+    throw config::ConfigError(r.key("initial_session_id"),
                               "'" + s.initial_session_id + "' is not an id of 8 hex digits");
   NavdataNoiseSettings& n = s.navdata_noise;
-  n.velocity_m_s = config.get_double(key("navdata_noise.velocity_m_s"), n.velocity_m_s, 0.0, 1.0);
-  n.tilt_deg = config.get_double(key("navdata_noise.tilt_deg"), n.tilt_deg, 0.0, 10.0);
-  n.altitude_m = config.get_double(key("navdata_noise.altitude_m"), n.altitude_m, 0.0, 1.0);
-  n.seed = static_cast<std::uint64_t>(
-      config.get_int(key("navdata_noise.seed"), static_cast<int>(n.seed), 0, 1 << 30));
+  n.velocity_m_s = r.number("navdata_noise.velocity_m_s");
+  n.tilt_deg = r.number("navdata_noise.tilt_deg");
+  n.altitude_m = r.number("navdata_noise.altitude_m");
+  n.seed = static_cast<std::uint64_t>(r.integer("navdata_noise.seed"));
   s.vehicle = FakeVehicleSettings::from_config(config, prefix, plant_prefix);
   return s;
 }
 
 FakeDroneEndpointSettings FakeDroneEndpointSettings::from_config(const config::Config& config) {
-  const FakeDroneEndpointSettings d;
+  const config::SchemaReader r(config, kFakeDroneEndpointSchema, "drone");
   FakeDroneEndpointSettings s;
-  s.address = config.get_string("drone.host", d.address);
+  s.address = r.text("host");
   std::error_code error;
   (void)asio::ip::make_address_v4(s.address, error);
-  if (error) throw config::ConfigError("drone.host", "'" + s.address + "' is not an IPv4 address");
-  s.at_port = config.get_int("drone.at_port", d.at_port, 0, 65535);
-  s.navdata_port = config.get_int("drone.navdata_port", d.navdata_port, 0, 65535);
-  s.update_rate_hz = config.get_double("sim.drone.update_rate_hz", d.update_rate_hz, 10.0, 2000.0);
+  if (error) throw config::ConfigError(r.key("host"), "'" + s.address + "' is not an IPv4 address");
+  s.at_port = r.integer("at_port");
+  s.navdata_port = r.integer("navdata_port");
+  s.update_rate_hz =
+      config::SchemaReader(config, kFakeDroneSchema, "sim.drone").number("update_rate_hz");
   s.drone = FakeDroneSettings::from_config(config);
   return s;
 }

@@ -3,16 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
+#include "quadtrack/sim/flight/flight_schema.hpp"
 
 namespace quadtrack::sim {
 
 FlightSettings FlightSettings::from_config(const config::Config& c, const std::string& prefix) {
-  FlightSettings s;  // starts at the defaults
-  const auto x0 = c.get_doubles(prefix + ".initial_state",
-                                {s.initial_state.data(), s.initial_state.data() + 6}, -1000, 1000);
+  const config::SchemaReader r(c, kFlightSchema, prefix);
+  FlightSettings s;
+  const auto x0 = r.list<6>("initial_state");
   for (int i = 0; i < 6; ++i) s.initial_state(i) = x0[static_cast<std::size_t>(i)];
-  s.navdata_velocity = c.get_bool(prefix + ".navdata_velocity", s.navdata_velocity);
+  s.navdata_velocity = r.flag("navdata_velocity");
   return s;
 }
 

@@ -3,7 +3,8 @@
 #include <asio/ip/address_v4.hpp>
 #include <set>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_schema.hpp"
 
 namespace quadtrack::sim {
 
@@ -54,14 +55,15 @@ VrpnTrackerSpec read_tracker(const YAML::Node& item, const std::string& key) {
 
 VrpnServerSettings VrpnServerSettings::from_config(const config::Config& config,
                                                    const std::string& prefix) {
+  const config::SchemaReader r(config, kVrpnServerSchema, prefix);
   VrpnServerSettings s;
-  const std::string address_key = prefix + ".address";
-  s.address = config.get_string(address_key, s.address);
+  s.address = r.text("address");
   asio::error_code error;
   (void)asio::ip::make_address_v4(s.address, error);
-  if (error) throw config::ConfigError(address_key, "'" + s.address + "' is not an IPv4 address");
-  s.port = static_cast<std::uint16_t>(config.get_int(prefix + ".port", s.port, 0, 65535));
-  s.rate_hz = config.get_double(prefix + ".rate_hz", s.rate_hz, 1, 1000);
+  if (error)
+    throw config::ConfigError(r.key("address"), "'" + s.address + "' is not an IPv4 address");
+  s.port = static_cast<std::uint16_t>(r.integer("port"));
+  s.rate_hz = r.number("rate_hz");
 
   const std::string trackers_key = prefix + ".trackers";
   const YAML::Node list = config.node(trackers_key);
@@ -80,26 +82,18 @@ VrpnServerSettings VrpnServerSettings::from_config(const config::Config& config,
     }
   }
   s.frame = mocap::FrameSettings::from_config(config, prefix + ".frame");
-  // get_enum names the allowed values; frame_error_from_string knows each of them.
-  s.frame_error.error = *frame_error_from_string(config.get_enum(
-      prefix + ".frame_error", to_string(s.frame_error.error),
-      {"none", "yaw_90", "yaw_180", "swap_xy", "mirror_x", "y_up", "tilt_10", "swap_body"}));
-  s.frame_error.at_s =
-      config.get_double(prefix + ".frame_error_at_s", s.frame_error.at_s, 0, 86400);
-  const auto& o = s.frame_error.offset_m;
-  const auto offset =
-      config.get_doubles(prefix + ".frame_error_offset_m", {o.x(), o.y(), o.z()}, -100, 100);
+  // The schema's choices are frame_error_from_string's: each is one of them.
+  s.frame_error.error = *frame_error_from_string(r.choice("frame_error"));
+  s.frame_error.at_s = r.number("frame_error_at_s");
+  const auto offset = r.list<3>("frame_error_offset_m");
   s.frame_error.offset_m = Eigen::Vector3d(offset[0], offset[1], offset[2]);
-  s.position_noise_m = config.get_double(prefix + ".position_noise_m", s.position_noise_m, 0, 1);
-  s.yaw_noise_rad = config.get_double(prefix + ".yaw_noise_rad", s.yaw_noise_rad, 0, 1);
-  s.dropout_probability =
-      config.get_double(prefix + ".dropout_probability", s.dropout_probability, 0, 1);
-  s.dropout_cycles = config.get_int(prefix + ".dropout_cycles", s.dropout_cycles, 1, 100000);
-  s.noise_seed = static_cast<std::uint64_t>(
-      config.get_int(prefix + ".noise_seed", static_cast<int>(s.noise_seed), 0, 1 << 30));
-  s.callback_same_source =
-      config.get_bool(prefix + ".callback_same_source", s.callback_same_source);
-  s.max_links = config.get_int(prefix + ".max_links", s.max_links, 1, 256);
+  s.position_noise_m = r.number("position_noise_m");
+  s.yaw_noise_rad = r.number("yaw_noise_rad");
+  s.dropout_probability = r.number("dropout_probability");
+  s.dropout_cycles = r.integer("dropout_cycles");
+  s.noise_seed = static_cast<std::uint64_t>(r.integer("noise_seed"));
+  s.callback_same_source = r.flag("callback_same_source");
+  s.max_links = r.integer("max_links");
   return s;
 }
 

@@ -1,9 +1,10 @@
-// The keys of the AR.Drone session (drone.*, and its flight limits
-// drone.limits.*): the one place their defaults, ranges and units are written
-// (config/schema.hpp).
+// The keys of the AR.Drone session (drone.*): the one place their defaults,
+// ranges and units are written (config/schema.hpp). Its flight limits
+// (drone.limits.*) have their table in model/flight_limits_schema.hpp.
 #pragma once
 
 #include "quadtrack/config/schema.hpp"
+#include "quadtrack/model/flight_limits_schema.hpp"
 
 namespace quadtrack::ardrone {
 
@@ -45,14 +46,7 @@ inline constexpr config::Key kSessionKeys[] = {
 };
 inline constexpr config::Schema kSessionSchema{"AR.Drone session", kSessionKeys};
 
-inline constexpr config::Key kFlightLimitsKeys[] = {
-    config::number("euler_angle_max", 0.2094, 0.0, 0.52, "rad", "tilt at full PCMD roll/pitch"),
-    config::number("control_vz_max", 0.7, 0.2, 2.0, "m/s", "climb rate at full PCMD gaz"),
-    config::number("control_yaw", 1.745, 0.7, 6.11, "rad/s", "yaw rate at full PCMD yaw"),
-    config::number("altitude_max", 3.0, 0.5, 100.0, "m", "the drone's ceiling"),
-    config::flag("outdoor", false, "control:outdoor (the drone's outdoor limit set)"),
-    config::flag("flight_without_shell", false, "control:flight_without_shell (outdoor hull)"),
-};
-inline constexpr config::Schema kFlightLimitsSchema{"AR.Drone flight limits", kFlightLimitsKeys};
+// The flight limits: their table is model's (the simulator's plants read them too).
+using model::kFlightLimitsSchema;
 
 }  // namespace quadtrack::ardrone

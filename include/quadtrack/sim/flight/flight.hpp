@@ -13,6 +13,7 @@
 #include "quadtrack/control/controller.hpp"
 #include "quadtrack/control/mission.hpp"
 #include "quadtrack/plant/vehicle_plant.hpp"
+#include "quadtrack/sim/flight/flight_schema.hpp"
 #include "quadtrack/sim/flight/flight_summary.hpp"
 #include "quadtrack/sim/flight/target_path.hpp"
 
@@ -24,7 +25,7 @@ namespace quadtrack::sim {
 
 struct FlightSettings {
   model::State initial_state = model::State::Zero();  // the paper's eq. (7)
-  bool navdata_velocity = true;  // feed the plant's velocity as navdata each tick
+  bool navdata_velocity = kFlightSchema.flag("navdata_velocity");  // feed the plant's velocity as navdata each tick
   double duration_s = 30.0;      // `mission.duration_s` (set by FlightSimulator::from_config)
 
   // Reads `<prefix>.initial_state` and `<prefix>.navdata_velocity`.

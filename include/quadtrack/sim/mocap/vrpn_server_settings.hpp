@@ -7,6 +7,7 @@
 
 #include "quadtrack/mocap/frames.hpp"
 #include "quadtrack/sim/mocap/frame_error.hpp"
+#include "quadtrack/sim/mocap/vrpn_server_schema.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -21,21 +22,26 @@ struct VrpnTrackerSpec {
 };
 
 struct VrpnServerSettings {
-  std::string address = "127.0.0.1";  // IPv4 to bind, TCP and UDP ("0.0.0.0": every interface)
-  std::uint16_t port = 3883;          // TCP listener and UDP request port (0: ephemeral)
-  double rate_hz = 100;               // report rate
+  // IPv4 to bind, TCP and UDP ("0.0.0.0": every interface)
+  std::string address{kVrpnServerSchema.text("address")};
+  // TCP listener and UDP request port (0: ephemeral)
+  std::uint16_t port = kVrpnServerSchema.integer("port");
+  double rate_hz = kVrpnServerSchema.number("rate_hz");  // report rate
   std::vector<VrpnTrackerSpec> trackers{VrpnTrackerSpec{}};
   mocap::FrameSettings frame;      // the mocap frame the poses are published in
   FrameErrorSettings frame_error;  // a setup mistake the poses carry (none by default)
-  double position_noise_m = 0;     // std. dev. per axis
-  double yaw_noise_rad = 0;        // std. dev. of a rotation about world z
-  double dropout_probability = 0;  // per tracker and report cycle: start a dropout
-  int dropout_cycles = 1;          // report cycles one dropout lasts
-  std::uint64_t noise_seed = 1;
+  double position_noise_m = kVrpnServerSchema.number("position_noise_m");  // std. dev. per axis
+  // std. dev. of a rotation about world z
+  double yaw_noise_rad = kVrpnServerSchema.number("yaw_noise_rad");
+  // per tracker and report cycle: start a dropout
+  double dropout_probability = kVrpnServerSchema.number("dropout_probability");
+  // report cycles one dropout lasts
+  int dropout_cycles = kVrpnServerSchema.integer("dropout_cycles");
+  std::uint64_t noise_seed = kVrpnServerSchema.integer("noise_seed");
   // Call back only the address a request came from (the reference dials any
   // address written in the request; a simulator need not reflect traffic).
-  bool callback_same_source = true;
-  int max_links = 256;  // as the reference
+  bool callback_same_source = kVrpnServerSchema.flag("callback_same_source");
+  int max_links = kVrpnServerSchema.integer("max_links");  // as the reference
 
   // Reads `<prefix>.address`, `.port`, `.rate_hz`, `.trackers` ([{name, sensors}]),
   // `.frame.*`, `.position_noise_m`, ...; throws config::ConfigError naming the key.
