@@ -21,6 +21,8 @@ foreach(program IN LISTS quadtrack_programs)
   endif()
 endforeach()
 install(PROGRAMS tools/quadtrack-tune DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Its child processes (tools/lib/quadtrack_process.py), where it looks: ../share/quadtrack/python.
+install(FILES tools/lib/quadtrack_process.py DESTINATION ${CMAKE_INSTALL_DATADIR}/quadtrack/python)
 install(PROGRAMS tools/quadtrack-identify DESTINATION ${CMAKE_INSTALL_BINDIR})
 # tools/plot_flight.py, under a command's name.
 install(PROGRAMS tools/plot_flight.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME quadtrack-plot)

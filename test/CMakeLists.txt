@@ -102,7 +102,7 @@ if(QUADTRACK_PYTHON3)
   set_tests_properties(tools.quadtrack_process PROPERTIES TIMEOUT 120)
 endif()
 if(QUADTRACK_PYTHON3 AND NOT numpy_missing)
-  foreach(case synthetic bad-input sim-kinematic sim-paper)
+  foreach(case synthetic bad-input sim-kinematic sim-paper sim-tpc)
     add_test(NAME tune-${case}
              COMMAND ${QUADTRACK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tune/test_tune.py ${case}
                      --tool ${PROJECT_SOURCE_DIR}/tools/quadtrack-tune

@@ -77,7 +77,7 @@ unitdir=$(pkg-config --variable=systemdsystemunitdir systemd 2>/dev/null || echo
 for f in etc/quadtrack/quadtrack.yaml "${unitdir#/}/quadtrackd.service" "${unitdir#/}/quadtrackd@.service" \
          usr/share/quadtrack/config/default.yaml usr/share/quadtrack/config/square-tpc.yaml \
          usr/share/quadtrack/config/sim.yaml usr/share/doc/quadtrack/README.md \
-         usr/share/doc/quadtrack/config.md; do
+         usr/share/doc/quadtrack/config.md usr/share/quadtrack/python/quadtrack_process.py; do
   [ -f "$root/$f" ] || fail "/$f missing"
 done
 for unit in quadtrackd.service quadtrackd@.service; do
@@ -105,6 +105,16 @@ printf 'extends: quadtrack.yaml\ndrone: {host: 192.168.1.11}\nmocap: {tracker: d
   --duration 2 >"$work/sim.json" || fail "the installed quadtrack-sim run fails"
 grep -q '"rms_d_m"' "$work/sim.json" || fail "quadtrack-sim run printed no summary"
 /usr/bin/python3 "$root/usr/bin/quadtrack-tune" --help >/dev/null || fail "quadtrack-tune --help fails"
+# The installed quadtrack-tune on a flight without TPC: it imports the installed
+# quadtrack_process and predicts with the installed quadtrack-sim's tpc (beside it).
+"$root/usr/bin/quadtrack-sim" run --config "$root/usr/share/quadtrack/config/square.yaml" \
+  --set control.tpc.enabled=false --duration 12 --out "$work/square.csv" >/dev/null ||
+  fail "the installed quadtrack-sim run --out fails"
+/usr/bin/python3 "$root/usr/bin/quadtrack-tune" "$work/square.csv" \
+  --quadtrackd "$root/usr/bin/quadtrackd" >"$work/tune.json" 2>"$work/tune.err" ||
+  fail "the installed quadtrack-tune fails on a flight: $(cat "$work/tune.err")"
+grep -q '"kp"' "$work/tune.json" || fail "the installed quadtrack-tune proposed no gains"
+echo "quadtrack-tune (installed): $(cat "$work/tune.json")"
 /usr/bin/python3 "$root/usr/bin/quadtrack-identify" --help >/dev/null || fail "quadtrack-identify --help fails"
 
 # The installed units, as systemd reads them.

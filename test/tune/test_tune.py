@@ -32,17 +32,20 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
-from checks import check, finish, run_tool as run_python, sim_run  # noqa: E402
+from checks import check, finish, run, run_tool as run_python, sim_run  # noqa: E402
 
 HEADER = ("t,mission_t,mode,fault,segment,w_x,w_y,w_z,w_psi,x_des_x,x_des_y,x_des_z,x_des_psi,"
           "x_des_vx,x_des_vy,x,y,z,psi,vx,vy,u_f,u_s,u_z,u_psi,d,solve_us,residual,iterations,"
           "nmpc_status,estimate_status,pose_age_s,tpc_shift_x,tpc_shift_y,tpc_clamped")
 
 QUADTRACKD = None  # --quadtrackd: the schema the tool takes its gain bound from
+SIM = None         # --sim: the quadtrack-sim whose `tpc` the tool predicts with
 
 
 def run_tool(tool, *args):
     extra = ["--quadtrackd", QUADTRACKD] if QUADTRACKD and "--quadtrackd" not in args else []
+    if SIM and "--quadtrack-sim" not in args:
+        extra += ["--quadtrack-sim", SIM]
     return run_python(tool, *args, *extra)
 
 
@@ -131,6 +134,19 @@ def schema_bounds_gains(args, path, r):
     rc, out, err = run_tool(args.tool, path, "--quadtrackd", os.path.join(args.work, "nope"))
     check(rc == 1 and out == "" and "--print-schema" in err and len(err.strip().splitlines()) == 1,
           f"a quadtrackd that is not there: exit {rc}, one line: {err.strip()!r}")
+    # The prediction is quadtrack-sim's (the C++ TPC): without it, no proposal.
+    rc, out, err = run_tool(args.tool, path, "--quadtrack-sim", os.path.join(args.work, "nope"))
+    check(rc == 1 and out == "" and "--quadtrack-sim" in err and len(err.strip().splitlines()) == 1,
+          f"a quadtrack-sim that is not there: exit {rc}, one line: {err.strip()!r}")
+    broken = os.path.join(args.work, "broken-quadtrack-sim")
+    with open(broken, "w") as f:
+        f.write(f"#!{sys.executable}\nimport sys\nprint('tpc: refused', file=sys.stderr)\n"
+                "sys.exit(3)\n")
+    os.chmod(broken, 0o755)
+    rc, out, err = run_tool(args.tool, path, "--quadtrack-sim", broken)
+    check(rc == 1 and out == "" and "exit 3" in err and "tpc: refused" in err and
+          len(err.strip().splitlines()) == 1,
+          f"a quadtrack-sim tpc that fails: exit {rc}, one line: {err.strip()!r}")
 
 
 # --- simulated flights ------------------------------------------------------------
@@ -208,6 +224,96 @@ def case_sim_paper(args):
           f"{ck['measured_rms_d_m']}")
 
 
+# --- quadtrack-sim tpc against closed forms ---------------------------------------------
+
+def sim_tpc(args, samples, *options, sets=()):
+    """`quadtrack-sim tpc` on samples [(w, segment)]: (status, x, shift, stderr)."""
+    stdin = "".join(f"{w!r} {seg}\n" for w, seg in samples)
+    cmd = [args.sim, "tpc", *options]
+    for s in sets:
+        cmd += ["--set", s]
+    rc, out, err = run(cmd, 60, stdin_text=stdin)
+    values = np.array(out.split(), dtype=float).reshape(-1, 2) if rc == 0 else np.zeros((0, 2))
+    return rc, values[:, 0], values[:, 1], err
+
+
+def case_sim_tpc(args):
+    dt, T, L = 0.01, 0.5, 0.05
+    a = math.exp(-dt / T)
+    # Gains 0: the loop alone. A unit step of w at sample 20 reaches x as
+    # 1 - exp(-(t - t_step - L) / T) (exact at the samples for a held input).
+    k = np.arange(300)
+    w = (k >= 20).astype(float)
+    rc, x, shift, err = sim_tpc(args, [(v, 0) for v in w], "--dt", str(dt), "--lag-s", str(T),
+                                "--delay-s", str(L),
+                                sets=["control.tpc.x.kp=0", "control.tpc.x.ki=0"])
+    start = 20 + round(L / dt)
+    want = np.where(k >= start, 1.0 - np.exp(-(k - start) * dt / T), 0.0)
+    check(rc == 0 and len(x) == len(k), f"gains 0: {len(x)} samples, exit {rc} {err.strip()}")
+    if rc == 0:
+        check(np.max(np.abs(x - want)) < 1e-12 and not np.any(shift),
+              f"gains 0: the step response of PT1 + {L} s dead time "
+              f"(largest difference {np.max(np.abs(x - want)):.2g} m), no shift")
+    # K_P alone, no delay, w = 1 from x0 = 0: 1 - x_k = (a - (1 - a) K_P)^k, shift K_P (1 - x_k).
+    kp = 3.0
+    rc, x, shift, err = sim_tpc(args, [(1.0, 0)] * 200, "--dt", str(dt), "--lag-s", str(T),
+                                sets=[f"control.tpc.x.kp={kp}", "control.tpc.x.ki=0",
+                                      "control.tpc.max_shift_m=100"])
+    pole = a - (1 - a) * kp
+    want = 1.0 - pole ** np.arange(200)
+    check(rc == 0 and np.max(np.abs(x - want)) < 1e-12 and
+          np.max(np.abs(shift - kp * (1 - x))) < 1e-12,
+          f"K_P {kp}: the closed loop's pole {pole:.6f} (largest difference "
+          f"{np.max(np.abs(x - want)) if rc == 0 else float('nan'):.2g} m)")
+    # K_I alone on the y channel, a lag so long that x barely moves: the shift is K_I times
+    # the sum of e dt since the segment began, this sample's error included, reset at the change.
+    ki = 2.0
+    segments = [0] * 60 + [1] * 60
+    rc, x, shift, err = sim_tpc(args, [(1.0, s) for s in segments], "--dt", str(dt),
+                                "--lag-s", "1000", "--channel", "y",
+                                sets=["control.tpc.y.kp=0", f"control.tpc.y.ki={ki}",
+                                      "control.tpc.max_shift_m=100"])
+    if check(rc == 0, f"K_I on y: exit {rc} {err.strip()}"):
+        e = 1.0 - x
+        want = np.concatenate([ki * dt * np.cumsum(e[:60]), ki * dt * np.cumsum(e[60:])])
+        check(np.max(np.abs(shift - want)) < 1e-12 and shift[60] < 0.1 * shift[59],
+              f"K_I {ki}: the integral of e dt, reset at the segment change "
+              f"(shift {shift[59]:.4f} -> {shift[60]:.4f} m)")
+    # At max_shift_m the integrator is frozen (anti-windup): the shift stops growing, and when
+    # the error turns it comes back down at once (a wound-up integral, ~1 m s here, would hold
+    # it at the limit for a second).
+    limit = 0.05
+    w_clamp = [1.0] * 100 + [-1.0] * 20
+    rc, x, shift, err = sim_tpc(args, [(v, 0) for v in w_clamp], "--dt", str(dt),
+                                "--lag-s", "1000", "--x0", "0",
+                                sets=["control.tpc.x.kp=0", "control.tpc.x.ki=1",
+                                      f"control.tpc.max_shift_m={limit}"])
+    if check(rc == 0, f"clamp: exit {rc} {err.strip()}"):
+        check(np.max(np.abs(shift)) <= limit and abs(shift[99] - shift[10]) < 1e-3,
+              f"clamp {limit} m: |shift| at most the limit ({np.max(np.abs(shift)):.4f} m), "
+              f"held from sample 10 to 99 ({shift[10]:.4f} -> {shift[99]:.4f} m)")
+        check(shift[110] < 0, "the integrator was frozen while clamped: 10 samples after the "
+              f"error turns the shift has crossed 0 ({shift[99]:.4f} -> {shift[110]:.4f} m)")
+    # K_P e beyond the limit: the shift is the limit itself.
+    rc, x, shift, err = sim_tpc(args, [(1.0, 0)] * 20, "--dt", str(dt), "--lag-s", "1000",
+                                sets=["control.tpc.x.kp=1", "control.tpc.x.ki=0",
+                                      f"control.tpc.max_shift_m={limit}"])
+    check(rc == 0 and np.all(shift == limit),
+          f"K_P e = 1 m against a {limit} m limit: the shift is {set(shift.tolist())} m")
+    # What it refuses, with one line naming why.
+    for what, options, sets, stdin, code, needle in (
+            ("a gain out of the schema's range", ["--dt", "0.01", "--lag-s", "1"],
+             ["control.tpc.x.kp=1000"], [(0.0, 0)], 78, "control.tpc.x.kp"),
+            ("a key not of control.tpc", ["--dt", "0.01", "--lag-s", "1"],
+             ["mission.type=hover"], [(0.0, 0)], 64, "control.tpc"),
+            ("dt 0", ["--dt", "0", "--lag-s", "1"], [], [(0.0, 0)], 64, "--dt"),
+            ("a NaN for w", ["--dt", "0.01", "--lag-s", "1"], [],
+             [(0.0, 0), (float("nan"), 0)], 65, "line 2")):
+        rc, x, shift, err = sim_tpc(args, stdin, *options, sets=sets)
+        check(rc == code and needle in err.splitlines()[0] if err else False,
+              f"quadtrack-sim tpc, {what}: exit {rc}: {err.strip().splitlines()[:1]}")
+
+
 # --- bad input ---------------------------------------------------------------------
 
 def case_bad_input(args):
@@ -252,18 +358,20 @@ def case_bad_input(args):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("case", choices=("synthetic", "sim-kinematic", "sim-paper", "bad-input"))
+    p.add_argument("case", choices=("synthetic", "sim-kinematic", "sim-paper", "bad-input",
+                                    "sim-tpc"))
     p.add_argument("--tool", required=True)
     p.add_argument("--sim")
     p.add_argument("--quadtrackd")
     p.add_argument("--config-dir")
     p.add_argument("--work", required=True)
     args = p.parse_args()
-    global QUADTRACKD
-    QUADTRACKD = args.quadtrackd
+    global QUADTRACKD, SIM
+    QUADTRACKD, SIM = args.quadtrackd, args.sim
     os.makedirs(args.work, exist_ok=True)
     {"synthetic": case_synthetic, "sim-kinematic": case_sim_kinematic,
-     "sim-paper": case_sim_paper, "bad-input": case_bad_input}[args.case](args)
+     "sim-paper": case_sim_paper, "bad-input": case_bad_input,
+     "sim-tpc": case_sim_tpc}[args.case](args)
     return finish()
 
 

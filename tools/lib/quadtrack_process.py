@@ -22,6 +22,7 @@ import atexit
 import codecs
 import os
 import re
+import select
 import signal
 import subprocess
 import threading
@@ -44,6 +45,25 @@ def assignments(sets):
     for s in sets:
         out += ["--set", s]
     return out
+
+
+def _wait_exit(proc, timeout):
+    """proc.wait(timeout), woken by the exit itself where Linux has pidfd_open (Popen.wait
+    with a timeout polls, sleeping up to 50 ms a turn: a tool running a short program a
+    hundred times would spend most of its time asleep)."""
+    if proc.returncode is not None:
+        return proc.returncode
+    try:
+        fd = os.pidfd_open(proc.pid)
+    except (AttributeError, OSError):
+        return proc.wait(timeout)
+    try:
+        ready, _, _ = select.select([fd], [], [], max(0.0, timeout))
+    finally:
+        os.close(fd)
+    if not ready:
+        raise subprocess.TimeoutExpired(proc.args, timeout)
+    return proc.wait()
 
 
 class _Stream:
@@ -187,7 +207,7 @@ class Process:
         """Waits up to `timeout` s for the exit; returns the status (both streams then
         read to their end), or None while it still runs."""
         try:
-            status = self.proc.wait(timeout)
+            status = _wait_exit(self.proc, timeout)
         except subprocess.TimeoutExpired:
             return None
         self._join_readers()
@@ -204,7 +224,7 @@ class Process:
         if self.proc.poll() is None:
             try:
                 self.proc.send_signal(sig)
-                self.proc.wait(timeout)
+                _wait_exit(self.proc, timeout)
             except subprocess.TimeoutExpired:
                 pass
             finally:

@@ -11,5 +11,7 @@ namespace quadtrack::sim_tool {
 int run_command(const std::vector<std::string>& args);
 // `quadtrack-sim serve`: the fake drone and the VRPN server on the network (tools/sim/serve.cpp).
 int serve_command(const std::vector<std::string>& args);
+// `quadtrack-sim tpc`: the TPC on one channel of a PT1 + dead-time loop (tools/sim/tpc.cpp).
+int tpc_command(const std::vector<std::string>& args);
 
 }  // namespace quadtrack::sim_tool

@@ -11,7 +11,9 @@ namespace {
 constexpr const char* kUsage =
     "usage: quadtrack-sim run --config FILE [--set key=value ...] [--duration S] [--out "
     "flight.csv]\n"
-    "       quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n";
+    "       quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n"
+    "       quadtrack-sim tpc --dt S --lag-s T [--delay-s L] [--x0 M] [--channel x|y|z]\n"
+    "                         [--config FILE] [--set control.tpc.KEY=VALUE ...] < reference\n";
 }
 
 int main(int argc, char** argv) {
@@ -25,6 +27,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "run") return quadtrack::sim_tool::run_command(args);
   if (command == "serve") return quadtrack::sim_tool::serve_command(args);
+  if (command == "tpc") return quadtrack::sim_tool::tpc_command(args);
   if (command == "--help" || command == "-h") {
     std::cout << kUsage;
     return 0;
