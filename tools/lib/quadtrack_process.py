@@ -58,7 +58,9 @@ def _wait_exit(proc, timeout):
     except (AttributeError, OSError):
         return proc.wait(timeout)
     try:
-        ready, _, _ = select.select([fd], [], [], max(0.0, timeout))
+        poller = select.poll()  # not select(): no limit on the descriptor's number
+        poller.register(fd, select.POLLIN)
+        ready = poller.poll(max(0, int(timeout * 1000 + 0.999)))
     finally:
         os.close(fd)
     if not ready:
