@@ -284,8 +284,15 @@ TEST_CASE("quadtrackd: mocap server unreachable - warns after N attempts - rate-
   REQUIRE(warning.has_value());
   INFO(*warning);
   CHECK(warning->find("[warning]") != std::string::npos);
-  CHECK(warning->find("127.0.0.1:" + std::to_string(closed_port) +
-                      " still unreachable after 3 attempts") != std::string::npos);
+  // The service thread samples the attempt count every 100 ms while attempts
+  // also come every 100 ms: on a loaded machine it may first see the 4th. The
+  // line names the count it saw, which is at least the configured 3.
+  const std::string unreachable =
+      "127.0.0.1:" + std::to_string(closed_port) + " still unreachable after ";
+  REQUIRE(warning->find(unreachable) != std::string::npos);
+  const double attempts = number_after(*warning, unreachable);
+  CHECK(attempts >= 3);
+  CHECK(attempts <= 5);
   CHECK(warning->find("is the server running") != std::string::npos);
   std::this_thread::sleep_for(3s);  // 30 more attempts: still one warning
   daemon.signal(SIGTERM);
