@@ -96,7 +96,7 @@ mission:
     side_m: 1.5            # m, [0.01, 100]; default 1.5
     speed_mps: 0.2         # m/s, [0.001, 10]; default 0.2
     altitude_m: 1.5        # m, [-1000, 100]; default 1.5
-    origin: [0, 0]         # m, the first corner (x, y); default [0, 0]
+    origin: [0, 0]         # m, each [-1000, 1000]; the first corner (x, y); default [0, 0]
     yaw_rad: 0             # rad, [-pi, pi]; default 0
     direction: ccw         # ccw | cw (first leg along +x either way); default ccw
     laps: 1                # [0, 1000]; 0 = without end; default 1
@@ -260,10 +260,11 @@ supervisor:
     min_move_m: 0.02       # m, [0.001, 1]; navdata's displacement of a leg at least this, else inconclusive (lands)
     angle_max_deg: 30      # deg, [5, 80]; mocap vs navdata direction of each leg
     scale_max: 2.0         # [1.1, 10]; mocap / navdata displacement of a leg within [1/x, x]
-    monitor: true          # true | false; in flight: navdata body velocity vs mocap velocity in the body frame
+    monitor: true          # true | false; in flight: navdata body velocity and tilt vs the mocap's velocity (in the body frame) and tilt
     window_ms: 300         # ms, [50, 5000]; the innovation is averaged over this
     velocity_max_m_s: 0.15 # m/s, [0.02, 5]; mean innovation above this...
     sustain_ms: 300        # ms, [0, 10000]; ...this long: failsafe frame_mismatch (hover, then land)
+    monitor_tilt_max_deg: 5 # deg, [1, 45]; in flight: mean navdata vs mocap tilt above this, as long: frame_mismatch
 
 # --- failsafe: what the supervisor does when an input fails -----------------
 failsafe:
