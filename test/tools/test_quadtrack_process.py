@@ -18,13 +18,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-failures = []
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        failures.append(what)
+sys.path.insert(0, os.path.join(HERE, os.pardir, "support"))
+from checks import check, failures  # noqa: E402  (it imports no quadtrack_process itself)
 
 
 def py(code):
@@ -182,7 +177,7 @@ def main():
     p.add_argument("--work", default=None)
     args = p.parse_args()
     lib = os.path.abspath(args.lib)
-    sys.path.insert(0, lib)
+    sys.path.insert(0, lib)  # before checks.py's tools/lib: the copy under test is the one used
     import quadtrack_process as qp
     print(f"quadtrack_process from {qp.__file__}")
     work = args.work or os.path.join(HERE, "work")
