@@ -14,6 +14,8 @@ constexpr const char* kUsage =
     "usage: quadtrack-sim run --config FILE [--set key=value ...] [--duration S] [--out "
     "flight.csv]\n"
     "       quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n"
+    "       quadtrack-sim tpc --dt S --lag-s T [--delay-s L] [--x0 M] [--channel x|y|z]\n"
+    "                         [--config FILE] [--set control.tpc.KEY=VALUE ...] < reference\n"
     "       quadtrack-sim --print-schema   (its config keys: type, default, range, unit, doc; "
     "JSON)\n";
 }
@@ -29,6 +31,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "run") return quadtrack::sim_tool::run_command(args);
   if (command == "serve") return quadtrack::sim_tool::serve_command(args);
+  if (command == "tpc") return quadtrack::sim_tool::tpc_command(args);
   if (command == "--print-schema") {
     std::cout << quadtrack::config::schema_json(quadtrack::sim_tool::sim_schema());
     return 0;
