@@ -21,6 +21,7 @@
 #include "quadtrack/daemon/app/daemon_settings.hpp"
 #include "quadtrack/daemon/io/telemetry.hpp"
 #include "quadtrack/sim/drone/fake_drone_settings.hpp"
+#include "quadtrack/sim/faults/sim_faults.hpp"
 #include "quadtrack/sim/flight/flight.hpp"
 #include "quadtrack/sim/mocap/vrpn_server_settings.hpp"
 #include "support/yaml_values.hpp"
@@ -51,6 +52,7 @@ std::map<std::string, YAML::Node> sim_defaults() {
   (void)sim::FlightSimulator::from_config(empty);
   (void)sim::FakeDroneEndpointSettings::from_config(empty);
   (void)sim::VrpnServerSettings::from_config(empty, "sim.vrpn");
+  (void)sim::SimFaultSettings::from_config(empty, "sim.faults");
   return empty.defaults_asked();
 }
 
@@ -339,12 +341,11 @@ TEST_CASE("config schema: how many of quadtrackd's keys have a schema (printed)"
 
 TEST_CASE("config schema: how many of quadtrack-sim's keys have a schema (printed)") {
   std::set<std::string> out = outside(sim_defaults(), sim_tool::sim_schema(), "quadtrack-sim");
-  // Not yet in a schema: the fault injection and the target path (sim.faults.*,
-  // sim.target.*); quadtrackd's tables hold drone.limits.* and geofence.*, of
-  // which run reads three keys each; the lists read by hand.
+  // Not yet in a schema: the target path (sim.target.*); quadtrackd's tables hold drone.limits.*
+  // and geofence.*, of which run reads three keys each; the lists read by hand.
   std::set<std::string> rest;
   for (const auto& name : out) {
-    if (name.rfind("sim.faults.", 0) == 0 || name.rfind("sim.target.", 0) == 0) continue;
+    if (name.rfind("sim.target.", 0) == 0) continue;
     rest.insert(name);
   }
   CHECK(rest == std::set<std::string>{"drone.limits.control_vz_max", "drone.limits.control_yaw",

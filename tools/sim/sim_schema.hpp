@@ -1,7 +1,7 @@
 // Every config schema quadtrack-sim reads (run and serve), where it reads it;
 // printed by `quadtrack-sim --print-schema` (config/schema_json.hpp). Not
 // mounted: drone.limits and geofence (run reads three keys of each; quadtrackd's
-// schema has them), sim.faults.*, sim.target.*, and the lists read by hand
+// schema has them), sim.target.*, and the lists read by hand
 // (sim.vrpn.trackers, mission.waypoints.points). drone.host, drone.at_port and
 // drone.navdata_port are the fake drone's own here (it binds 127.0.0.1; port 0
 // is ephemeral): config/default.yaml documents quadtrackd's.
@@ -15,6 +15,7 @@
 #include "quadtrack/model/model_schema.hpp"
 #include "quadtrack/plant/plant_schema.hpp"
 #include "quadtrack/sim/drone/fake_drone_schema.hpp"
+#include "quadtrack/sim/faults/sim_faults_schema.hpp"
 #include "quadtrack/sim/flight/flight_schema.hpp"
 #include "quadtrack/sim/mocap/vrpn_server_schema.hpp"
 
@@ -31,6 +32,13 @@ inline std::vector<config::Mount> sim_schema() {
       {"sim.drone", &sim::kFakeDroneSchema},
       {"sim.vrpn", &sim::kVrpnServerSchema},
       {"sim.vrpn.frame", &mocap::kFrameSchema},
+      {"sim.faults", &sim::kSimFaultSchema},
+      {"sim.faults.at", &sim::kLinkFaultSchema},
+      {"sim.faults.navdata", &sim::kLinkFaultSchema},
+      {"sim.faults.mocap", &sim::kLinkFaultSchema},
+      {"sim.faults.mocap_blackout", &sim::kFaultWindowSchema},
+      {"sim.faults.navdata_blackout", &sim::kFaultWindowSchema},
+      {"sim.faults.spoof", &sim::kFaultWindowSchema},
   };
   // clang-format on
   mounts.insert(mounts.end(), own.begin(), own.end());

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 
 namespace quadtrack::sim {
 namespace {
@@ -41,21 +41,20 @@ bool LinkFaultSettings::any() const {
 
 LinkFaultSettings LinkFaultSettings::from_config(const config::Config& c,
                                                  const std::string& prefix) {
+  const config::SchemaReader r(c, kLinkFaultSchema, prefix);
   LinkFaultSettings s;
-  const auto key = [&prefix](const char* name) { return prefix + "." + name; };
-  s.loss_probability = c.get_double(key("loss_probability"), s.loss_probability, 0.0, 1.0);
-  s.burst_probability = c.get_double(key("burst_probability"), s.burst_probability, 0.0, 1.0);
-  s.burst_length = c.get_int(key("burst_length"), s.burst_length, 1, 100000);
-  s.latency_ms = c.get_double(key("latency_ms"), s.latency_ms, 0.0, 10000.0);
-  s.jitter_ms = c.get_double(key("jitter_ms"), s.jitter_ms, 0.0, s.latency_ms);
-  s.reorder_probability = c.get_double(key("reorder_probability"), s.reorder_probability, 0.0, 1.0);
-  s.reorder_ms = c.get_double(key("reorder_ms"), s.reorder_ms, 0.0, 10000.0);
-  s.duplicate_probability =
-      c.get_double(key("duplicate_probability"), s.duplicate_probability, 0.0, 1.0);
-  s.corrupt_probability = c.get_double(key("corrupt_probability"), s.corrupt_probability, 0.0, 1.0);
-  s.corrupt_bytes = c.get_int(key("corrupt_bytes"), s.corrupt_bytes, 1, 64);
-  s.at_s = c.get_double(key("at_s"), s.at_s, -1.0, 86400.0);
-  s.duration_s = c.get_double(key("duration_s"), s.duration_s, 0.0, 86400.0);
+  s.loss_probability = r.number("loss_probability");
+  s.burst_probability = r.number("burst_probability");
+  s.burst_length = r.integer("burst_length");
+  s.latency_ms = r.number("latency_ms");
+  s.jitter_ms = r.number("jitter_ms", 0.0, s.latency_ms);
+  s.reorder_probability = r.number("reorder_probability");
+  s.reorder_ms = r.number("reorder_ms");
+  s.duplicate_probability = r.number("duplicate_probability");
+  s.corrupt_probability = r.number("corrupt_probability");
+  s.corrupt_bytes = r.integer("corrupt_bytes");
+  s.at_s = r.number("at_s");
+  s.duration_s = r.number("duration_s");
   return s;
 }
 

@@ -4,57 +4,42 @@
 #include <cmath>
 #include <numbers>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 
 namespace quadtrack::sim {
 
-namespace {
-std::array<double, 2> pair(const config::Config& c, const std::string& key,
-                           std::array<double, 2> value, double limit) {
-  const auto v = c.get_doubles(key, {value[0], value[1]}, -limit, limit);
-  return {v[0], v[1]};
-}
-}  // namespace
-
 SimFaultSettings SimFaultSettings::from_config(const config::Config& c, const std::string& prefix) {
+  const config::SchemaReader r(c, kSimFaultSchema, prefix);
   SimFaultSettings s;
-  s.seed = static_cast<std::uint64_t>(c.get_int(prefix + ".seed", 1, 0, 1 << 30));
+  s.seed = static_cast<std::uint64_t>(r.integer("seed"));
   s.at = LinkFaultSettings::from_config(c, prefix + ".at");
   s.navdata = LinkFaultSettings::from_config(c, prefix + ".navdata");
   s.mocap = LinkFaultSettings::from_config(c, prefix + ".mocap");
   s.mocap_blackout = FaultWindow::from_config(c, prefix + ".mocap_blackout");
   s.navdata_blackout = FaultWindow::from_config(c, prefix + ".navdata_blackout");
 
-  const std::string reboot = prefix + ".reboot";
-  s.reboot.at_s = c.get_double(reboot + ".at_s", s.reboot.at_s, -1.0, 86400.0);
-  s.reboot.down_s = c.get_double(reboot + ".down_s", s.reboot.down_s, 0.0, 60.0);
-  s.reboot.airborne = c.get_bool(reboot + ".airborne", s.reboot.airborne);
+  s.reboot.at_s = r.number("reboot.at_s");
+  s.reboot.down_s = r.number("reboot.down_s");
+  s.reboot.airborne = r.flag("reboot.airborne");
 
-  const std::string wind = prefix + ".wind";
-  s.wind.velocity_m_s = pair(c, wind + ".velocity_m_s", s.wind.velocity_m_s, 20.0);
-  s.wind.gust_m_s = c.get_double(wind + ".gust_m_s", s.wind.gust_m_s, 0.0, 20.0);
-  s.wind.gust_time_constant_s =
-      c.get_double(wind + ".gust_time_constant_s", s.wind.gust_time_constant_s, 0.01, 600.0);
+  s.wind.velocity_m_s = r.list<2>("wind.velocity_m_s");
+  s.wind.gust_m_s = r.number("wind.gust_m_s");
+  s.wind.gust_time_constant_s = r.number("wind.gust_time_constant_s");
 
-  const std::string sag = prefix + ".battery_sag";
-  s.battery_sag.at_s = c.get_double(sag + ".at_s", s.battery_sag.at_s, -1.0, 86400.0);
-  s.battery_sag.drop_pct = c.get_double(sag + ".drop_pct", s.battery_sag.drop_pct, 0.0, 100.0);
+  s.battery_sag.at_s = r.number("battery_sag.at_s");
+  s.battery_sag.drop_pct = r.number("battery_sag.drop_pct");
 
-  const std::string spoof = prefix + ".spoof";
-  s.spoof.window = FaultWindow::from_config(c, spoof);
-  s.spoof.address = c.get_string(spoof + ".address", s.spoof.address);
+  s.spoof.window = FaultWindow::from_config(c, prefix + ".spoof");
+  s.spoof.address = r.text("spoof.address");
   asio::error_code error;
   (void)asio::ip::make_address_v4(s.spoof.address, error);
   if (error)
-    throw config::ConfigError(spoof + ".address",
+    throw config::ConfigError(r.key("spoof.address"),
                               "'" + s.spoof.address + "' is not an IPv4 address");
-  const auto offset = c.get_doubles(spoof + ".offset_m",
-                                    {s.spoof.offset_m[0], s.spoof.offset_m[1], s.spoof.offset_m[2]},
-                                    -1000.0, 1000.0);
-  s.spoof.offset_m = {offset[0], offset[1], offset[2]};
-  s.spoof.seqno_ahead = c.get_int(spoof + ".seqno_ahead", s.spoof.seqno_ahead, 0, 1'000'000'000);
-  s.spoof.same_port = c.get_bool(spoof + ".same_port", s.spoof.same_port);
-  s.spoof.ramp_s = c.get_double(spoof + ".ramp_s", s.spoof.ramp_s, 0.0, 600.0);
+  s.spoof.offset_m = r.list<3>("spoof.offset_m");
+  s.spoof.seqno_ahead = r.integer("spoof.seqno_ahead");
+  s.spoof.same_port = r.flag("spoof.same_port");
+  s.spoof.ramp_s = r.number("spoof.ramp_s");
   return s;
 }
 

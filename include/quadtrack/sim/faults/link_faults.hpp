@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "quadtrack/common/clock.hpp"
+#include "quadtrack/sim/faults/sim_faults_schema.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -27,22 +28,30 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
 double uniform01(std::uint64_t& state);
 
 struct LinkFaultSettings {
-  double loss_probability = 0.0;   // [0, 1]; each datagram is lost with this probability
-  double burst_probability = 0.0;  // [0, 1]; per datagram: chance that a burst of losses starts
-  int burst_length = 10;           // datagrams, [1, 100000]; consecutive datagrams a burst loses
-  double latency_ms = 0.0;         // ms, [0, 10000]; added one-way delay
+  // [0, 1]; each datagram is lost with this probability
+  double loss_probability = kLinkFaultSchema.number("loss_probability");
+  // [0, 1]; per datagram: chance that a burst of losses starts
+  double burst_probability = kLinkFaultSchema.number("burst_probability");
+  // datagrams, [1, 100000]; consecutive datagrams a burst loses
+  int burst_length = kLinkFaultSchema.integer("burst_length");
+  double latency_ms = kLinkFaultSchema.number("latency_ms");  // ms, [0, 10000]; added one-way delay
   // ms, [0, latency_ms]; the delay varies uniformly within latency_ms +- jitter_ms.
   // Jitter keeps the order (a datagram never overtakes an earlier one), as a queue does.
-  double jitter_ms = 0.0;
-  double reorder_probability = 0.0;    // [0, 1]; a datagram is held back reorder_ms more...
-  double reorder_ms = 25.0;            // ms, [0, 10000]; ...so that later ones overtake it
-  double duplicate_probability = 0.0;  // [0, 1]; the datagram is delivered twice
-  double corrupt_probability = 0.0;    // [0, 1]; corrupt_bytes of it are altered
-  int corrupt_bytes = 1;  // [1, 64]; bytes altered (distinct, each XOR a non-zero value)
+  double jitter_ms = kLinkFaultSchema.number("jitter_ms");
+  // [0, 1]; a datagram is held back reorder_ms more...
+  double reorder_probability = kLinkFaultSchema.number("reorder_probability");
+  // ms, [0, 10000]; ...so that later ones overtake it
+  double reorder_ms = kLinkFaultSchema.number("reorder_ms");
+  // [0, 1]; the datagram is delivered twice
+  double duplicate_probability = kLinkFaultSchema.number("duplicate_probability");
+  // [0, 1]; corrupt_bytes of it are altered
+  double corrupt_probability = kLinkFaultSchema.number("corrupt_probability");
+  // [1, 64]; bytes altered (distinct, each XOR a non-zero value)
+  int corrupt_bytes = kLinkFaultSchema.integer("corrupt_bytes");
   // When (FaultSchedule::link_active): at_s < 0 from start-up to the end; else
   // from at_s after the first take-off, for duration_s (0 = to the end).
-  double at_s = -1.0;
-  double duration_s = 0.0;
+  double at_s = kLinkFaultSchema.number("at_s");
+  double duration_s = kLinkFaultSchema.number("duration_s");
 
   bool any() const;  // some fault has a non-zero probability or delay
   // Reads `<prefix>.loss_probability` ... (prefix e.g. "sim.faults.at").

@@ -10,14 +10,15 @@
 #include <cstdint>
 #include <string>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 #include "quadtrack/sim/faults/link_faults.hpp"
+#include "quadtrack/sim/faults/sim_faults_schema.hpp"
 
 namespace quadtrack::sim {
 
 struct FaultWindow {
-  double at_s = -1.0;       // s after the first take-off; < 0: never
-  double duration_s = 0.0;  // s
+  double at_s = kFaultWindowSchema.number("at_s");  // s after the first take-off; < 0: never
+  double duration_s = kFaultWindowSchema.number("duration_s");  // s
 
   bool active(double since_takeoff_s) const {
     return at_s >= 0.0 && since_takeoff_s >= at_s && since_takeoff_s < at_s + duration_s;
@@ -25,8 +26,9 @@ struct FaultWindow {
   // Reads `<prefix>.at_s` and `<prefix>.duration_s`.
   static FaultWindow from_config(const config::Config& config, const std::string& prefix) {
     FaultWindow w;
-    w.at_s = config.get_double(prefix + ".at_s", w.at_s, -1.0, 86400.0);
-    w.duration_s = config.get_double(prefix + ".duration_s", w.duration_s, 0.0, 86400.0);
+    const config::SchemaReader r(config, kFaultWindowSchema, prefix);
+    w.at_s = r.number("at_s");
+    w.duration_s = r.number("duration_s");
     return w;
   }
 };
@@ -35,28 +37,33 @@ struct FaultWindow {
 // nothing; then it is back in bootstrap with its navdata sequence, AT sequence,
 // configuration and navdata client forgotten.
 struct RebootFault {
-  double at_s = -1.0;   // s after the first take-off; < 0: never
-  double down_s = 1.0;  // s the drone is silent
+  double at_s = kSimFaultSchema.number("reboot.at_s");  // s after the first take-off; < 0: never
+  double down_s = kSimFaultSchema.number("reboot.down_s");  // s the drone is silent
   // true: the flight software restarts in the air and the drone keeps hovering
   // (its take-off level held until a REF says otherwise); false: a power cycle,
   // the drone is set down where it is, landed.
-  bool airborne = true;
+  bool airborne = kSimFaultSchema.flag("reboot.airborne");
 };
 
 // A disturbance on the plant: the air moves at `velocity_m_s` (world frame)
 // plus a gust, a first-order Gauss-Markov process per axis.
 struct WindFault {
-  std::array<double, 2> velocity_m_s{0.0, 0.0};  // m/s, world x and y
-  double gust_m_s = 0.0;                         // m/s, standard deviation of the gust per axis
-  double gust_time_constant_s = 2.0;             // s, correlation time of the gust
+  std::array<double, 2> velocity_m_s =
+      kSimFaultSchema.list<2>("wind.velocity_m_s");  // m/s, world x, y
+  // m/s, standard deviation of the gust per axis
+  double gust_m_s = kSimFaultSchema.number("wind.gust_m_s");
+  // s, correlation time of the gust
+  double gust_time_constant_s = kSimFaultSchema.number("wind.gust_time_constant_s");
 
   bool any() const { return velocity_m_s[0] != 0 || velocity_m_s[1] != 0 || gust_m_s > 0; }
 };
 
 // The battery reading drops at once (a cell sagging under load).
 struct BatterySagFault {
-  double at_s = -1.0;     // s after the first take-off; < 0: never
-  double drop_pct = 0.0;  // %, subtracted from the charge
+  // s after the first take-off; < 0: never
+  double at_s = kSimFaultSchema.number("battery_sag.at_s");
+  // %, subtracted from the charge
+  double drop_pct = kSimFaultSchema.number("battery_sag.drop_pct");
 };
 
 // Navdata and mocap reports sent to the daemon from another address while
@@ -64,17 +71,22 @@ struct BatterySagFault {
 // reports displaced by `offset_m`. A daemon that acts on them lands or jumps.
 struct SpoofFault {
   FaultWindow window;
-  std::string address = "127.0.0.2";  // IPv4 the spoofed datagrams come from (a local address)
-  std::array<double, 3> offset_m{1.0, 0.0, 0.0};  // m, added to the spoofed mocap position
-  int seqno_ahead = 0;  // added to the link's next VRPN seqno in the forged reports
-  bool same_port = false;  // mocap forgeries from the server's own socket (address and port)
-  double ramp_s = 0;       // s; the mocap offset grows linearly to offset_m over this
+  std::string address{kSimFaultSchema.text(
+      "spoof.address")};  // IPv4 the spoofed datagrams come from (a local address)
+  std::array<double, 3> offset_m =
+      kSimFaultSchema.list<3>("spoof.offset_m");  // m, added to the spoofed mocap position
+  // added to the link's next VRPN seqno in the forged reports
+  int seqno_ahead = kSimFaultSchema.integer("spoof.seqno_ahead");
+  // mocap forgeries from the server's own socket (address and port)
+  bool same_port = kSimFaultSchema.flag("spoof.same_port");
+  // s; the mocap offset grows linearly to offset_m over this
+  double ramp_s = kSimFaultSchema.number("spoof.ramp_s");
 };
 
 struct SimFaultSettings {
-  std::uint64_t seed = 1;        // every random fault draws from this
-  LinkFaultSettings at;          // AT commands, daemon -> drone
-  LinkFaultSettings navdata;     // navdata, drone -> daemon
+  std::uint64_t seed = kSimFaultSchema.integer("seed");  // every random fault draws from this
+  LinkFaultSettings at;                                  // AT commands, daemon -> drone
+  LinkFaultSettings navdata;                             // navdata, drone -> daemon
   LinkFaultSettings mocap;       // VRPN report datagrams (UDP), server -> daemon
   FaultWindow mocap_blackout;    // the VRPN server sends no reports
   FaultWindow navdata_blackout;  // the fake drone sends no navdata (it still obeys AT commands)
