@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "quadtrack/config/schema_json.hpp"
+#include "sim_schema.hpp"
 
 namespace {
 constexpr const char* kUsage =
@@ -13,7 +15,9 @@ constexpr const char* kUsage =
     "flight.csv]\n"
     "       quadtrack-sim serve --config FILE [--set key=value ...] [--duration S]\n"
     "       quadtrack-sim tpc --dt S --lag-s T [--delay-s L] [--x0 M] [--channel x|y|z]\n"
-    "                         [--config FILE] [--set control.tpc.KEY=VALUE ...] < reference\n";
+    "                         [--config FILE] [--set control.tpc.KEY=VALUE ...] < reference\n"
+    "       quadtrack-sim --print-schema   (its config keys: type, default, range, unit, doc; "
+    "JSON)\n";
 }
 
 int main(int argc, char** argv) {
@@ -28,6 +32,10 @@ int main(int argc, char** argv) {
   if (command == "run") return quadtrack::sim_tool::run_command(args);
   if (command == "serve") return quadtrack::sim_tool::serve_command(args);
   if (command == "tpc") return quadtrack::sim_tool::tpc_command(args);
+  if (command == "--print-schema") {
+    std::cout << quadtrack::config::schema_json(quadtrack::sim_tool::sim_schema());
+    return 0;
+  }
   if (command == "--help" || command == "-h") {
     std::cout << kUsage;
     return 0;
