@@ -391,22 +391,22 @@ sim:
     speed_mps: 0.2         # m/s, [0.001, 10]; square: along it; random_walk: the bound; ground_robot: straight-line speed
     max_accel_mps2: 0.5    # m/s^2, [0.001, 100]; random_walk and ground_robot
     seed: 1                # [0, 2^30]; the random walk's and the robot's random choices
-    start: [0, 0]          # m; the square's first corner, or where the walk / robot starts (inside the area)
+    start: [0, 0]          # m, each [-1000, 1000]; the square's first corner, or where the walk / robot starts (inside the area)
     height_m: 0.0          # m, [-100, 100]; z of the target
     yaw_rad: 0             # rad, [-pi, pi]; initial heading
-    area_min_m: [-2, -2]   # m; x, y corner of the area random_walk and ground_robot stay in
-    area_max_m: [2, 2]     # m; more than 0.6 m above area_min_m
+    area_min_m: [-2, -2]   # m, each [-1000, 1000]; x, y corner of the area random_walk and ground_robot stay in
+    area_max_m: [2, 2]     # m, each [-1000, 1000]; more than 0.6 m above area_min_m
     square_side_m: 1.5     # m, [0.01, 100]
     csv_file: ""           # path csv: rows t,x,y,z,psi (control's CSV format), relative to the config file
     change_s: 1.0          # s, [0.01, 1000]; random_walk: mean time between acceleration changes
     turn_rate_rad_s: 1.0   # rad/s, [0.01, 100]; ground_robot: turns on the spot at this rate...
     mean_straight_s: 4.0   # s, [0.01, 1000]; ...at random times, this long apart on average (and before leaving the area)
     position_noise_m: 0.0  # m, [0, 1]; std. dev. per axis on the published / observed position
-    blackout: {at_s: -1, duration_s: 0}  # s; no target pose in this window of target time (-1: never)
+    blackout: {at_s: -1, duration_s: 0}  # s, at_s [-1, 86400], duration_s [0, 86400]; no target pose in this window of target time (-1: never)
     jump:                  # the observed target jumps (a swapped marker set) in this window of target time
       at_s: -1             # s, [-1, 86400]; target time is the flight's in run, since the first take-off in serve
       duration_s: 0        # s, [0, 86400]
-      offset_m: [2, 0, 0]  # m; added to the observed position while it lasts
+      offset_m: [2, 0, 0]  # m, each [-100, 100]; added to the observed position while it lasts
   vrpn:                    # the VRPN server publishing the simulated pose (both modes on one port)
     address: 127.0.0.1     # IPv4 to bind, TCP and UDP (0.0.0.0 = every interface)
     port: 3883             # [0, 65535]; TCP listener and UDP request port (0 = ephemeral)

@@ -340,14 +340,10 @@ TEST_CASE("config schema: how many of quadtrackd's keys have a schema (printed)"
 }
 
 TEST_CASE("config schema: how many of quadtrack-sim's keys have a schema (printed)") {
-  std::set<std::string> out = outside(sim_defaults(), sim_tool::sim_schema(), "quadtrack-sim");
-  // Not yet in a schema: the target path (sim.target.*); quadtrackd's tables hold drone.limits.*
-  // and geofence.*, of which run reads three keys each; the lists read by hand.
-  std::set<std::string> rest;
-  for (const auto& name : out) {
-    if (name.rfind("sim.target.", 0) == 0) continue;
-    rest.insert(name);
-  }
+  // quadtrackd's tables hold drone.limits.* and geofence.*, of which run reads
+  // three keys each; the lists read by hand.
+  const std::set<std::string> rest =
+      outside(sim_defaults(), sim_tool::sim_schema(), "quadtrack-sim");
   CHECK(rest == std::set<std::string>{"drone.limits.control_vz_max", "drone.limits.control_yaw",
                                       "drone.limits.euler_angle_max", "geofence.enabled",
                                       "geofence.max_m", "geofence.min_m",

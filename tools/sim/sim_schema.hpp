@@ -1,7 +1,7 @@
 // Every config schema quadtrack-sim reads (run and serve), where it reads it;
 // printed by `quadtrack-sim --print-schema` (config/schema_json.hpp). Not
 // mounted: drone.limits and geofence (run reads three keys of each; quadtrackd's
-// schema has them), sim.target.*, and the lists read by hand
+// schema has them), and the lists read by hand
 // (sim.vrpn.trackers, mission.waypoints.points). drone.host, drone.at_port and
 // drone.navdata_port are the fake drone's own here (it binds 127.0.0.1; port 0
 // is ephemeral): config/default.yaml documents quadtrackd's.
@@ -17,6 +17,7 @@
 #include "quadtrack/sim/drone/fake_drone_schema.hpp"
 #include "quadtrack/sim/faults/sim_faults_schema.hpp"
 #include "quadtrack/sim/flight/flight_schema.hpp"
+#include "quadtrack/sim/flight/target_path_schema.hpp"
 #include "quadtrack/sim/mocap/vrpn_server_schema.hpp"
 
 namespace quadtrack::sim_tool {
@@ -39,6 +40,9 @@ inline std::vector<config::Mount> sim_schema() {
       {"sim.faults.mocap_blackout", &sim::kFaultWindowSchema},
       {"sim.faults.navdata_blackout", &sim::kFaultWindowSchema},
       {"sim.faults.spoof", &sim::kFaultWindowSchema},
+      {"sim.target", &sim::kTargetPathSchema},
+      {"sim.target.blackout", &sim::kFaultWindowSchema},
+      {"sim.target.jump", &sim::kFaultWindowSchema},
   };
   // clang-format on
   mounts.insert(mounts.end(), own.begin(), own.end());

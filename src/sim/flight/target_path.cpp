@@ -5,10 +5,11 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "quadtrack/config/config.hpp"
+#include "quadtrack/config/schema.hpp"
 #include "quadtrack/control/csv_reference.hpp"
 #include "quadtrack/control/path_reference.hpp"
 #include "quadtrack/estimation/angle.hpp"
+#include "quadtrack/sim/flight/target_path_schema.hpp"
 
 namespace quadtrack::sim {
 
@@ -17,12 +18,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kMaxStepS = 0.005;
 constexpr double kEdgeMarginM = 0.15;  // kept between a roaming target and the area's edge
-
-std::array<double, 2> pair(const config::Config& c, const std::string& key,
-                           const std::array<double, 2>& d) {
-  const auto v = c.get_doubles(key, {d[0], d[1]}, -1000, 1000);
-  return {v[0], v[1]};
-}
 
 }  // namespace
 
@@ -42,51 +37,46 @@ const char* to_string(TargetPathType type) {
 
 TargetPathSettings TargetPathSettings::from_config(const config::Config& c,
                                                    const std::string& prefix) {
-  const TargetPathSettings d;
+  const config::SchemaReader r(c, kTargetPathSchema, prefix);
   TargetPathSettings s;
-  s.enabled = c.get_bool(prefix + ".enabled", d.enabled);
-  s.tracker = c.get_string(prefix + ".tracker", d.tracker);
-  if (s.tracker.empty()) throw config::ConfigError(prefix + ".tracker", "must not be empty");
-  const std::string path = c.get_enum(prefix + ".path", to_string(d.path),
-                                      {"square", "random_walk", "csv", "ground_robot"});
+  s.enabled = r.flag("enabled");
+  s.tracker = r.text("tracker");
+  if (s.tracker.empty()) throw config::ConfigError(r.key("tracker"), "must not be empty");
+  const std::string path = r.choice("path");
   for (auto t : {TargetPathType::kSquare, TargetPathType::kRandomWalk, TargetPathType::kCsv,
                  TargetPathType::kGroundRobot})
     if (path == to_string(t)) s.path = t;
-  s.speed_mps = c.get_double(prefix + ".speed_mps", d.speed_mps, 0.001, 10);
-  s.max_accel_mps2 = c.get_double(prefix + ".max_accel_mps2", d.max_accel_mps2, 0.001, 100);
-  s.seed =
-      static_cast<std::uint64_t>(c.get_int(prefix + ".seed", static_cast<int>(d.seed), 0, 1 << 30));
-  s.start = pair(c, prefix + ".start", d.start);
-  s.height_m = c.get_double(prefix + ".height_m", d.height_m, -100, 100);
-  s.yaw_rad = c.get_double(prefix + ".yaw_rad", d.yaw_rad, -kPi, kPi);
-  s.area_min = pair(c, prefix + ".area_min_m", d.area_min);
-  s.area_max = pair(c, prefix + ".area_max_m", d.area_max);
+  s.speed_mps = r.number("speed_mps");
+  s.max_accel_mps2 = r.number("max_accel_mps2");
+  s.seed = static_cast<std::uint64_t>(r.integer("seed"));
+  s.start = r.list<2>("start");
+  s.height_m = r.number("height_m");
+  s.yaw_rad = r.number("yaw_rad");
+  s.area_min = r.list<2>("area_min_m");
+  s.area_max = r.list<2>("area_max_m");
   for (int i = 0; i < 2; ++i) {
     const auto k = static_cast<std::size_t>(i);
     if (!(s.area_max[k] - s.area_min[k] > 4 * kEdgeMarginM))
-      throw config::ConfigError(prefix + ".area_max_m",
+      throw config::ConfigError(r.key("area_max_m"),
                                 "must be more than 0.6 m above area_min_m on each axis");
     if (s.path == TargetPathType::kRandomWalk || s.path == TargetPathType::kGroundRobot) {
       if (!(s.start[k] >= s.area_min[k] && s.start[k] <= s.area_max[k]))
-        throw config::ConfigError(prefix + ".start",
+        throw config::ConfigError(r.key("start"),
                                   "must be inside the area (area_min_m, "
                                   "area_max_m)");
     }
   }
-  s.square_side_m = c.get_double(prefix + ".square_side_m", d.square_side_m, 0.01, 100);
-  s.csv_file = c.get_path(prefix + ".csv_file", d.csv_file);
+  s.square_side_m = r.number("square_side_m");
+  s.csv_file = r.path("csv_file");
   if (s.enabled && s.path == TargetPathType::kCsv && s.csv_file.empty())
-    throw config::ConfigError(prefix + ".csv_file", "required when " + prefix + ".path is csv");
-  s.change_s = c.get_double(prefix + ".change_s", d.change_s, 0.01, 1000);
-  s.turn_rate_rad_s = c.get_double(prefix + ".turn_rate_rad_s", d.turn_rate_rad_s, 0.01, 100);
-  s.mean_straight_s = c.get_double(prefix + ".mean_straight_s", d.mean_straight_s, 0.01, 1000);
-  s.position_noise_m = c.get_double(prefix + ".position_noise_m", d.position_noise_m, 0, 1);
+    throw config::ConfigError(r.key("csv_file"), "required when " + r.key("path") + " is csv");
+  s.change_s = r.number("change_s");
+  s.turn_rate_rad_s = r.number("turn_rate_rad_s");
+  s.mean_straight_s = r.number("mean_straight_s");
+  s.position_noise_m = r.number("position_noise_m");
   s.blackout = FaultWindow::from_config(c, prefix + ".blackout");
   s.jump = FaultWindow::from_config(c, prefix + ".jump");
-  const auto j =
-      c.get_doubles(prefix + ".jump.offset_m",
-                    {d.jump_offset_m[0], d.jump_offset_m[1], d.jump_offset_m[2]}, -100, 100);
-  s.jump_offset_m = {j[0], j[1], j[2]};
+  s.jump_offset_m = r.list<3>("jump.offset_m");
   return s;
 }
 

@@ -26,6 +26,7 @@
 
 #include "quadtrack/control/reference/reference.hpp"
 #include "quadtrack/sim/faults/sim_faults.hpp"
+#include "quadtrack/sim/flight/target_path_schema.hpp"
 
 namespace quadtrack::config {
 class Config;
@@ -37,26 +38,34 @@ enum class TargetPathType : std::uint8_t { kSquare, kRandomWalk, kCsv, kGroundRo
 const char* to_string(TargetPathType type);
 
 struct TargetPathSettings {
-  bool enabled = false;
-  std::string tracker = "target";  // the VRPN tracker name `serve` publishes it under
+  bool enabled = kTargetPathSchema.flag("enabled");
+  std::string tracker{
+      kTargetPathSchema.text("tracker")};  // the VRPN tracker name `serve` publishes it under
   TargetPathType path = TargetPathType::kRandomWalk;
-  double speed_mps = 0.2;       // square: along it; random walk: bound; ground robot: cruise
-  double max_accel_mps2 = 0.5;  // random walk and ground robot
-  std::uint64_t seed = 1;
-  std::array<double, 2> start{0.0, 0.0};       // m; the square's first corner, or the start point
-  double height_m = 0.0;                       // z of the target (a ground robot: 0)
-  double yaw_rad = 0.0;                        // initial heading
-  std::array<double, 2> area_min{-2.0, -2.0};  // m; where random walk and ground robot roam
-  std::array<double, 2> area_max{2.0, 2.0};
-  double square_side_m = 1.5;
-  std::string csv_file;           // resolved against the config file's folder
-  double change_s = 1.0;          // random walk: mean time between acceleration changes
-  double turn_rate_rad_s = 1.0;   // ground robot
-  double mean_straight_s = 4.0;   // ground robot: mean time between turns
-  double position_noise_m = 0.0;  // std. dev. per axis on the observed position
-  FaultWindow blackout;           // no observed pose
-  FaultWindow jump;               // the observed pose is offset by jump_offset_m
-  std::array<double, 3> jump_offset_m{2.0, 0.0, 0.0};
+  // square: along it; random walk: bound; ground robot: cruise
+  double speed_mps = kTargetPathSchema.number("speed_mps");
+  // random walk and ground robot
+  double max_accel_mps2 = kTargetPathSchema.number("max_accel_mps2");
+  std::uint64_t seed = kTargetPathSchema.integer("seed");
+  std::array<double, 2> start =
+      kTargetPathSchema.list<2>("start");  // m; the square's first corner, or the start point
+  double height_m = kTargetPathSchema.number("height_m");  // z of the target (a ground robot: 0)
+  double yaw_rad = kTargetPathSchema.number("yaw_rad");    // initial heading
+  std::array<double, 2> area_min =
+      kTargetPathSchema.list<2>("area_min_m");  // m; where random walk and ground robot roam
+  std::array<double, 2> area_max = kTargetPathSchema.list<2>("area_max_m");
+  double square_side_m = kTargetPathSchema.number("square_side_m");
+  std::string csv_file;  // resolved against the config file's folder
+  // random walk: mean time between acceleration changes
+  double change_s = kTargetPathSchema.number("change_s");
+  double turn_rate_rad_s = kTargetPathSchema.number("turn_rate_rad_s");  // ground robot
+  // ground robot: mean time between turns
+  double mean_straight_s = kTargetPathSchema.number("mean_straight_s");
+  // std. dev. per axis on the observed position
+  double position_noise_m = kTargetPathSchema.number("position_noise_m");
+  FaultWindow blackout;  // no observed pose
+  FaultWindow jump;      // the observed pose is offset by jump_offset_m
+  std::array<double, 3> jump_offset_m = kTargetPathSchema.list<3>("jump.offset_m");
 
   // Reads `<prefix>.*`; throws config::ConfigError naming the key.
   static TargetPathSettings from_config(const config::Config& config,
