@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "daemon_fixture.hpp"
+#include "support/sanitizer.hpp"
 
 using namespace quadtrack::test;
 using namespace std::chrono_literals;
@@ -74,7 +75,11 @@ TEST_CASE("quadtrackd: its threads are the ones docs/architecture.md lists - and
   REQUIRE(saw(daemon, "running: config", 20s));
   // Every thread starts before the "running" line; a moment for the scheduler.
   std::this_thread::sleep_for(200ms);
-  const auto daemon_now = running(daemon.pid());
+  auto daemon_now = running(daemon.pid());
+  // ThreadSanitizer's runtime starts a background thread in every process,
+  // named as the process: one more "quadtrackd" that is not the daemon's.
+  if (kUnderTsan && daemon_now.count("quadtrackd") == 2)
+    daemon_now.erase(daemon_now.find("quadtrackd"));
   const auto serve_now = running(w.serve.process.pid());
   daemon.signal(SIGTERM);
   const auto status = daemon.wait(20s);
