@@ -115,7 +115,6 @@ void FrameCheck::update(const FrameCheckInput& in, FrameCheckOutput& out) {
         has_ground_offset_ = true;
       }
     }
-    tilt_monitor_.set_offset(ground_offset_);
   } else {
     has_ground_offset_ = false;  // measured afresh at the next landing
   }
@@ -137,6 +136,7 @@ void FrameCheck::update(const FrameCheckInput& in, FrameCheckOutput& out) {
     t.new_navdata = p.new_navdata;
     t.navdata = drone_tilt;
     t.mocap = mocap_tilt;
+    t.offset = ground_offset_;
     const bool tilt_mismatch = tilt_monitor_.update(t);
     out.mismatch = velocity_mismatch || tilt_mismatch;
     if (out.mismatch && !mismatch_reported_) {

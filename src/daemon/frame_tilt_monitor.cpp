@@ -18,7 +18,6 @@ TiltMonitor::TiltMonitor(const FrameCheckSettings& settings)
 
 void TiltMonitor::reset() {
   mean_.clear();
-  offset_ = Tilt{};
   message_[0] = '\0';
 }
 
@@ -30,7 +29,7 @@ bool TiltMonitor::update(const TiltMonitorInput& in) {
   }
   if (!in.new_navdata) return false;
   const Eigen::Vector2d navdata(in.navdata.roll, in.navdata.pitch);
-  const Eigen::Vector2d mocap(in.mocap.roll - offset_.roll, in.mocap.pitch - offset_.pitch);
+  const Eigen::Vector2d mocap(in.mocap.roll - in.offset.roll, in.mocap.pitch - in.offset.pitch);
   Eigen::Vector2d e = navdata - mocap;
   e.x() = std::remainder(e.x(), 2 * std::numbers::pi);  // roll wraps at +-180 deg
   if (!mean_.add(in.t_s, e, navdata)) return false;

@@ -32,10 +32,14 @@ TiltMonitorInput tilt_input(const Lean& d, const Eigen::Quaterniond& rigid, doub
   in.navdata = navdata_tilt(-d.f, -d.l);
   return in;
 }
+// `offset`: the floor offset the monitor is given (none by default).
 bool tilt_run(TiltMonitor& m, const Lean& d, const Eigen::Quaterniond& rigid, double seconds,
-              double& t) {
-  for (double end = t + seconds; t < end; t += 0.005)
-    if (m.update(tilt_input(d, rigid, t))) return true;
+              double& t, const Tilt& offset = {}) {
+  for (double end = t + seconds; t < end; t += 0.005) {
+    TiltMonitorInput in = tilt_input(d, rigid, t);
+    in.offset = offset;
+    if (m.update(in)) return true;
+  }
   return false;
 }
 const Eigen::Quaterniond kRight = Eigen::Quaterniond::Identity();
@@ -74,10 +78,10 @@ TEST_CASE("tilt monitor: the rigid body's offset on the floor is taken off - not
   const Eigen::Quaterniond rigid(Eigen::AngleAxisd(4 * kDeg, Eigen::Vector3d::UnitX()) *
                                  Eigen::AngleAxisd(4 * kDeg, Eigen::Vector3d::UnitY()));
   const TiltMonitorInput floor = tilt_input(Lean{}, rigid, 0);
+  const Tilt offset{floor.mocap.roll - floor.navdata.roll, floor.mocap.pitch - floor.navdata.pitch};
   TiltMonitor m;
-  m.set_offset(Tilt{floor.mocap.roll - floor.navdata.roll, floor.mocap.pitch - floor.navdata.pitch});
   double t = 0;
-  CHECK_FALSE(tilt_run(m, Lean{5 * kDeg, -3 * kDeg, 0.5}, rigid, 3.0, t));
+  CHECK_FALSE(tilt_run(m, Lean{5 * kDeg, -3 * kDeg, 0.5}, rigid, 3.0, t, offset));
   CHECK(m.largest_rad() < 0.5 * kDeg);
   // Without the offset the same flight trips it.
   TiltMonitor raw;

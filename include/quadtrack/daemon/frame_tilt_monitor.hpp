@@ -27,17 +27,16 @@ struct TiltMonitorInput {
   bool new_navdata = false;
   Tilt navdata;  // navdata_tilt(theta, phi)
   Tilt mocap;    // tilt_of(the pose's orientation)
+  Tilt offset;   // the rigid body's offset on the floor (mocap - navdata), taken off
 };
 
 class TiltMonitor {
  public:
   explicit TiltMonitor(const FrameCheckSettings& settings = {});
 
-  // The rigid body's offset on the floor (mocap - navdata), taken off in flight.
-  void set_offset(const Tilt& mocap_minus_navdata) { offset_ = mocap_minus_navdata; }
   // Returns true while a mismatch is latched.
   bool update(const TiltMonitorInput& in);
-  void reset();  // a new flight: no latch, no offset
+  void reset();  // a new flight: no latch
 
   bool mismatch() const { return mean_.latched(); }
   double largest_rad() const { return mean_.largest(); }  // the largest mean difference seen
@@ -45,7 +44,6 @@ class TiltMonitor {
 
  private:
   SustainedMean mean_;
-  Tilt offset_;
   std::array<char, 360> message_{};
 };
 
